@@ -1,0 +1,125 @@
+"""The built-in function registry.
+
+A built-in is a Python function ``f(st, *args)`` where ``st`` is the
+interpreter's State.  It is registered with a signature that the interpreter
+checks before the call, so that a wrong argument is reported with its position
+and its expected and actual types::
+
+    @builtin("sphere", P("center", Point), P("radius", NUM),
+             help="sphere(center, r): a faceted sphere ...")
+    def _sphere(st, center, r): ...
+
+Types are Python classes (or tuples of them); ``NUM`` is the number type,
+``STR`` the string type, ``ANY`` accepts anything.  This module knows nothing
+about geometry: classes name themselves through a ``TYPE_NAME`` attribute.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+from .errors import IritError
+
+NUM = float
+STR = str
+ANY = object
+
+_MISSING = object()
+
+
+def type_name(value: Any) -> str:
+    """The user-facing name of a value's type."""
+    t = type(value)
+    if t is float or t is int or t is bool:
+        return "number"
+    if t is str:
+        return "string"
+    return getattr(t, "TYPE_NAME", t.__name__)
+
+
+def _types_name(types: tuple[type, ...]) -> str:
+    names = []
+    for t in types:
+        if t is object:
+            return "anything"
+        names.append("number" if t is float else "string" if t is str
+                     else getattr(t, "TYPE_NAME", t.__name__))
+    return " or ".join(names)
+
+
+@dataclass(slots=True)
+class P:
+    """One parameter: a name, accepted types, and an optional default."""
+
+    name: str
+    types: Any = object
+    default: Any = _MISSING
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.types, tuple):
+            self.types = (self.types,)
+
+    @property
+    def optional(self) -> bool:
+        return self.default is not _MISSING
+
+
+@dataclass(slots=True)
+class Builtin:
+    name: str
+    func: Callable[..., Any]
+    params: list[P]
+    help: str
+    varargs: P | None = None  # extra arguments, each of this parameter's types
+    group: str = "misc"
+    n_required: int = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.n_required = sum(1 for p in self.params if not p.optional)
+
+    def signature(self) -> str:
+        parts = [p.name if not p.optional else f"[{p.name}]" for p in self.params]
+        if self.varargs is not None:
+            parts.append(f"{self.varargs.name}...")
+        return f"{self.name}({', '.join(parts)})"
+
+    def check(self, args: list[Any]) -> list[Any]:
+        """Check count and types; return the argument list with defaults filled."""
+        n = len(args)
+        if n < self.n_required or (self.varargs is None and n > len(self.params)):
+            if self.n_required == len(self.params) and self.varargs is None:
+                want = f"{self.n_required}"
+            elif self.varargs is None:
+                want = f"{self.n_required} to {len(self.params)}"
+            else:
+                want = f"at least {self.n_required}"
+            raise IritError(f"{self.name} expects {want} argument{'s' if want != '1' else ''}, "
+                            f"got {n}: {self.signature()}")
+        for i, a in enumerate(args):
+            p = self.params[i] if i < len(self.params) else self.varargs
+            if p.types[0] is not object and not isinstance(a, p.types):
+                if float in p.types and type(a) in (int, bool):
+                    continue
+                raise IritError(f"{self.name}: argument {i + 1} ({p.name}) must be "
+                                f"{_types_name(p.types)}, got {type_name(a)}", arg=i)
+        if n < len(self.params):
+            args = list(args) + [p.default for p in self.params[n:]]
+        return args
+
+
+REGISTRY: dict[str, Builtin] = {}
+
+
+def builtin(name: str, *params: P, help: str, varargs: P | None = None,
+            group: str = "misc") -> Callable[[Callable[..., Any]], Callable[..., Any]]:
+    """Register ``f(st, *args)`` as the built-in ``name`` (case-insensitive)."""
+
+    def deco(f: Callable[..., Any]) -> Callable[..., Any]:
+        REGISTRY[name.lower()] = Builtin(name, f, list(params), help.strip(), varargs, group)
+        return f
+
+    return deco
+
+
+def lookup(name: str) -> Builtin | None:
+    return REGISTRY.get(name.lower())

@@ -1,0 +1,73 @@
+"""The operator overload table: (operator, left type, right type) -> function.
+
+Adding an overload is one line::
+
+    binary("+", Point, Vector, lambda a, b: Point(a.xyz + b.xyz))
+    unary("-", Vector, lambda a: Vector(-a.xyz))
+
+Lookup walks the MRO of both operand types, so a row registered for a base
+class serves its subclasses.  Numbers are Python floats and take a fast path in
+the interpreter before this table is consulted.
+"""
+from __future__ import annotations
+
+from typing import Any, Callable
+
+from .builtins import type_name
+from .errors import IritError
+
+_BINARY: dict[tuple[str, type, type], Callable[[Any, Any], Any]] = {}
+_UNARY: dict[tuple[str, type], Callable[[Any], Any]] = {}
+_CACHE: dict[tuple[str, type, type], Callable[[Any, Any], Any] | None] = {}
+
+
+def binary(op: str, left: type | tuple[type, ...], right: type | tuple[type, ...],
+           fn: Callable[[Any, Any], Any]) -> None:
+    """Register ``fn(a, b)`` for ``a op b``."""
+    for lt in (left if isinstance(left, tuple) else (left,)):
+        for rt in (right if isinstance(right, tuple) else (right,)):
+            _BINARY[(op, lt, rt)] = fn
+    _CACHE.clear()
+
+
+def unary(op: str, operand: type | tuple[type, ...], fn: Callable[[Any], Any]) -> None:
+    """Register ``fn(a)`` for the prefix operator ``op a``."""
+    for t in (operand if isinstance(operand, tuple) else (operand,)):
+        _UNARY[(op, t)] = fn
+
+
+def _find_binary(op: str, lt: type, rt: type) -> Callable[[Any, Any], Any] | None:
+    key = (op, lt, rt)
+    try:
+        return _CACHE[key]
+    except KeyError:
+        pass
+    fn = None
+    for a in lt.__mro__:
+        for b in rt.__mro__:
+            fn = _BINARY.get((op, a, b))
+            if fn is not None:
+                break
+        if fn is not None:
+            break
+    _CACHE[key] = fn
+    return fn
+
+
+def apply_binary(op: str, a: Any, b: Any) -> Any:
+    fn = _find_binary(op, type(a), type(b))
+    if fn is None:
+        raise IritError(f"'{op}' is not defined for {type_name(a)} {op} {type_name(b)}")
+    return fn(a, b)
+
+
+def apply_unary(op: str, a: Any) -> Any:
+    for t in type(a).__mro__:
+        fn = _UNARY.get((op, t))
+        if fn is not None:
+            return fn(a)
+    raise IritError(f"unary '{op}' is not defined for {type_name(a)}")
+
+
+def has_binary(op: str, lt: type, rt: type) -> bool:
+    return _find_binary(op, lt, rt) is not None

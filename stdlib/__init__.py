@@ -1,0 +1,1 @@
+"""The irilike standard library: .irs files shipped as package data."""
