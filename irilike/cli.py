@@ -1,0 +1,167 @@
+"""The `irilike` command: scripts, -e statements, the REPL, and the
+illustrt / irit2ps / illustrate subcommands."""
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import sys
+import traceback
+from typing import Sequence
+
+from . import __version__
+
+SUBCOMMANDS = ("illustrt", "irit2ps", "illustrate")
+
+USAGE = """irilike [options] [script.irs ...]   run scripts (no script: the interactive shell)
+       irilike illustrt [flags] file.itd ...   IRIT's illustrt filter
+       irilike irit2ps [flags] file.itd|-      IRIT's irit2ps PostScript writer
+       irilike illustrate file.itd -o out.ps --illustrt "..." --irit2ps "..." """
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="irilike", usage=USAGE,
+                                description="An IRIT-style solid modeling shell with a "
+                                            "line-illustration backend.")
+    p.add_argument("scripts", nargs="*", help="script files to run in order ('-' reads stdin)")
+    p.add_argument("-e", dest="exprs", action="append", default=[], metavar="STATEMENTS",
+                   help="run these statements (may be repeated)")
+    p.add_argument("-i", dest="interactive", action="store_true",
+                   help="stay in the interactive shell after running the scripts")
+    p.add_argument("--no-init", action="store_true", help="do not run stdlib/init.irs")
+    p.add_argument("--timeout", type=float, metavar="S",
+                   help="stop a script that runs longer than S seconds")
+    p.add_argument("--debug", action="store_true", help="show internal tracebacks")
+    p.add_argument("--irit-echo", action="store_true",
+                   help="echo bare expressions as IRIT does (header + data-file form)")
+    p.add_argument("--no-echo", action="store_true", help="do not echo bare expression values")
+    p.add_argument("--version", action="version", version=f"irilike {__version__}")
+    return p
+
+
+class _Timeout:
+    """Arms SIGALRM to raise an Interrupt after ``seconds``."""
+
+    def __init__(self, seconds: float | None):
+        self.seconds = seconds
+
+    def __enter__(self) -> "_Timeout":
+        if self.seconds and hasattr(signal, "setitimer"):
+            from .lang.errors import Interrupt
+            secs = self.seconds
+
+            def on_alarm(signum, frame):  # noqa: ARG001
+                raise Interrupt(f"the script ran longer than the --timeout of {secs:g} s")
+            self._old = signal.signal(signal.SIGALRM, on_alarm)
+            signal.setitimer(signal.ITIMER_REAL, self.seconds)
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self.seconds and hasattr(signal, "setitimer"):
+            signal.setitimer(signal.ITIMER_REAL, 0)
+            signal.signal(signal.SIGALRM, self._old)
+
+
+def report_error(e: BaseException, debug: bool, stream=None) -> None:
+    """Print an error for a user; tracebacks only for internal errors under --debug."""
+    from .lang.errors import IritError
+    stream = stream or sys.stderr
+    if isinstance(e, IritError):
+        print(e.format(), file=stream)
+        if debug and e.__cause__ is not None:
+            traceback.print_exception(e.__cause__, file=stream)
+        elif e.__cause__ is not None:
+            print("  (run with --debug for the internal traceback)", file=stream)
+    else:
+        print(f"internal error: {type(e).__name__}: {e}", file=stream)
+        if debug:
+            traceback.print_exc(file=stream)
+        else:
+            print("  (run with --debug for the internal traceback)", file=stream)
+
+
+def run_source(interp, text: str, name: str, debug: bool, timeout: float | None = None) -> int:
+    """Run one script text; 0 on success, 1 on error, or exit()'s status."""
+    from .lang.errors import ExitRequest, Interrupt, IritError
+    try:
+        with _Timeout(timeout):
+            interp.run_text(text, name)
+    except ExitRequest as e:
+        raise
+    except IritError as e:
+        report_error(e, debug)
+        return 1
+    except Interrupt as e:
+        print(f"{name}: error: {e.why}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print(f"{name}: interrupted", file=sys.stderr)
+        return 1
+    except Exception as e:  # an internal failure must not crash with a raw traceback
+        report_error(e, debug)
+        return 1
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv and argv[0] in SUBCOMMANDS:
+        return _subcommand(argv[0], argv[1:])
+    args = _parser().parse_args(argv)
+    from .lang.errors import ExitRequest
+    from .lang.interp import set_recursion_limit
+    from .library.setup import new_interpreter
+    set_recursion_limit()
+    try:
+        interp = new_interpreter(load_init=not args.no_init)
+    except Exception as e:
+        report_error(e, args.debug)
+        return 1
+    interp.irit_echo = args.irit_echo
+    interp.echo = not args.no_echo
+    try:
+        for code in args.exprs:
+            status = run_source(interp, code, "<-e>", args.debug, args.timeout)
+            if status:
+                return status
+        for path in args.scripts:
+            if path == "-":
+                text, name = sys.stdin.read(), "<stdin>"
+            else:
+                try:
+                    with open(path, encoding="utf-8", errors="replace") as fh:
+                        text = fh.read()
+                except OSError as e:
+                    print(f"irilike: cannot read {path}: {e.strerror}", file=sys.stderr)
+                    return 1
+                name = path
+            interp.state.include_stack.append(os.path.abspath(path) if path != "-" else os.getcwd())
+            try:
+                status = run_source(interp, text, name, args.debug, args.timeout)
+            finally:
+                interp.state.include_stack.pop()
+            if status:
+                return status
+        if args.interactive or (not args.scripts and not args.exprs):
+            from .repl.shell import run_repl
+            return run_repl(interp, debug=args.debug)
+    except ExitRequest as e:
+        return e.status
+    return 0
+
+
+def _subcommand(name: str, argv: list[str]) -> int:
+    try:
+        from .illustrate import cli as icli
+    except ImportError:
+        print(f"irilike {name}: not supported yet in this build", file=sys.stderr)
+        return 2
+    fn = getattr(icli, f"main_{name}", None)
+    if fn is None:
+        print(f"irilike {name}: not supported yet in this build", file=sys.stderr)
+        return 2
+    return int(fn(argv) or 0)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,618 @@
+"""Evaluation: the AST is compiled once into nested Python closures.
+
+Names are resolved at compile time: a function's parameters and locals become
+slots of a frame list, every other name becomes a global :class:`Cell`, and
+built-ins are looked up once.  Number arithmetic takes a fast path before the
+overload table.  This makes the interpreter several times faster than a plain
+tree walker (see benchmarks/interp.py).
+"""
+from __future__ import annotations
+
+import math
+import os
+import sys
+from typing import Any, Callable
+
+from . import ast
+from . import operators as ops
+from .builtins import REGISTRY, Builtin, type_name
+from .errors import ExitRequest, Interrupt, IritError, Source, Span
+from .parser import parse
+from .state import Cell, State
+
+Code = Callable[[list], Any]
+
+MAX_DEPTH = 1000          # user-function call depth before "recursion too deep"
+MAX_INCLUDE_DEPTH = 10    # as IRIT
+
+_CONTROL = ("for", "if", "while")
+
+
+class UserFunction:
+    """A function or procedure defined in the language."""
+
+    TYPE_NAME = "function"
+    __slots__ = ("name", "nparams", "nslots", "body", "ret_slot", "is_procedure", "span")
+
+    def __init__(self, name: str, nparams: int, nslots: int, body: Code, ret_slot: int,
+                 is_procedure: bool, span: Span):
+        self.name = name
+        self.nparams = nparams
+        self.nslots = nslots
+        self.body = body
+        self.ret_slot = ret_slot
+        self.is_procedure = is_procedure
+        self.span = span
+
+    def summary(self) -> str:
+        kind = "procedure" if self.is_procedure else "function"
+        return f"{kind} {self.name} ({self.nparams} parameter{'s' if self.nparams != 1 else ''})"
+
+    def copy(self) -> "UserFunction":
+        return self
+
+
+def _copy(v: Any) -> Any:
+    t = type(v)
+    if t is float or t is str or t is UserFunction:
+        return v
+    c = getattr(v, "copy", None)
+    return c() if c is not None else v
+
+
+def _internal(e: BaseException, span: Span | None) -> IritError:
+    err = IritError(f"internal error: {type(e).__name__}: {e}", span)
+    err.__cause__ = e
+    return err
+
+
+def _located(e: IritError, span: Span | None) -> IritError:
+    if e.span is None:
+        e.span = span
+    return e
+
+
+class Compiler:
+    """Turns AST nodes into closures ``code(frame) -> value``."""
+
+    def __init__(self, interp: "Interpreter", scope: dict[str, int] | None = None):
+        self.interp = interp
+        self.st = interp.state
+        self.scope = scope  # None at top level: every name is global
+
+    # names ----------------------------------------------------------------
+    def _slot(self, name: str) -> int | None:
+        if self.scope is None:
+            return None
+        return self.scope.get(name.lower())
+
+    def compile(self, node: ast.Node) -> Code:
+        meth = getattr(self, "c_" + type(node).__name__)
+        return meth(node)
+
+    def c_Num(self, node: ast.Num) -> Code:
+        v = float(node.value)
+        return lambda f: v
+
+    def c_Str(self, node: ast.Str) -> Code:
+        v = node.value
+        return lambda f: v
+
+    def c_Name(self, node: ast.Name) -> Code:
+        name, span = node.name, node.span
+        slot = self._slot(name)
+        if slot is not None:
+            def local(f: list) -> Any:
+                v = f[slot]
+                if v is None:
+                    raise IritError(f"variable '{name}' is used before it is set", span)
+                return v
+            return local
+        cell = self.st.cell(name)
+
+        def glob(f: list) -> Any:
+            v = cell.value
+            if v is None:
+                if name.lower() in REGISTRY:
+                    raise IritError(f"'{name}' is a function: call it as {name}(...)", span)
+                raise IritError(f"undefined variable '{name}'", span)
+            return v
+        return glob
+
+    def c_Assign(self, node: ast.Assign) -> Code:
+        name, span = node.name, node.span
+        rhs = self.compile(node.value)
+        slot = self._slot(name)
+        if isinstance(node.value, ast.FuncDef):
+            fname = name
+            inner = rhs
+
+            def rhs(f: list) -> Any:
+                fn = inner(f)
+                fn.name = fname
+                return fn
+        if slot is not None:
+            def set_local(f: list) -> Any:
+                v = rhs(f)
+                if type(v) is not float:
+                    v = _copy(v)
+                f[slot] = v
+                return v
+            return set_local
+        cell = self.st.cell(name)
+        if cell.const:
+            raise IritError(f"'{name}' is a constant and cannot be assigned", span)
+
+        def set_global(f: list) -> Any:
+            v = rhs(f)
+            if type(v) is not float:
+                v = _copy(v)
+            cell.value = v
+            return v
+        return set_global
+
+    # operators ------------------------------------------------------------
+    def c_Binary(self, node: ast.Binary) -> Code:
+        op, span = node.op, node.span
+        left, right = self.compile(node.left), self.compile(node.right)
+
+        def generic(a: Any, b: Any) -> Any:
+            try:
+                return ops.apply_binary(op, a, b)
+            except IritError as e:
+                raise _located(e, span)
+            except (ExitRequest, Interrupt, RecursionError):
+                raise
+            except Exception as e:
+                raise _internal(e, span)
+
+        if op == "+":
+            def code(f: list) -> Any:
+                a = left(f); b = right(f)
+                if type(a) is float and type(b) is float:
+                    return a + b
+                return generic(a, b)
+        elif op == "-":
+            def code(f: list) -> Any:
+                a = left(f); b = right(f)
+                if type(a) is float and type(b) is float:
+                    return a - b
+                return generic(a, b)
+        elif op == "*":
+            def code(f: list) -> Any:
+                a = left(f); b = right(f)
+                if type(a) is float and type(b) is float:
+                    return a * b
+                return generic(a, b)
+        elif op == "/":
+            def code(f: list) -> Any:
+                a = left(f); b = right(f)
+                if type(a) is float and type(b) is float:
+                    if b == 0.0:
+                        raise IritError("division by zero", span)
+                    return a / b
+                return generic(a, b)
+        elif op == "^":
+            def code(f: list) -> Any:
+                a = left(f); b = right(f)
+                if type(a) is float and type(b) is float:
+                    try:
+                        r = math.pow(a, b)
+                    except (ValueError, OverflowError):
+                        raise IritError(f"{a:g} ^ {b:g} is not a real number", span) from None
+                    return r
+                return generic(a, b)
+        elif op in ("==", "!="):
+            want = op == "=="
+
+            def code(f: list) -> Any:
+                a = left(f); b = right(f)
+                if type(a) is float and type(b) is float:
+                    return 1.0 if (a == b) == want else 0.0
+                return 1.0 if _equal(a, b) == want else 0.0
+        elif op in ("<", ">", "<=", ">="):
+            cmp = {"<": lambda a, b: a < b, ">": lambda a, b: a > b,
+                   "<=": lambda a, b: a <= b, ">=": lambda a, b: a >= b}[op]
+
+            def code(f: list) -> Any:
+                a = left(f); b = right(f)
+                if (type(a) is float and type(b) is float) or (type(a) is str and type(b) is str):
+                    return 1.0 if cmp(a, b) else 0.0
+                raise IritError(f"'{op}' is not defined for {type_name(a)} {op} {type_name(b)}", span)
+        elif op in ("&&", "||"):
+            is_and = op == "&&"
+
+            def truth(v: Any) -> bool:
+                if type(v) is not float:
+                    raise IritError(f"'{op}' needs numbers, got {type_name(v)}", span)
+                return v != 0.0
+
+            def code(f: list) -> Any:
+                a = truth(left(f))
+                if is_and:
+                    return 1.0 if a and truth(right(f)) else 0.0
+                return 1.0 if a or truth(right(f)) else 0.0
+        else:  # pragma: no cover - the parser makes no other operator
+            raise IritError(f"unknown operator {op}", span)
+        return code
+
+    def c_Unary(self, node: ast.Unary) -> Code:
+        op, span = node.op, node.span
+        operand = self.compile(node.operand)
+        if op == "-":
+            def neg(f: list) -> Any:
+                a = operand(f)
+                if type(a) is float:
+                    return -a
+                try:
+                    return ops.apply_unary("-", a)
+                except IritError as e:
+                    raise _located(e, span)
+                except (ExitRequest, Interrupt, RecursionError):
+                    raise
+                except Exception as e:
+                    raise _internal(e, span)
+            return neg
+
+        def not_(f: list) -> Any:
+            a = operand(f)
+            if type(a) is not float:
+                raise IritError(f"'!' needs a number, got {type_name(a)}", span)
+            return 1.0 if a == 0.0 else 0.0
+        return not_
+
+    def c_Seq(self, node: ast.Seq) -> Code:
+        items = [self.compile(n) for n in node.items]
+        if len(items) == 1:
+            return items[0]
+
+        def seq(f: list) -> Any:
+            r = None
+            for c in items:
+                r = c(f)
+            return r
+        return seq
+
+    # definitions ------------------------------------------------------------
+    def c_FuncDef(self, node: ast.FuncDef) -> Code:
+        scope: dict[str, int] = {}
+        for n in node.params + node.locals + ["return"]:
+            scope.setdefault(n.lower(), len(scope))
+        sub = Compiler(self.interp, scope)
+        body_items = [sub.compile(n) for n in node.body]
+        ret_slot = scope["return"]
+        nslots = len(scope)
+        nparams = len(node.params)
+        is_proc = node.is_procedure
+        span = node.span
+
+        def body(f: list) -> Any:
+            for c in body_items:
+                c(f)
+            return f[ret_slot]
+
+        def make(f: list) -> UserFunction:
+            return UserFunction("<anonymous>", nparams, nslots, body, ret_slot, is_proc, span)
+        return make
+
+    # calls ------------------------------------------------------------------
+    def c_Call(self, node: ast.Call) -> Code:
+        low = node.name.lower()
+        if low in _CONTROL or low == "free":
+            return getattr(self, "control_" + low)(node)
+        name, span = node.name, node.span
+        args = [self.compile(a) for a in node.args]
+        arg_spans = [a.span for a in node.args]
+        nargs = len(args)
+        cell = self.st.cell(name)
+        st = self.st
+        interp = self.interp
+        builtin_ref: list[Builtin | None] = [REGISTRY.get(low)]
+
+        def call_builtin(b: Builtin, vals: list) -> Any:
+            try:
+                vals = b.check(vals)
+                r = b.func(st, *vals)
+            except IritError as e:
+                if e.span is None:
+                    e.span = arg_spans[e.arg] if e.arg is not None and e.arg < nargs else span
+                raise
+            except (ExitRequest, Interrupt):
+                raise
+            except RecursionError:
+                raise IritError("recursion too deep", span) from None
+            except MemoryError:
+                raise IritError(f"{name}: out of memory", span) from None
+            except Exception as e:
+                raise _internal(e, span)
+            t = type(r)
+            if t is float or t is str:
+                return r
+            if r is None:
+                return _UNDEF_REF[0]
+            if t is int or t is bool:
+                return float(r)
+            if hasattr(r, "dtype") and getattr(r, "shape", None) == ():
+                return float(r)
+            return r
+
+        def call(f: list) -> Any:
+            fn = cell.value
+            if type(fn) is UserFunction:
+                vals = [a(f) for a in args]
+                return interp.invoke(fn, vals, span)
+            b = builtin_ref[0]
+            if b is None:
+                b = builtin_ref[0] = REGISTRY.get(low)
+                if b is None:
+                    raise IritError(interp.unknown_function_message(name), span)
+            return call_builtin(b, [a(f) for a in args])
+        return call
+
+    # control forms ------------------------------------------------------------
+    def _number(self, v: Any, what: str, span: Span) -> float:
+        if type(v) is not float:
+            raise IritError(f"{what} must be a number, got {type_name(v)}", span)
+        return v
+
+    def control_free(self, node: ast.Call) -> Code:
+        if len(node.args) != 1 or not isinstance(node.args[0], ast.Name):
+            raise IritError("free expects one variable name, e.g. free(x)", node.span)
+        name = node.args[0].name
+        slot = self._slot(name)
+        if slot is not None:
+            def free_local(f: list) -> Any:
+                f[slot] = None
+            return free_local
+        cell = self.st.cell(name)
+        if cell.const:
+            raise IritError(f"'{name}' is a constant and cannot be freed", node.span)
+
+        def free_global(f: list) -> Any:
+            cell.value = None
+        return free_global
+
+    def control_if(self, node: ast.Call) -> Code:
+        if len(node.args) not in (2, 3):
+            raise IritError("if expects (condition, then) or (condition, then, else)", node.span)
+        cond = self.compile(node.args[0])
+        then = self.compile(node.args[1])
+        other = self.compile(node.args[2]) if len(node.args) == 3 else None
+        cspan = node.args[0].span
+        num = self._number
+
+        def code(f: list) -> Any:
+            c = cond(f)
+            if type(c) is not float:
+                c = num(c, "the condition of if", cspan)
+            if c != 0.0:
+                then(f)
+            elif other is not None:
+                other(f)
+            return None
+        return code
+
+    def control_while(self, node: ast.Call) -> Code:
+        if len(node.args) != 2:
+            raise IritError("while expects (condition, body)", node.span)
+        cond = self.compile(node.args[0])
+        body = self.compile(node.args[1])
+        cspan = node.args[0].span
+        num = self._number
+
+        def code(f: list) -> Any:
+            while True:
+                c = cond(f)
+                if type(c) is not float:
+                    c = num(c, "the condition of while", cspan)
+                if c == 0.0:
+                    return None
+                body(f)
+        return code
+
+    def control_for(self, node: ast.Call) -> Code:
+        if len(node.args) != 4:
+            raise IritError("for expects (start, step, end, body), e.g. for (i = 1, 1, 10, body)",
+                            node.span)
+        first, step_n, end_n, body_n = node.args
+        span = node.span
+        step = self.compile(step_n)
+        end = self.compile(end_n)
+        body = self.compile(body_n)
+        num = self._number
+        if isinstance(first, ast.Assign):
+            start = self.compile(first.value)
+            slot = self._slot(first.name)
+            if slot is None:
+                cell = self.st.cell(first.name)
+                if cell.const:
+                    raise IritError(f"'{first.name}' is a constant and cannot be a loop variable",
+                                    first.span)
+
+                def setv(f: list, v: float) -> None:
+                    cell.value = v
+
+                def getv(f: list) -> Any:
+                    return cell.value
+            else:
+                def setv(f: list, v: float) -> None:
+                    f[slot] = v
+
+                def getv(f: list) -> Any:
+                    return f[slot]
+            vname = first.name
+        else:
+            start = self.compile(first)
+            setv = getv = None
+            vname = None
+
+        def code(f: list) -> Any:
+            v = num(start(f), "the start of for", first.span)
+            s = num(step(f), "the step of for", step_n.span)
+            e = num(end(f), "the end of for", end_n.span)
+            if s == 0.0:
+                raise IritError("the step of for is zero", step_n.span)
+            if setv is None:
+                while (v <= e) if s > 0 else (v >= e):
+                    body(f)
+                    v += s
+                return None
+            while (v <= e) if s > 0 else (v >= e):
+                setv(f, v)
+                body(f)
+                v = getv(f)
+                if type(v) is not float:
+                    raise IritError(f"the loop variable '{vname}' was set to {type_name(v)}", span)
+                v += s
+            return None
+        return code
+
+
+_UNDEF_REF: list[Any] = [None]
+
+
+def _equal(a: Any, b: Any) -> bool:
+    if type(a) is not type(b):
+        return False
+    try:
+        return bool(a == b)
+    except Exception:
+        return a is b
+
+
+class Interpreter:
+    """Runs source text against a :class:`State`."""
+
+    def __init__(self, state: State | None = None, undefined: Any = None):
+        # The library (irilike.library.setup.new_interpreter) installs built-ins,
+        # constants and hooks; the language itself knows none of them.
+        self.state = state if state is not None else State()
+        self.state.hooks["interp"] = self
+        self.depth = 0
+        self.echo = True
+        self.irit_echo = False
+        if undefined is not None:
+            _UNDEF_REF[0] = undefined
+
+    # calling ------------------------------------------------------------------
+    def invoke(self, fn: UserFunction, vals: list, span: Span) -> Any:
+        if len(vals) != fn.nparams:
+            raise IritError(f"{fn.name} expects {fn.nparams} argument"
+                            f"{'s' if fn.nparams != 1 else ''}, got {len(vals)}", span)
+        frame = [None] * fn.nslots
+        for i, v in enumerate(vals):
+            frame[i] = v if type(v) is float else _copy(v)
+        self.depth += 1
+        try:
+            if self.depth > MAX_DEPTH:
+                raise IritError(f"recursion too deep (more than {MAX_DEPTH} nested calls)", span)
+            r = fn.body(frame)
+        except IritError as e:
+            if len(e.chain) < 20:
+                e.chain.append(f"in {'procedure' if fn.is_procedure else 'function'} "
+                               f"{fn.name}, called at {span.where()}")
+            elif len(e.chain) == 20:
+                e.chain.append("...")
+            raise
+        except RecursionError:
+            raise IritError("recursion too deep", span) from None
+        finally:
+            self.depth -= 1
+        if fn.is_procedure:
+            return None
+        if r is None:
+            return _UNDEF_REF[0]
+        return r
+
+    def unknown_function_message(self, name: str) -> str:
+        known = self.state.hooks.get("is_irit_function")
+        if known is not None and known(name):
+            return f"'{name}' is an IRIT function irilike does not support yet"
+        return f"undefined function '{name}'"
+
+    # running ------------------------------------------------------------------
+    def compile_program(self, text: str, name: str) -> list[tuple[ast.Node, Code]]:
+        src = Source(name, text)
+        stmts = parse(src)
+        comp = Compiler(self)
+        return [(s, comp.compile(s)) for s in stmts]
+
+    def run_text(self, text: str, name: str = "<string>", echo: bool | None = None) -> Any:
+        """Parse and run ``text``; raises IritError on the first error."""
+        echo = self.echo if echo is None else echo
+        result = None
+        for node, code in self.compile_program(text, name):
+            try:
+                result = code([])
+            except RecursionError:
+                raise IritError("recursion too deep", node.span) from None
+            if echo and not isinstance(node, ast.Assign) and result is not None \
+                    and result is not _UNDEF_REF[0] and not _is_silent(node):
+                self.echo_value(node, result)
+        return result
+
+    def echo_value(self, node: ast.Node, value: Any) -> None:
+        hook = self.state.hooks.get("echo")
+        if hook is not None:
+            hook(self, node, value)
+        else:
+            print(repr(value), file=self.state.out)
+
+    def run_file(self, path: str) -> Any:
+        try:
+            with open(path, encoding="utf-8", errors="replace") as fh:
+                text = fh.read()
+        except OSError as e:
+            raise IritError(f"cannot read {path}: {e.strerror}") from None
+        st = self.state
+        st.include_stack.append(os.path.abspath(path))
+        try:
+            return self.run_text(text, path)
+        finally:
+            st.include_stack.pop()
+
+    def include(self, name: str, span: Span | None = None) -> None:
+        st = self.state
+        if len(st.include_stack) >= MAX_INCLUDE_DEPTH + 1:
+            raise IritError(f"include nested too deeply (more than {MAX_INCLUDE_DEPTH} levels)", span)
+        path = self.find_include(name)
+        if path is None:
+            raise IritError(f"include: cannot find '{name}' (searched the current directory, the "
+                            "including file's directory, IRILIKE_INCLUDE, IRIT_INCLUDE and stdlib)",
+                            span)
+        if os.path.abspath(path) in st.include_stack:
+            raise IritError(f"include cycle: '{name}' is already being included", span)
+        self.run_file(path)
+
+    def find_include(self, name: str) -> str | None:
+        st = self.state
+        dirs = [os.getcwd()]
+        if st.include_stack:
+            dirs.append(os.path.dirname(st.include_stack[-1]))
+        for var in ("IRILIKE_INCLUDE", "IRIT_INCLUDE"):
+            dirs.extend(d for d in os.environ.get(var, "").split(os.pathsep) if d)
+        dirs.extend(st.include_dirs)  # the library appends stdlib/ last
+        for d in dirs:
+            p = os.path.join(d, name)
+            if os.path.isfile(p):
+                return p
+            if not os.path.splitext(name)[1]:
+                for ext in (".irs", ".irt"):
+                    if os.path.isfile(p + ext):
+                        return p + ext
+        return None
+
+
+def _is_silent(node: ast.Node) -> bool:
+    """Control forms and definitions do not echo their value."""
+    return isinstance(node, ast.Call) and node.name.lower() in _CONTROL
+
+
+def format_error(e: IritError) -> str:
+    return e.format()
+
+
+def set_recursion_limit() -> None:
+    # Each language call level uses a handful of Python frames.
+    if sys.getrecursionlimit() < 20000:
+        sys.setrecursionlimit(20000)

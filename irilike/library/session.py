@@ -1,0 +1,159 @@
+"""Session built-ins: exit, include, help, iritstate, varlist, thisobj, ..."""
+from __future__ import annotations
+
+import os
+import sys
+import time as _time
+from typing import Any
+
+from ..lang.builtins import ANY, NUM, REGISTRY, STR, P, builtin, type_name
+from ..lang.errors import ExitRequest, IritError
+from ..model.values import UNDEF
+from .constants import TYPE_CONSTANTS
+from .printing import format_value
+
+
+@builtin("exit", P("status", NUM, 0.0), group="misc",
+         help="exit([status]): end the session (or the script) with the given exit status.")
+def _exit(st, status: float) -> None:
+    raise ExitRequest(int(status))
+
+
+@builtin("include", P("file", STR), group="misc",
+         help="include(\"file.irs\"): run a script file. It is searched in the current directory, "
+              "the directory of the including file, the directories of IRILIKE_INCLUDE and "
+              "IRIT_INCLUDE, then stdlib/. Nesting is limited to 10 levels.")
+def _include(st, name: str) -> None:
+    st.hooks["interp"].include(name)
+
+
+@builtin("error", P("message", STR), group="misc",
+         help="error(message): stop with an error carrying the message.")
+def _error(st, msg: str) -> None:
+    raise IritError(msg)
+
+
+@builtin("help", P("name", STR, ""), group="misc",
+         help="help(\"name\"): the help text of a built-in function; help(\"\") lists them all.")
+def _help(st, name: str) -> None:
+    out = st.out
+    if not name.strip():
+        groups: dict[str, list[str]] = {}
+        for b in REGISTRY.values():
+            groups.setdefault(b.group, []).append(b.name)
+        for g in sorted(groups):
+            names = sorted(groups[g], key=str.lower)
+            out.write(f"{g}:\n")
+            line = "  "
+            for n in names:
+                if len(line) + len(n) > 78:
+                    out.write(line.rstrip() + "\n")
+                    line = "  "
+                line += n + " "
+            out.write(line.rstrip() + "\n")
+        out.write('help("name") shows one of them.\n')
+        return
+    b = REGISTRY.get(name.lower())
+    if b is None:
+        fn = st.get(name)
+        if fn is not None and type_name(fn) == "function":
+            out.write(f"{name}: a function defined in the language ({fn.summary()})\n")
+            return
+        raise IritError(f"help: no built-in named '{name}'", arg=0)
+    out.write(b.help + "\n")
+
+
+@builtin("iritstate", P("name", STR), P("value", ANY, None), group="misc",
+         help="iritstate(\"name\", value): set an interpreter state and return its old value. "
+              "Known states: RandomInit (seed of random), EchoSource, ViewFile (the preview file "
+              "of view), DumpLevel, InterCrv, BoolFreeform, PrimType, PrimRatSrfs, PolySort, "
+              "Coplanar, BspProdMethod. Unknown names give a warning, not an error.")
+def _iritstate(st, name: str, value: Any) -> Any:
+    key = name.lower()
+    known = {"randominit", "echosource", "viewfile", "dumplevel", "intercrv", "boolfreeform",
+             "primtype", "primratsrfs", "polysort", "coplanar", "bspprodmethod", "cmpobjeps",
+             "floatfrmt", "triangulate", "gmeps"}
+    if key not in known:
+        st.warn(f"iritstate: unknown state '{name}' (accepted, ignored)", once=True)
+    old = st.states.get(key, UNDEF)
+    if value is not None:
+        st.states[key] = value
+        if key == "randominit" and type(value) is float:
+            st.rng.seed(int(value))
+        if key == "echosource":
+            interp = st.hooks.get("interp")
+            if interp is not None and type(value) is float:
+                interp.echo_source = bool(value)
+    return old
+
+
+@builtin("varlist", group="misc",
+         help="varlist(): list the variables of the session with their types.")
+def _varlist(st) -> None:
+    for key, c in sorted(st.cells.items()):
+        if c.value is None or c.const:
+            continue
+        st.out.write(f"{c.name:<20} {format_value(c.value).splitlines()[0]}\n")
+
+
+@builtin("thisobj", P("name", STR), group="misc",
+         help="thisobj(\"name\"): the type of the variable called name, as one of the constants "
+              "NUMERIC_TYPE, POINT_TYPE, VECTOR_TYPE, PLANE_TYPE, CTLPT_TYPE, MATRIX_TYPE, "
+              "POLY_TYPE, CURVE_TYPE, SURFACE_TYPE, STRING_TYPE, LIST_TYPE or UNDEF_TYPE.")
+def _thisobj(st, name: str) -> float:
+    v = st.get(name)
+    t = "undef" if v is None or v is UNDEF else type_name(v)
+    key = {"number": "NUMERIC_TYPE", "poly": "POLY_TYPE"}.get(t, t.upper() + "_TYPE")
+    return TYPE_CONSTANTS.get(key, TYPE_CONSTANTS["UNDEF_TYPE"])
+
+
+@builtin("pause", P("ignored", ANY, None), group="misc",
+         help="pause(): wait for Enter when running in a terminal; does nothing in scripts "
+              "run without one.")
+def _pause(st, _: Any) -> None:
+    if st.interactive and sys.stdin.isatty():
+        try:
+            input("press Enter to continue ")
+        except EOFError:
+            pass
+
+
+def _sleep(st, ms: float) -> None:
+    if ms > 0:
+        _time.sleep(min(ms, 10_000.0) / 1000.0)
+
+
+builtin("msleep", P("milliseconds", NUM), group="misc",
+        help="msleep(ms): sleep for ms milliseconds (at most 10 s).")(_sleep)
+builtin("milisleep", P("milliseconds", NUM), group="misc",
+        help="milisleep(ms): the same as msleep, IRIT's spelling.")(_sleep)
+
+
+@builtin("chdir", P("directory", STR), group="misc",
+         help="chdir(\"dir\"): change the working directory.")
+def _chdir(st, d: str) -> None:
+    try:
+        os.chdir(d)
+    except OSError as e:
+        raise IritError(f"chdir: cannot change to '{d}': {e.strerror}", arg=0) from None
+
+
+@builtin("logfile", P("what", (str, float)), group="misc",
+         help="logfile(\"name\") starts copying printf output to that file; logfile(off) stops, "
+              "logfile(on) starts with irilike.log.")
+def _logfile(st, what: Any) -> None:
+    old = st.states.pop("_logfile", None)
+    if old is not None:
+        old.close()
+    if type(what) is float and not what:
+        return
+    name = what if type(what) is str else "irilike.log"
+    try:
+        st.states["_logfile"] = open(name, "a", encoding="utf-8")
+    except OSError as e:
+        raise IritError(f"logfile: cannot open '{name}': {e.strerror}", arg=0) from None
+
+
+@builtin("beep", group="misc", help="beep(): does nothing (IRIT rang the terminal bell).")
+def _beep(st) -> None:
+    return None

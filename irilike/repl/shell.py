@@ -1,0 +1,113 @@
+"""The interactive shell (prompt_toolkit): history, multi-line input,
+completion, highlighting, bracket matching; errors never end the session."""
+from __future__ import annotations
+
+import os
+from typing import Any, Iterable
+
+from ..lang.builtins import REGISTRY
+from ..lang.errors import ExitRequest, IritError
+from ..lang.parser import is_complete
+
+KEYWORDS = ("function", "procedure", "for", "if", "while", "return", "include", "free", "exit")
+HISTORY = os.path.join(os.path.expanduser("~"), ".irilike_history")
+BANNER = "irilike {version}: an IRIT-style modeling shell. help(\"\") lists the built-ins; exit(); or Ctrl-D leaves."
+
+
+def completion_words(state) -> list[str]:
+    """Built-ins, keywords and the session's variables, for Tab completion."""
+    names = {b.name for b in REGISTRY.values()} | set(KEYWORDS)
+    names |= {c.name for c in state.cells.values() if c.value is not None}
+    return sorted(names, key=str.lower)
+
+
+class _Completer:
+    """Case-insensitive prefix completion of the word before the cursor."""
+
+    def __init__(self, state) -> None:
+        from prompt_toolkit.completion import Completer, Completion
+        outer = self
+
+        class C(Completer):
+            def get_completions(self, document, complete_event) -> Iterable[Any]:
+                word = document.get_word_before_cursor(WORD=False)
+                if not word or not (word[0].isalpha() or word[0] == "_"):
+                    return
+                low = word.lower()
+                for name in completion_words(outer.state):
+                    if name.lower().startswith(low):
+                        yield Completion(name, start_position=-len(word))
+        self.state = state
+        self.impl = C()
+
+
+def make_session(interp, input=None, output=None, history: bool = True):
+    """A PromptSession wired for the language."""
+    from prompt_toolkit import PromptSession
+    from prompt_toolkit.history import FileHistory, InMemoryHistory
+    from prompt_toolkit.key_binding import KeyBindings
+    from prompt_toolkit.layout.processors import HighlightMatchingBracketProcessor
+    from prompt_toolkit.lexers import PygmentsLexer
+    from .lexer import make_lexer
+
+    kb = KeyBindings()
+
+    @kb.add("enter")
+    def _(event) -> None:
+        buf = event.current_buffer
+        text = buf.document.text
+        if not text.strip() or is_complete(text):
+            buf.validate_and_handle()
+        else:
+            buf.insert_text("\n")
+
+    hist = InMemoryHistory()
+    if history:
+        try:
+            hist = FileHistory(HISTORY)
+        except OSError:
+            pass
+    lexer = PygmentsLexer(make_lexer([b.name for b in REGISTRY.values()]))
+    return PromptSession(
+        message="irilike> ", multiline=True, key_bindings=kb, history=hist, lexer=lexer,
+        completer=_Completer(interp.state).impl, complete_while_typing=False,
+        prompt_continuation=lambda width, line_no, soft: "   ...> ".rjust(width),
+        input_processors=[HighlightMatchingBracketProcessor()],
+        input=input, output=output)
+
+
+def run_repl(interp, debug: bool = False, input=None, output=None, history: bool = True) -> int:
+    """Read-eval-print until exit() or end of input; returns the exit status."""
+    from .. import __version__
+    from ..cli import report_error
+    st = interp.state
+    st.interactive = True
+    session = make_session(interp, input=input, output=output, history=history)
+    if input is None:
+        print(BANNER.format(version=__version__), file=st.out)
+    while True:
+        try:
+            text = session.prompt()
+        except KeyboardInterrupt:
+            continue  # Ctrl-C drops the current input
+        except EOFError:
+            return 0
+        if not text.strip():
+            continue
+        try:
+            interp.run_text(text, "<stdin>")
+        except ExitRequest as e:
+            return e.status
+        except IritError as e:
+            report_error(e, debug, st.err)
+        except KeyboardInterrupt:
+            print("interrupted", file=st.err)
+        except RecursionError:
+            print("error: recursion too deep", file=st.err)
+        except Exception as e:  # internal failure: report, keep the session alive
+            report_error(e, debug, st.err)
+        except BaseException as e:  # Interrupt from a timer: back to the prompt
+            if type(e).__name__ == "Interrupt":
+                print(f"error: {getattr(e, 'why', e)}", file=st.err)
+            else:
+                raise
