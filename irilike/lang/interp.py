@@ -66,6 +66,12 @@ def _internal(e: BaseException, span: Span | None) -> IritError:
     return err
 
 
+def _stopped(e: BaseException, span: Span) -> IritError:
+    """Ctrl-C or a --timeout, located at the loop or call it stopped."""
+    why = e.why if isinstance(e, Interrupt) else "interrupted"
+    return IritError(why, span, kind="stopped")
+
+
 def _located(e: IritError, span: Span | None) -> IritError:
     if e.span is None:
         e.span = span
@@ -317,8 +323,10 @@ class Compiler:
                 if e.span is None:
                     e.span = arg_spans[e.arg] if e.arg is not None and e.arg < nargs else span
                 raise
-            except (ExitRequest, Interrupt):
+            except ExitRequest:
                 raise
+            except (Interrupt, KeyboardInterrupt) as e:
+                raise _stopped(e, span) from None
             except RecursionError:
                 raise IritError("recursion too deep", span) from None
             except MemoryError:
@@ -400,14 +408,19 @@ class Compiler:
         cspan = node.args[0].span
         num = self._number
 
+        span = node.span
+
         def code(f: list) -> Any:
-            while True:
-                c = cond(f)
-                if type(c) is not float:
-                    c = num(c, "the condition of while", cspan)
-                if c == 0.0:
-                    return None
-                body(f)
+            try:
+                while True:
+                    c = cond(f)
+                    if type(c) is not float:
+                        c = num(c, "the condition of while", cspan)
+                    if c == 0.0:
+                        return None
+                    body(f)
+            except (Interrupt, KeyboardInterrupt) as e:
+                raise _stopped(e, span) from None
         return code
 
     def control_for(self, node: ast.Call) -> Code:
@@ -447,6 +460,12 @@ class Compiler:
             vname = None
 
         def code(f: list) -> Any:
+            try:
+                return loop(f)
+            except (Interrupt, KeyboardInterrupt) as e:
+                raise _stopped(e, span) from None
+
+        def loop(f: list) -> Any:
             v = num(start(f), "the start of for", first.span)
             s = num(step(f), "the step of for", step_n.span)
             e = num(end(f), "the end of for", end_n.span)

@@ -56,7 +56,8 @@ def make_session(interp, input=None, output=None, history: bool = True):
     def _(event) -> None:
         buf = event.current_buffer
         text = buf.document.text
-        if not text.strip() or is_complete(text):
+        # An empty continuation line submits anyway, so an unbalanced '(' can't trap the user.
+        if not text.strip() or is_complete(text) or text.endswith("\n"):
             buf.validate_and_handle()
         else:
             buf.insert_text("\n")

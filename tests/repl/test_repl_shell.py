@@ -1,0 +1,75 @@
+"""The REPL, driven through prompt_toolkit's pipe input."""
+from __future__ import annotations
+
+import io
+import os
+import signal
+import subprocess
+import sys
+import time
+
+from prompt_toolkit.input import create_pipe_input
+from prompt_toolkit.output import DummyOutput
+
+from irilike.lang.state import State
+from irilike.library.setup import new_interpreter
+from irilike.repl.shell import completion_words, run_repl
+
+
+def drive(lines: str) -> tuple[int, str, str, object]:
+    out, err = io.StringIO(), io.StringIO()
+    interp = new_interpreter(State(out=out, err=err))
+    with create_pipe_input() as inp:
+        inp.send_text(lines.replace("\n", "\r"))  # a terminal sends CR for Enter
+        status = run_repl(interp, input=inp, output=DummyOutput(), history=False)
+    return status, out.getvalue(), err.getvalue(), interp
+
+
+def test_repl_survives_errors_and_keeps_variables():
+    status, out, err, interp = drive('a = 41;\nb = nope + 1;\nc = (1 +;\n\nx = sqrt("s");\n'
+                                     'printf("%d\\n", list(a + 1));\nexit(0);\n')
+    assert status == 0
+    assert "undefined variable 'nope'" in err
+    assert "syntax error" in err
+    assert "42\n" in out
+    assert interp.state.get("a") == 41.0
+
+
+def test_repl_multiline_statement_and_echo():
+    status, out, err, _ = drive("f = function(x):\nreturn = x * 2;\nf(\n21\n);\nexit();\n")
+    assert status == 0 and err == ""
+    assert "42" in out
+
+
+def test_repl_exit_status_and_eof():
+    status, *_ = drive("exit(3);\n")
+    assert status == 3
+    status, *_ = drive("a = 1;\n\x04")  # Ctrl-D on an empty line leaves cleanly
+    assert status == 0
+
+
+def test_completion_words_case_insensitive_sources():
+    interp = new_interpreter(State(out=io.StringIO()))
+    interp.run_text("MyThing = 3;", "<t>")
+    words = completion_words(interp.state)
+    assert "MyThing" in words and "printf" in words and "function" in words
+
+
+def test_ctrl_c_interrupts_a_long_loop_and_returns_to_prompt():
+    p = subprocess.Popen([sys.executable, "-m", "irilike"], stdin=subprocess.PIPE,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        p.stdin.write("k = 7;\nwhile (1, k = k);\n")
+        p.stdin.flush()
+        time.sleep(1.5)
+        p.send_signal(signal.SIGINT)
+        time.sleep(0.3)
+        p.stdin.write('printf("k=%d\\n", list(k));\nexit();\n')
+        p.stdin.flush()
+        out, err = p.communicate(timeout=30)
+    finally:
+        if p.poll() is None:
+            p.kill()
+    assert p.returncode == 0, err
+    assert "k=7" in out
+    assert "interrupted" in err
