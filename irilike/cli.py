@@ -35,6 +35,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--irit-echo", action="store_true",
                    help="echo bare expressions as IRIT does (header + data-file form)")
     p.add_argument("--no-echo", action="store_true", help="do not echo bare expression values")
+    p.add_argument("--compat-report", action="store_true",
+                   help="list the IRIT functions the scripts use and which are missing; run nothing")
     p.add_argument("--version", action="version", version=f"irilike {__version__}")
     return p
 
@@ -112,6 +114,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     from .lang.interp import set_recursion_limit
     from .library.setup import new_interpreter
     set_recursion_limit()
+    if args.compat_report:
+        return _compat_report(args.scripts, args.debug)
     try:
         interp = new_interpreter(load_init=not args.no_init)
     except Exception as e:
@@ -148,6 +152,29 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ExitRequest as e:
         return e.status
     return 0
+
+
+def _compat_report(paths: list[str], debug: bool) -> int:
+    """Print, per script, what it calls that irilike has and lacks (exit 1 if any lack)."""
+    from .lang.errors import IritError
+    from .library import compat_names
+    from .library.setup import load_builtin_modules
+    load_builtin_modules()
+    worst = 0
+    for path in paths:
+        try:
+            with open(path, encoding="utf-8", errors="replace") as fh:
+                text = fh.read()
+            report, missing = compat_names.compat_report(text, path)
+        except OSError as e:
+            print(f"irilike: cannot read {path}: {e.strerror}", file=sys.stderr)
+            return 1
+        except IritError as e:
+            report_error(e, debug)
+            return 1
+        sys.stdout.write(report)
+        worst = max(worst, 1 if missing else 0)
+    return worst
 
 
 def _subcommand(name: str, argv: list[str]) -> int:

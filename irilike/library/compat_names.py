@@ -28,3 +28,66 @@ IRIT_FUNCTIONS = frozenset(n.lower() for n in _IRIT_FUNCTIONS)
 
 def is_irit_function(name: str) -> bool:
     return name.lower() in IRIT_FUNCTIONS
+
+
+def compat_report(text: str, name: str) -> tuple[str, int]:
+    """What a script calls: built-ins we have, its own functions, IRIT's we lack.
+
+    Returns the report text and the number of missing IRIT functions.
+    """
+    from ..lang import ast
+    from ..lang.builtins import REGISTRY
+    from ..lang.errors import Source
+    from ..lang.parser import parse
+
+    stmts = parse(Source(name, text))
+    calls: dict[str, tuple[str, int]] = {}
+    defined: set[str] = set()
+
+    def visit(node: ast.Node) -> None:
+        if isinstance(node, ast.Call):
+            low = node.name.lower()
+            if low not in calls:
+                calls[low] = (node.name, node.span.line)
+            for a in node.args:
+                visit(a)
+        elif isinstance(node, ast.Assign):
+            if isinstance(node.value, ast.FuncDef):
+                defined.add(node.name.lower())
+            visit(node.value)
+        elif isinstance(node, ast.Binary):
+            visit(node.left)
+            visit(node.right)
+        elif isinstance(node, ast.Unary):
+            visit(node.operand)
+        elif isinstance(node, ast.Seq):
+            for n in node.items:
+                visit(n)
+        elif isinstance(node, ast.FuncDef):
+            for n in node.body:
+                visit(n)
+
+    for s in stmts:
+        visit(s)
+    control = {"for", "if", "while", "free"}
+    have, own, missing, unknown = [], [], [], []
+    for low, (spelled, line) in sorted(calls.items()):
+        if low in control:
+            continue
+        if low in defined:
+            own.append(spelled)
+        elif low in REGISTRY:
+            have.append(spelled)
+        elif low in IRIT_FUNCTIONS:
+            missing.append(f"{spelled} (first at line {line})")
+        else:
+            unknown.append(f"{spelled} (first at line {line})")
+    out = [f"{name}: {len(have)} built-ins available, {len(own)} defined by the script, "
+           f"{len(missing)} IRIT functions missing, {len(unknown)} unknown names"]
+    if missing:
+        out.append("missing IRIT functions: " + ", ".join(missing))
+    if unknown:
+        out.append("unknown (maybe defined by an included file): " + ", ".join(unknown))
+    if have:
+        out.append("available: " + ", ".join(have))
+    return "\n".join(out) + "\n", len(missing)

@@ -206,15 +206,18 @@ def _sizeof(st, v: Any) -> float:
 
 
 @builtin("coord", P("object", ANY), P("index", NUM), group="lists",
-         help="coord(obj, i): the i-th element counting from 0: a coordinate of a point, vector, "
-              "plane or control point, an item of a list, a polygon of a polygonal object (a "
+         help="coord(obj, i): the i-th element counting from 0: a coordinate of a point, vector "
+              "or plane, a slot of a control point (0 is the weight, 1.. the coordinates, as in "
+              "IRIT), an item of a list, a polygon of a polygonal object (a "
               "vertex, as a point, when it holds one polygon), a control point of a curve or "
               "surface.")
 def _coord(st, v: Any, i: float) -> Any:
     if isinstance(v, (Point, Vector, Plane)):
         return float(v.xyz[_index(i, len(v.xyz), 0, "coord", 1)])
     if isinstance(v, CtlPt):
-        return float(v.coords[_index(i, len(v.coords), 0, "coord", 1)])
+        # IRIT numbers a control point's slots with the weight at 0 (1 for E types).
+        stored = v.coords if v.ptype[0] == "P" else np.concatenate([[1.0], v.coords])
+        return float(stored[_index(i, len(stored), 0, "coord", 1)])
     if isinstance(v, IritList):
         return copy_value(v.items[_index(i, len(v.items), 0, "coord", 1)])
     if isinstance(v, PolyObj):

@@ -1,0 +1,87 @@
+"""Session built-ins: help for everything, iritstate, thisobj, printf corner cases."""
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+from irilike.lang.builtins import REGISTRY
+from irilike.lang.errors import IritError
+from irilike.library.setup import load_builtin_modules
+from tests.conftest import run
+
+
+def test_every_builtin_has_help_naming_it():
+    load_builtin_modules()
+    assert len(REGISTRY) > 50
+    bad = [b.name for b in REGISTRY.values() if not b.help or b.name.lower() not in b.help.lower()]
+    assert bad == []
+
+
+def test_help_lists_and_shows():
+    out = run('help("");')
+    assert "printf" in out and "rotx" in out
+    assert run('help("atan2");').startswith("atan2(y, x)")
+    with pytest.raises(IritError, match="no built-in named"):
+        run('help("nosuchthing");')
+
+
+def test_iritstate_returns_old_value_and_seeds_random():
+    out = run('iritstate("RandomInit", 7); a = random(0, 1); iritstate("RandomInit", 7);'
+              'b = random(0, 1); printf("%d\\n", list(a == b));')
+    assert out == "1\n"
+    assert run('o = iritstate("DumpLevel", 3); n = iritstate("DumpLevel", 4);'
+               'printf("%d\\n", list(n));') == "3\n"
+
+
+def test_unknown_iritstate_is_a_warning_not_an_error():
+    out = run('r = iritstate("SomethingNew", 1); printf("ok\\n", nil());')
+    assert "warning: iritstate: unknown state 'SomethingNew'" in out
+    assert out.endswith("ok\n")
+
+
+def test_thisobj_types():
+    out = run('a = 1; s = "x"; p = point(1,2,3); l = list(1);'
+              'printf("%d %d %d %d %d\\n", list(thisobj("a") == numeric_type, '
+              'thisobj("s") == string_type, thisobj("p") == point_type, '
+              'thisobj("l") == list_type, thisobj("zz") == undef_type));')
+    assert out == "1 1 1 1 1\n"
+
+
+@pytest.mark.parametrize("fmt,items,expected", [
+    ("%d", "7.6", "7"), ("%g", "3628800", "3.6288e+06"), ("%5.2pf", "point(4, 5, 6)", " 4.00,  5.00,  6.00"),
+    ("%vf", "vector(1, 2, 3)", "1.000000, 2.000000, 3.000000"), ("%x", "-1", "ffffffff"),
+    ("%04d", "42", "0042"), ("%lf", "0.25", "0.250000"), ("%s", "3", "3"), ("%Pf", "plane(1, 0, 0, 2)",
+                                                                          "1.000000, 0.000000, 0.000000, 2.000000"),
+])
+def test_printf_specifiers(fmt, items, expected):
+    assert run(f'printf("{fmt}", list({items}));') == expected
+
+
+def test_printf_too_few_items_is_an_error():
+    with pytest.raises(IritError, match="more % specifiers"):
+        run('printf("%d %d", list(1));')
+
+
+def test_irit_style_escaped_newline_in_printf():
+    # IRIT scripts write "\\n"; printf expands the backslash-n it then sees.
+    assert run('printf("a\\\\nb", nil());') == "a\nb"
+
+
+def test_comment_block_is_skipped():
+    assert run('comment $ this is ignored; x = nope; $ printf("ok", nil());') == "ok"
+
+
+def test_compat_report(tmp_path):
+    script = tmp_path / "s.irt"
+    script.write_text("x = sqrt(2);\ny = mrchcube(x);\n")
+    r = subprocess.run([sys.executable, "-m", "irilike", "--compat-report", str(script)],
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 1
+    assert "missing IRIT functions: mrchcube (first at line 2)" in r.stdout
+    assert "available: sqrt" in r.stdout
+
+
+def test_coord_of_ctlpt_counts_weight_slot_first():
+    assert run('c = point(1, 2, 3); printf("%g %g\\n", list(coord(c, 0), coord(c, 2)));') == "1 3\n"
