@@ -28,7 +28,7 @@ def test_help_lists_and_shows():
 
 
 def test_iritstate_returns_old_value_and_seeds_random():
-    out = run('iritstate("RandomInit", 7); a = random(0, 1); iritstate("RandomInit", 7);'
+    out = run('r = iritstate("RandomInit", 7); a = random(0, 1); r = iritstate("RandomInit", 7);'
               'b = random(0, 1); printf("%d\\n", list(a == b));')
     assert out == "1\n"
     assert run('o = iritstate("DumpLevel", 3); n = iritstate("DumpLevel", 4);'
