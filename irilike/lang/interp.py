@@ -160,11 +160,14 @@ class Compiler:
     # operators ------------------------------------------------------------
     def c_Binary(self, node: ast.Binary) -> Code:
         op, span = node.op, node.span
+        if op == "+" and isinstance(node.left, ast.Binary) and node.left.op == "+":
+            return self._chain(node)
         left, right = self.compile(node.left), self.compile(node.right)
+        st = self.st
 
         def generic(a: Any, b: Any) -> Any:
             try:
-                return ops.apply_binary(op, a, b)
+                return ops.apply_binary(op, a, b, st)
             except IritError as e:
                 raise _located(e, span)
             except (ExitRequest, Interrupt, RecursionError):
@@ -240,6 +243,49 @@ class Compiler:
                 return 1.0 if a or truth(right(f)) else 0.0
         else:  # pragma: no cover - the parser makes no other operator
             raise IritError(f"unknown operator {op}", span)
+        return code
+
+    def _chain(self, node: ast.Binary) -> Code:
+        """``a + b + c ...``: numbers summed fast; geometry through an n-ary row."""
+        terms: list[ast.Node] = []
+        spans: list[Span] = []
+        n: ast.Node = node
+        while isinstance(n, ast.Binary) and n.op == "+":
+            terms.append(n.right)
+            spans.append(n.span)
+            n = n.left
+        terms.append(n)
+        terms.reverse()
+        spans.reverse()
+        codes = [self.compile(t) for t in terms]
+        st = self.st
+        first_span = spans[0]
+
+        def code(f: list) -> Any:
+            vals = [c(f) for c in codes]
+            acc = vals[0]
+            if type(acc) is float:
+                k = 1
+                while k < len(vals) and type(vals[k]) is float:
+                    acc += vals[k]
+                    k += 1
+                if k == len(vals):
+                    return acc
+                if k > 1:  # numbers then something else: continue pairwise
+                    vals = [acc] + vals[k:]
+                    sp = spans[k - 1:]
+                else:
+                    sp = spans
+            else:
+                sp = spans
+            try:
+                return ops.apply_chain("+", vals, st)
+            except IritError as e:
+                raise _located(e, sp[0] if sp else first_span)
+            except (ExitRequest, Interrupt, RecursionError):
+                raise
+            except Exception as e:
+                raise _internal(e, first_span)
         return code
 
     def c_Unary(self, node: ast.Unary) -> Code:

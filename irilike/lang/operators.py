@@ -7,7 +7,11 @@ Adding an overload is one line::
 
 Lookup walks the MRO of both operand types, so a row registered for a base
 class serves its subclasses.  Numbers are Python floats and take a fast path in
-the interpreter before this table is consulted.
+the interpreter before this table is consulted.  A row registered with
+``state=True`` is called as ``fn(a, b, st)`` with the interpreter's State (for
+rows that depend on settings such as ``resolution``).  ``nary`` registers a
+function for a whole chain ``a op b op c ...`` whose operands are all of one
+kind (n-ary Boolean union is much faster than a fold of binary unions).
 """
 from __future__ import annotations
 
@@ -16,18 +20,38 @@ from typing import Any, Callable
 from .builtins import type_name
 from .errors import IritError
 
-_BINARY: dict[tuple[str, type, type], Callable[[Any, Any], Any]] = {}
+_BINARY: dict[tuple[str, type, type], Callable[..., Any]] = {}
 _UNARY: dict[tuple[str, type], Callable[[Any], Any]] = {}
-_CACHE: dict[tuple[str, type, type], Callable[[Any, Any], Any] | None] = {}
+_CACHE: dict[tuple[str, type, type], Callable[..., Any] | None] = {}
+_WITH_STATE: set[Callable[..., Any]] = set()
+_NARY: dict[str, list[tuple[tuple[type, ...], Callable[[list, Any], Any]]]] = {}
 
 
 def binary(op: str, left: type | tuple[type, ...], right: type | tuple[type, ...],
-           fn: Callable[[Any, Any], Any]) -> None:
-    """Register ``fn(a, b)`` for ``a op b``."""
+           fn: Callable[..., Any], state: bool = False) -> None:
+    """Register ``fn(a, b)`` (or ``fn(a, b, st)`` with state=True) for ``a op b``."""
     for lt in (left if isinstance(left, tuple) else (left,)):
         for rt in (right if isinstance(right, tuple) else (right,)):
             _BINARY[(op, lt, rt)] = fn
+    if state:
+        _WITH_STATE.add(fn)
     _CACHE.clear()
+
+
+def nary(op: str, kinds: tuple[type, ...], fn: Callable[[list, Any], Any]) -> None:
+    """Register ``fn(operands, st)`` for a chain of ``op`` over operands all of ``kinds``."""
+    _NARY.setdefault(op, []).append((kinds, fn))
+
+
+def apply_chain(op: str, operands: list, st: Any) -> Any:
+    """``a op b op c ...`` left to right, through an n-ary row when one fits."""
+    for kinds, fn in _NARY.get(op, ()):
+        if all(isinstance(v, kinds) for v in operands):
+            return fn(operands, st)
+    acc = operands[0]
+    for v in operands[1:]:
+        acc = apply_binary(op, acc, v, st)
+    return acc
 
 
 def unary(op: str, operand: type | tuple[type, ...], fn: Callable[[Any], Any]) -> None:
@@ -54,10 +78,12 @@ def _find_binary(op: str, lt: type, rt: type) -> Callable[[Any, Any], Any] | Non
     return fn
 
 
-def apply_binary(op: str, a: Any, b: Any) -> Any:
+def apply_binary(op: str, a: Any, b: Any, st: Any = None) -> Any:
     fn = _find_binary(op, type(a), type(b))
     if fn is None:
         raise IritError(f"'{op}' is not defined for {type_name(a)} {op} {type_name(b)}")
+    if fn in _WITH_STATE:
+        return fn(a, b, st)
     return fn(a, b)
 
 

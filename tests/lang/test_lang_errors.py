@@ -121,3 +121,16 @@ def test_unterminated_string_and_bad_character():
         run('x = "abc;')
     with pytest.raises(IritError, match="unexpected character"):
         run("x = 1 $ 2;")
+
+
+def test_plus_chain_of_numbers_then_error_is_located():
+    with pytest.raises(IritError) as e:
+        run("y = 1 + 2 + vector(1, 1, 1);")
+    assert "'+' is not defined for number + vector" in e.value.message
+
+
+def test_plus_chain_of_solids_equals_pairwise_union():
+    out = run("a = box(point(0, 0, 0), 1, 1, 1); b = box(point(0.5, 0, 0), 1, 1, 1);"
+              "c = box(point(1, 0, 0), 1, 1, 1); u = a + b + c; v = (a + b) + c;"
+              "w = a + (b + c); printf(\"%.9f %.9f %.9f\\n\", list(volume(u), volume(v), volume(w)));")
+    assert out == "2.000000000 2.000000000 2.000000000\n"

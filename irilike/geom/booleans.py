@@ -1,0 +1,388 @@
+"""Boolean set operations on polygonal solids through manifold3d.
+
+Each operand is checked and converted once: triangulated, welded, its edges
+counted (so an open or non-manifold mesh gets an error that says what is
+wrong and with which operand), then handed to manifold3d as a 64-bit mesh so
+coordinates keep double precision.  manifold3d never raises: after every
+construction and operation its ``status()`` is checked.
+
+Inside-out operands (negative volume, e.g. ``-a``) are complements, as in
+IRIT: ``a * -b`` is ``a - b``.  Every combination of plain and inside-out
+operands is rewritten to an operation on plain solids, flipping the result
+when it is itself a complement.
+
+Provenance: each operand is one triangle run with its own reserved
+``run_original_id``, and each triangle's ``face_id`` is its input polygon;
+manifold3d keeps both through the operation, so the result knows for every
+face which operand and which input polygon it came from.  ``source`` of the
+result numbers operands left to right, continuing an operand's own
+numbering, so ``(a + b) + c`` gives 0, 1, 2.  Edges between two
+triangles from the same input polygon are flagged ``internal``.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Any, Sequence
+
+import numpy as np
+
+from ..model.geom import POLYGONS, PolyObj, Surface
+from . import polyops
+
+UNION, INTERSECTION, DIFFERENCE = "union", "intersection", "difference"
+_OPS = (UNION, INTERSECTION, DIFFERENCE)
+DEFAULT_RESOLUTION = 20
+
+
+class BooleanError(polyops.GeometryError):
+    """A Boolean operand or result is unusable; the message names the operand.
+
+    ``operand`` is the 0-based position of the operand at fault, or None.
+    """
+
+    def __init__(self, message: str, operand: int | None = None) -> None:
+        super().__init__(message)
+        self.operand = operand
+
+
+@dataclass
+class _Solid:
+    """One operand, ready for manifold3d."""
+
+    manifold: Any
+    original_id: int       # the manifold3d run id reserved for this operand
+    obj: PolyObj           # the operand as a polygon object (surfaces tessellated)
+    planes: np.ndarray     # planes of obj's polygons
+    source: np.ndarray     # obj's own per-polygon source numbers (zeros if none)
+    inverted: bool         # the operand is inside out (a complement)
+
+
+@dataclass
+class Timing:
+    """Where the time of one Boolean went (seconds); pass one in to have it filled."""
+
+    convert_in: float = 0.0    # our checks and conversion, plus building manifold3d's meshes
+    manifold: float = 0.0      # manifold3d computing the operation (it is lazy: on read-back)
+    convert_out: float = 0.0   # reading the result back into a PolyObj
+
+
+def operand_label(i: int, n: int) -> str:
+    """How error messages name operand i of n ("left operand", "operand 3")."""
+    if n == 2:
+        return ("left", "right")[i] + " operand"
+    if n == 1:
+        return "operand"
+    return f"operand {i + 1}"
+
+
+def _as_polyobj(obj: Any, label: str, i: int, resolution: int) -> PolyObj:
+    if isinstance(obj, Surface):
+        from . import tessellate  # lazy: written by the freeform side
+
+        res = tessellate.surface_triangles(obj, resolution)
+        if isinstance(res, PolyObj):
+            poly = res
+        else:
+            verts, tris = res[0], res[1]
+            poly = PolyObj.from_triangles(verts, tris)
+        poly.copy_attrs_from(obj)
+        return poly
+    if not isinstance(obj, PolyObj):
+        tname = ("number" if isinstance(obj, (int, float)) else "string" if isinstance(obj, str)
+                 else getattr(type(obj), "TYPE_NAME", type(obj).__name__))
+        raise BooleanError(f"{label} is a {tname}, not a polygonal solid", i)
+    if obj.kind != POLYGONS:
+        what = {"polylines": "a polyline object", "points": "a point list"}[obj.kind]
+        raise BooleanError(f"{label} is {what}, not a closed solid", i)
+    return obj
+
+
+def _mesh_arrays(obj: PolyObj, label: str, i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Welded (V, 3) vertices, (T, 3) triangles and (T,) source polygon of a closed solid."""
+    if obj.n_records == 0 or len(obj.index) == 0:
+        raise BooleanError(f"{label} is empty", i)
+    if not np.all(np.isfinite(obj.verts)):
+        raise BooleanError(f"{label} has a vertex with a non-finite coordinate", i)
+    corners, src = polyops.triangle_corners(obj)
+    tri = PolyObj(POLYGONS, obj.verts, np.arange(0, 3 * len(corners) + 1, 3), obj.index[corners].reshape(-1),
+                  source=src)
+    welded = polyops.weld(tri)
+    boundary, nonmanifold = polyops.edge_stats(welded)
+    if boundary:
+        # Vertices that differ by rounding only (computed two ways) still belong together.
+        lo, hi = welded.verts.min(axis=0), welded.verts.max(axis=0)
+        tol = 1e-9 * max(float(np.linalg.norm(hi - lo)), 1e-300)
+        welded = polyops.weld(tri, tol)
+        boundary, nonmanifold = polyops.edge_stats(welded)
+    if boundary:
+        raise BooleanError(f"{label} is not a closed solid: {boundary} boundary edge"
+                           f"{'s' if boundary != 1 else ''} (an open primitive such as a cylinder "
+                           "without caps, or a single surface, has no inside)", i)
+    if nonmanifold:
+        raise BooleanError(f"{label} is not a 2-manifold: {nonmanifold} edge"
+                           f"{'s are' if nonmanifold != 1 else ' is'} shared by more than two faces "
+                           "or used twice in one direction (inconsistent orientation)", i)
+    if welded.n_records == 0:
+        raise BooleanError(f"{label} has no area (all its polygons are degenerate)", i)
+    return welded.verts, welded.index.reshape(-1, 3), welded.source.astype(np.int64)
+
+
+def _mesh_arrays_many(polys: list[PolyObj], labels: list[str]) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """:func:`_mesh_arrays` of several operands at once (one triangulation, weld and edge count).
+
+    Doing the work on the concatenation saves numpy's per-call overhead, which
+    dominates for many small operands.  Vertices weld only within an operand.
+    An operand that is not clean at once (boundary edges, non-manifold, empty)
+    goes through :func:`_mesh_arrays` alone, which fixes rounding or reports it.
+    """
+    k = len(polys)
+    for i, p in enumerate(polys):
+        if p.n_records == 0 or len(p.index) == 0 or not np.all(np.isfinite(p.verts)):
+            _mesh_arrays(p, labels[i], i)  # raises the right error
+    voff = np.cumsum([0] + [len(p.verts) for p in polys])
+    roff = np.cumsum([0] + [p.n_records for p in polys])
+    coff = np.cumsum([0] + [len(p.index) for p in polys])
+    merged = PolyObj(POLYGONS, np.concatenate([p.verts for p in polys]),
+                     np.concatenate([[0]] + [p.offsets[1:] + coff[i] for i, p in enumerate(polys)]),
+                     np.concatenate([p.index + voff[i] for i, p in enumerate(polys)]))
+    corners, src = polyops.triangle_corners(merged)
+    tri = PolyObj(POLYGONS, merged.verts, np.arange(0, 3 * len(corners) + 1, 3),
+                  merged.index[corners].reshape(-1), source=src)
+    vgroup = np.repeat(np.arange(k), np.diff(voff))
+    welded, new_group = polyops.weld_groups(tri, vgroup)
+    boundary, nonmanifold = polyops.edge_stats_by_group(welded, new_group, k)
+    tris = welded.index.reshape(-1, 3)
+    tri_group = new_group[tris[:, 0]]
+    vstart = np.searchsorted(new_group, np.arange(k + 1))
+    tstart = np.searchsorted(tri_group, np.arange(k + 1))  # triangles stay in operand order
+    out = []
+    for i in range(k):  # per operand: slicing only
+        t = tris[tstart[i]:tstart[i + 1]]
+        if boundary[i] or nonmanifold[i] or len(t) == 0:
+            out.append(_mesh_arrays(polys[i], labels[i], i))
+            continue
+        out.append((welded.verts[vstart[i]:vstart[i + 1]], t - vstart[i],
+                    welded.source[tstart[i]:tstart[i + 1]].astype(np.int64) - roff[i]))
+    return out
+
+
+def _status_text(status: Any) -> str:
+    name = getattr(status, "name", str(status)).split(".")[-1]
+    words = {"NotManifold": "is not an oriented 2-manifold",
+             "NonFiniteVertex": "has a non-finite vertex",
+             "VertexOutOfBounds": "refers to a missing vertex",
+             "ResultTooLarge": "is too large for manifold3d"}
+    return words.get(name, f"was rejected by manifold3d ({name})")
+
+
+def _solids(objs: Sequence[Any], resolution: int) -> list[_Solid]:
+    """Check and convert every operand (polygon objects or surfaces)."""
+    n = len(objs)
+    labels = [operand_label(i, n) for i in range(n)]
+    polys = [_as_polyobj(o, labels[i], i, resolution) for i, o in enumerate(objs)]
+    arrays = _mesh_arrays_many(polys, labels)
+    return [_solid(polys[i], arrays[i], i, labels[i]) for i in range(n)]
+
+
+def _solid(poly: PolyObj, arrays: tuple[np.ndarray, np.ndarray, np.ndarray], i: int, label: str) -> _Solid:
+    import manifold3d as m3d  # lazy: heavy import
+
+    verts, tris, src = arrays
+    original_id = int(m3d.Manifold.reserve_ids(1))
+    face_id = np.ascontiguousarray(src, dtype=np.uint64)
+    run_index = np.array([0, 3 * len(tris)], dtype=np.uint64)
+    run_id = np.array([original_id], dtype=np.uint32)
+    verts64 = np.ascontiguousarray(verts, dtype=np.float64)
+
+    def build(t: np.ndarray) -> Any:
+        return m3d.Manifold(m3d.Mesh64(vert_properties=verts64, tri_verts=np.ascontiguousarray(t, dtype=np.uint64),
+                                       run_index=run_index, run_original_id=run_id, face_id=face_id))
+
+    man = build(tris)
+    if man.status() != m3d.Error.NoError:
+        raise BooleanError(f"{label} {_status_text(man.status())}", i)
+    vol = man.volume()
+    if man.is_empty() or vol == 0.0:
+        raise BooleanError(f"{label} encloses no volume", i)
+    inverted = vol < 0
+    if inverted:
+        # Keep the complement's boundary as a plain solid; the operation table below
+        # accounts for the complement.
+        man = build(tris[:, ::-1])
+        if man.status() != m3d.Error.NoError or man.volume() <= 0:
+            raise BooleanError(f"{label} is inside out and cannot be flipped", i)
+    planes = poly.planes if poly.planes is not None else polyops.compute_planes(poly)
+    source = poly.source.astype(np.int64) if poly.source is not None else np.zeros(poly.n_records, np.int64)
+    return _Solid(man, original_id, poly, planes, source, inverted)
+
+
+# (op, left inverted, right inverted) -> (op on the plain solids, swap operands, result is a complement)
+_COMPLEMENT_TABLE = {
+    (UNION, False, False): (UNION, False, False),
+    (UNION, False, True): (DIFFERENCE, True, True),        # a + ~b = ~(b - a)
+    (UNION, True, False): (DIFFERENCE, False, True),       # ~a + b = ~(a - b)
+    (UNION, True, True): (INTERSECTION, False, True),      # ~a + ~b = ~(a * b)
+    (INTERSECTION, False, False): (INTERSECTION, False, False),
+    (INTERSECTION, False, True): (DIFFERENCE, False, False),  # a * ~b = a - b
+    (INTERSECTION, True, False): (DIFFERENCE, True, False),   # ~a * b = b - a
+    (INTERSECTION, True, True): (UNION, False, True),          # ~a * ~b = ~(a + b)
+    (DIFFERENCE, False, False): (DIFFERENCE, False, False),
+    (DIFFERENCE, False, True): (INTERSECTION, False, False),  # a - ~b = a * b
+    (DIFFERENCE, True, False): (UNION, False, True),          # ~a - b = ~(a + b)
+    (DIFFERENCE, True, True): (DIFFERENCE, True, False),      # ~a - ~b = b - a
+}
+
+
+def _apply(op: str, a: Any, b: Any) -> Any:
+    import manifold3d as m3d
+
+    opt = {UNION: m3d.OpType.Add, INTERSECTION: m3d.OpType.Intersect, DIFFERENCE: m3d.OpType.Subtract}[op]
+    return m3d.Manifold.batch_boolean([a, b], opt)
+
+
+def boolean(a: Any, b: Any, op: str, resolution: int = DEFAULT_RESOLUTION,
+            timing: Timing | None = None) -> PolyObj:
+    """``a op b`` for op in union / intersection / difference; keeps ``a``'s attributes."""
+    if op not in _OPS:
+        raise ValueError(f"unknown Boolean operation {op!r}")
+    t0 = time.perf_counter()
+    sa, sb = _solids([a, b], resolution)
+    t1 = time.perf_counter()
+    real_op, swap, complement = _COMPLEMENT_TABLE[(op, sa.inverted, sb.inverted)]
+    x, y = (sb, sa) if swap else (sa, sb)
+    result = _apply(real_op, x.manifold, y.manifold)
+    out = _from_manifold(result, [sa, sb], complement, first=a, timing=timing)
+    if timing is not None:
+        timing.convert_in = t1 - t0
+    return out
+
+
+def union_all(objs: Sequence[Any], resolution: int = DEFAULT_RESOLUTION,
+              timing: Timing | None = None) -> PolyObj:
+    """The union of many solids in one manifold3d batch operation."""
+    import manifold3d as m3d
+
+    objs = list(objs)
+    if not objs:
+        raise BooleanError("nothing to unite")
+    t0 = time.perf_counter()
+    solids = _solids(objs, resolution)
+    t1 = time.perf_counter()
+    if any(s.inverted for s in solids):
+        # Complements do not batch; fold pairwise through the complement table.
+        acc = solids[0].manifold
+        acc_inv = solids[0].inverted
+        for s in solids[1:]:
+            real_op, swap, comp = _COMPLEMENT_TABLE[(UNION, acc_inv, s.inverted)]
+            x, y = (s.manifold, acc) if swap else (acc, s.manifold)
+            acc, acc_inv = _apply(real_op, x, y), comp
+        out = _from_manifold(acc, solids, acc_inv, first=objs[0], timing=timing)
+    else:
+        result = m3d.Manifold.batch_boolean([s.manifold for s in solids], m3d.OpType.Add)
+        out = _from_manifold(result, solids, False, first=objs[0], timing=timing)
+    if timing is not None:
+        timing.convert_in = t1 - t0
+    return out
+
+
+def _from_manifold(result: Any, solids: list[_Solid], complement: bool, first: Any,
+                   timing: Timing | None = None) -> PolyObj:
+    """Read the result back (this is when manifold3d does the work) into a PolyObj."""
+    import manifold3d as m3d
+
+    t0 = time.perf_counter()
+    mesh = result.to_mesh64()
+    t1 = time.perf_counter()
+    if result.status() != m3d.Error.NoError:
+        raise BooleanError(f"the Boolean operation failed in manifold3d: {_status_text(result.status())}")
+    verts = np.asarray(mesh.vert_properties, dtype=np.float64)[:, :3]
+    tris = np.asarray(mesh.tri_verts, dtype=np.int64).reshape(-1, 3)
+    if complement:
+        tris = tris[:, ::-1]
+    poly = np.asarray(mesh.face_id, dtype=np.int64).reshape(-1)
+    if len(poly) != len(tris):
+        poly = np.zeros(len(tris), dtype=np.int64)
+    # Runs are contiguous triangle ranges, each from one original mesh (operand).
+    run_start = np.asarray(mesh.run_index, dtype=np.int64).reshape(-1) // 3
+    run_ids = np.asarray(mesh.run_original_id, dtype=np.int64).reshape(-1)
+    ids = np.array([sd.original_id for sd in solids], dtype=np.int64)
+    order = np.argsort(ids)
+    pos = np.clip(np.searchsorted(ids[order], run_ids), 0, len(ids) - 1)
+    run_operand = np.where(ids[order][pos] == run_ids, order[pos], -1)
+    run_len = np.diff(run_start)[:len(run_ids)] if len(run_start) > len(run_ids) else np.zeros(len(run_ids), np.int64)
+    operand = np.repeat(run_operand, run_len)
+    operand = np.concatenate([operand, np.full(max(len(tris) - len(operand), 0), -1, np.int64)])[:len(tris)]
+    # One table of every operand's polygons: source numbers continue from operand to operand.
+    widths = np.array([int(sd.source.max()) + 1 if len(sd.source) else 1 for sd in solids])
+    base = np.concatenate([[0], np.cumsum(widths)[:-1]])
+    npoly = np.array([len(sd.source) for sd in solids])
+    first_poly = np.concatenate([[0], np.cumsum(npoly)[:-1]])
+    all_source = np.concatenate([sd.source + base[k] for k, sd in enumerate(solids)] + [np.zeros(1, np.int64)])
+    all_planes = np.concatenate([sd.planes for sd in solids] + [np.zeros((1, 4))])
+    known = (operand >= 0) & (poly >= 0)
+    known[known] &= poly[known] < npoly[operand[known]]
+    row = np.where(known, first_poly[np.maximum(operand, 0)] + poly, len(all_source) - 1)
+    source = all_source[row]
+    planes = all_planes[row].copy()
+    # The input polygon each triangle came from, unique across operands (unknown: unique too).
+    fid = np.where(known, row, -1 - np.arange(len(row)))
+    out = PolyObj.from_triangles(verts, tris)
+    # A face keeps its input polygon's plane, flipped when the face now points the other way.
+    tri_n = polyops.newell_vectors(out)
+    flip = np.einsum("ij,ij->i", tri_n, planes[:, :3]) < 0
+    planes[flip] *= -1.0
+    missing = ~np.any(planes[:, :3] != 0, axis=1)
+    if missing.any():
+        planes[missing] = polyops.compute_planes(out)[missing]
+    out.planes = planes
+    out.source = source.astype(np.int32)
+    out.internal = _same_face_edges(tris, fid)
+    if isinstance(first, (PolyObj, Surface)):
+        out.copy_attrs_from(first)
+    if timing is not None:
+        timing.manifold = t1 - t0
+        timing.convert_out = time.perf_counter() - t1
+    return out
+
+
+def _same_face_edges(tris: np.ndarray, fid: np.ndarray) -> np.ndarray:
+    """Per corner: the edge to the next corner separates two triangles of one input polygon."""
+    if len(tris) == 0:
+        return np.zeros(0, bool)
+    a = tris.reshape(-1)
+    b = np.roll(tris, -1, axis=1).reshape(-1)
+    owner = np.repeat(np.arange(len(tris)), 3)
+    nv = int(tris.max()) + 1
+    key = a * nv + b
+    twin = b * nv + a
+    order = np.argsort(key)
+    pos = np.searchsorted(key[order], twin)
+    pos = np.minimum(pos, len(key) - 1)
+    found = key[order][pos] == twin
+    other = owner[order][pos]
+    return found & (fid[owner] == fid[other])
+
+
+def inside_out(obj: PolyObj) -> PolyObj:
+    """The object with every polygon reversed (planes and normals negated)."""
+    if obj.kind != POLYGONS:
+        what = {"polylines": "a polyline object", "points": "a point list"}[obj.kind]
+        raise BooleanError(f"cannot turn {what} inside out: it has no inside", 0)
+    out = polyops.reverse_records(obj)
+    if out.planes is not None:
+        out.planes = -out.planes
+    if out.normals is not None:
+        out.normals = -out.normals
+    return out
+
+
+def merge(a: PolyObj, b: PolyObj) -> PolyObj:
+    """IRIT's ``a ^ b``: both polygon sets in one object, without intersecting them."""
+    for i, o in enumerate((a, b)):
+        if not isinstance(o, PolyObj):
+            raise BooleanError(f"{operand_label(i, 2)} is not a polygonal object", i)
+    try:
+        return polyops.merge([a, b])
+    except polyops.GeometryError as e:
+        raise BooleanError(str(e)) from None
