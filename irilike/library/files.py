@@ -1,0 +1,112 @@
+"""Built-ins that save and load objects: IRIT data files and triangle meshes.
+
+``save("name", obj)`` writes name.itd unless the name ends in a known
+extension (.itd, .itd.gz, .stl, .obj, .ply); ``load("name")`` reads it back.
+Mesh formats go through irilike.io.mesh, imported only when used.
+"""
+from __future__ import annotations
+
+import os
+from typing import Any
+
+from ..lang.builtins import ANY, STR, P, builtin
+from ..lang.errors import IritError
+from ..model.values import IritList, Matrix, copy_value, walk
+
+_ITD_EXT = (".itd", ".itd.gz")
+_MESH_EXT = (".stl", ".obj", ".ply")
+
+
+def format_data(obj: Any) -> str:
+    """An object in IRIT data-file form, as printf's %D specifier prints it."""
+    from ..io.itd import dumps_itd
+
+    return dumps_itd(obj)
+
+
+def _kind(path: str) -> str | None:
+    low = path.lower()
+    if low.endswith(_ITD_EXT):
+        return "itd"
+    if low.endswith(_MESH_EXT):
+        return "mesh"
+    if low.endswith((".ibd", ".ibd.gz")):
+        raise IritError(f"binary IRIT data files are not supported yet: '{path}'", arg=0)
+    return None
+
+
+def save_path(name: str) -> str:
+    """The file a save of ``name`` writes: .itd added when there is no known extension."""
+    if not name.strip():
+        raise IritError("save: the file name is empty", arg=0)
+    return name if _kind(name) else name + ".itd"
+
+
+def load_path(name: str, script_dir: str | None = None) -> str:
+    """The file a load of ``name`` reads: as given, then with .itd / .itd.gz, also
+    beside the running script for relative names."""
+    if not name.strip():
+        raise IritError("load: the file name is empty", arg=0)
+    kind = _kind(name)
+    cands = [name] if kind else [name + ".itd", name + ".itd.gz", name]
+    dirs = [""]
+    if script_dir and not os.path.isabs(name):
+        dirs.append(script_dir)
+    for d in dirs:
+        for c in cands:
+            p = os.path.join(d, c) if d else c
+            if os.path.isfile(p):
+                return p
+    raise IritError(f"load: no such file '{cands[0]}'", arg=0)
+
+
+def _set_view(st: Any, value: Any) -> None:
+    """A loaded VIEW_MAT / PRSP_MAT sets the session's view matrices."""
+    for leaf, _ in walk(value):
+        if isinstance(leaf, Matrix) and leaf.name:
+            key = leaf.name.lower()
+            if key in ("view_mat", "prsp_mat"):
+                st.set(key, copy_value(leaf))
+
+
+@builtin("save", P("name", STR), P("obj", ANY), group="files",
+         help="""save(name, obj): writes obj to a file. An IRIT data file name.itd unless the
+         name ends in .itd, .itd.gz (compressed), or a mesh format .stl, .obj or .ply (triangles
+         of a polygonal object). The file is replaced atomically: readers never see half of it.""")
+def _save(st: Any, name: str, obj: Any) -> None:
+    path = save_path(name)
+    if _kind(path) == "mesh":
+        from ..io.mesh import save_mesh
+
+        save_mesh(path, obj)
+        return None
+    from ..io.itd import save_itd
+
+    try:
+        save_itd(path, obj)
+    except IritError as e:
+        raise IritError(f"save: {e.message}", arg=1 if "cannot write a" in e.message else 0) from None
+    return None
+
+
+@builtin("load", P("name", STR), group="files",
+         help="""load(name): reads objects saved with save or by IRIT. The .itd extension is
+         tried when the name has none (then .itd.gz). A file holding one object gives that
+         object; several objects give a list whose items keep their names. View matrices in
+         the file (VIEW_MAT, PRSP_MAT) also set view_mat and prsp_mat. Objects irilike cannot
+         represent yet (trimmed surfaces, trivariates, models) are skipped with a warning.""")
+def _load(st: Any, name: str) -> Any:
+    path = load_path(name, getattr(st, "script_dir", None))
+    if _kind(path) == "mesh":
+        from ..io.mesh import load_mesh
+
+        return load_mesh(path)
+    from ..io.itd import load_itd
+
+    warnings: list[str] = []
+    objs = load_itd(path, warnings)  # raises before anything reaches the session
+    for w in warnings:
+        st.warn(w)
+    value: Any = objs[0] if len(objs) == 1 else IritList(objs)
+    _set_view(st, value)
+    return value
