@@ -1,0 +1,151 @@
+"""The three subcommands: illustrt, irit2ps and illustrate (both in one process).
+
+Each returns an exit status: 0 done, 1 a data or file error (one line on
+stderr), 2 a bad command line (a one-line usage error).  Output files are
+written whole or not at all; output to stdout is written only at the end.
+"""
+from __future__ import annotations
+
+import os
+import sys
+from typing import Any
+
+from ..lang.errors import IritError
+from ..model.values import IritList
+from .options import (UsageError, describe, parse_illustrt, parse_irit2ps, split_flags)
+
+USAGE_ILLUSTRT = ("usage: irilike illustrt [-I u[:v]] [-f opt n|tol] [-s] [-M] [-P] [-p] [-O] "
+                  "[-l tau] [-a] [-t delta] [-o out] [-Z samez] [-m] [-z] file.itd ...")
+USAGE_IRIT2PS = ("usage: irilike irit2ps [-s size] [-I u[:v]] [-f opt n] [-M] [-W width] "
+                 "[-w len width] [-b r g b] [-B x1 y1 x2 y2] [-c] [-i] [-o out] [-d [zmin zmax]] "
+                 "[-D [zmin zmax]] [-p h|f|c size] [-u] [-z] file.itd|-")
+USAGE_ILLUSTRATE = ('usage: irilike illustrate file.itd ... -o out.ps|out.svg '
+                    '[--illustrt "flags"] [--irit2ps "flags"] [-m]')
+
+
+def _usage(msg: str, usage: str) -> int:
+    print(f"{msg}; {usage}", file=sys.stderr)
+    return 2
+
+
+def _load(files: list[str]) -> IritList:
+    from ..io.itd import load_itd, read_bytes_itd
+    objs: list[Any] = []
+    for f in files:
+        if f == "-":
+            objs.extend(read_bytes_itd(sys.stdin.buffer.read(), "<stdin>"))
+        else:
+            objs.extend(load_itd(f))
+    return IritList(objs)
+
+
+def _write_text(path: str | None, text: str) -> None:
+    from .output import write_output
+    write_output(path, text.encode("utf-8"))
+
+
+def _fail(prog: str, e: Exception) -> int:
+    msg = e.message if isinstance(e, IritError) else str(e)
+    print(f"{prog}: {msg}", file=sys.stderr)
+    return 1
+
+
+def main_illustrt(argv: list[str]) -> int:
+    """irilike illustrt: data files in, the processed drawing as IRIT data out."""
+    from .itdio import drawing_to_objects, dumps_objects
+    from .pipeline import Report, illustrt_stage
+    try:
+        opts, files = parse_illustrt(argv)
+    except UsageError as e:
+        return _usage(str(e), USAGE_ILLUSTRT)
+    if opts.print_defaults:
+        print("illustrt settings:\n" + describe(opts), file=sys.stderr)
+        return 0
+    if not files:
+        return _usage("illustrt: no data file given", USAGE_ILLUSTRT)
+    try:
+        rep = Report()
+        d = illustrt_stage(_load(files), opts, None, rep)
+        text = dumps_objects(drawing_to_objects(d))
+        _write_text(opts.out, text)
+    except (IritError, OSError) as e:
+        return _fail("illustrt", e)
+    if opts.verbose:
+        print(rep.text(), file=sys.stderr)
+    return 0
+
+
+def main_irit2ps(argv: list[str]) -> int:
+    """irilike irit2ps: data files (or '-') in, PostScript (or SVG by -o name) out."""
+    from .pipeline import Report, irit2ps_scene, irit2ps_stage
+    try:
+        opts, files = parse_irit2ps(argv)
+    except UsageError as e:
+        return _usage(str(e), USAGE_IRIT2PS)
+    if opts.print_defaults:
+        print("irit2ps settings:\n" + describe(opts), file=sys.stderr)
+        return 0
+    if not files:
+        return _usage("irit2ps: no data file given", USAGE_IRIT2PS)
+    try:
+        rep = Report()
+        d = irit2ps_scene(_load(files), opts, None, rep)
+        title = "stdin" if files[0] == "-" else os.path.basename(files[0])
+        irit2ps_stage(d, opts, opts.out, title, rep)
+    except (IritError, OSError) as e:
+        return _fail("irit2ps", e)
+    if opts.verbose:
+        print(rep.text(), file=sys.stderr)
+    return 0
+
+
+def main_illustrate(argv: list[str]) -> int:
+    """irilike illustrate: illustrt and irit2ps in one process (the same drawing as the pipe)."""
+    from .pipeline import render
+    files: list[str] = []
+    out = None
+    iflags = pflags = ""
+    verbose = False
+    i = 0
+    try:
+        while i < len(argv):
+            a = argv[i]
+            if a in ("-o", "--illustrt", "--irit2ps"):
+                if i + 1 >= len(argv):
+                    raise UsageError(f"illustrate: {a} expects a value")
+                v = argv[i + 1]
+                i += 2
+                if a == "-o":
+                    out = v
+                elif a == "--illustrt":
+                    iflags = v
+                else:
+                    pflags = v
+                continue
+            if a.startswith("--illustrt="):
+                iflags = a.split("=", 1)[1]
+            elif a.startswith("--irit2ps="):
+                pflags = a.split("=", 1)[1]
+            elif a == "-m":
+                verbose = True
+            elif a.startswith("-") and a != "-":
+                raise UsageError(f"illustrate: unknown option {a!r}")
+            else:
+                files.append(a)
+            i += 1
+        iopts, ifiles = parse_illustrt(split_flags(iflags, "illustrt"))
+        popts, pfiles = parse_irit2ps(split_flags(pflags, "irit2ps"))
+        if ifiles or pfiles:
+            raise UsageError(f"illustrate: file name {(ifiles + pfiles)[0]!r} inside the flag strings")
+        if not files:
+            raise UsageError("illustrate: no data file given")
+    except UsageError as e:
+        return _usage(str(e), USAGE_ILLUSTRATE)
+    out = out or popts.out or iopts.out
+    try:
+        title = os.path.basename(files[0])
+        render(_load(files), out, iopts, popts, None, title=title,
+               verbose=verbose or iopts.verbose or popts.verbose)
+    except (IritError, OSError) as e:
+        return _fail("illustrate", e)
+    return 0

@@ -1,0 +1,221 @@
+"""Text layout shared by the writers: where each record's lines go, vectorized.
+
+A writer turns a styled draw list into lines of text: an optional state line
+per record, one line per path point (first 'move', others 'line', the last
+closing the path), one line per depth-cued segment, one per point.  Tubular
+records are drawn twice (outer, then inner in white).  ``layout`` computes the
+line index of every item so each kind can be formatted in one batch and
+dropped into place, with no Python loop per segment.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .style import MODE_FILL, MODE_PATH, MODE_POINT, MODE_SEGMENTS, Styled
+
+
+@dataclass
+class Layout:
+    n_lines: int
+    state_rec: np.ndarray      # records with a state line
+    state_pos: np.ndarray
+    inner_state_rec: np.ndarray  # tubular path records: the inner pass's state line
+    inner_state_pos: np.ndarray
+    path_pt: np.ndarray        # point index of every path/fill point line
+    path_rec: np.ndarray
+    path_pos: np.ndarray
+    path_kind: np.ndarray      # 0 first, 1 middle, 2 last
+    path_inner: np.ndarray     # bool: inner tubular pass
+    seg_idx: np.ndarray        # index into styled.seg_* of every segment line
+    seg_pos: np.ndarray
+    seg_inner: np.ndarray
+    pt_rec: np.ndarray
+    pt_pos: np.ndarray
+
+
+def fmt_rows(fmt: str, cols: list[np.ndarray]) -> list[str]:
+    """One formatted line per row, with one C-level formatting call for all rows."""
+    n = len(cols[0]) if cols else 0
+    if n == 0:
+        return []
+    flat = np.column_stack([np.asarray(c, dtype=object) if c.dtype == object else c for c in cols])
+    vals = flat.ravel().tolist()
+    text = ((fmt + "\n") * n) % tuple(vals)
+    return text.split("\n")[:-1]
+
+
+def layout(st: Styled, tubular: np.ndarray, state_always: bool) -> Layout:
+    """Line positions for every record of ``st``; ``tubular`` is the per-object tube ratio."""
+    ps = st.ps
+    m = ps.n_records
+    counts = ps.counts()
+    mode = st.mode
+    obj = ps.obj
+    tub = (tubular[obj] > 0) & ((mode == MODE_PATH) | (mode == MODE_SEGMENTS)) if m else np.zeros(0, bool)
+    is_path = (mode == MODE_PATH) | (mode == MODE_FILL)
+    prev_same = np.zeros(m, dtype=bool)
+    if m > 1:
+        prev_same[1:] = (obj[1:] == obj[:-1]) & (mode[1:] == mode[:-1]) & ~tub[:-1]
+    if state_always:
+        need = is_path | (mode == MODE_SEGMENTS)
+    else:
+        need = ((is_path | (mode == MODE_SEGMENTS)) & ~prev_same) | tub
+    need &= counts >= 1
+    npath = np.where(is_path, counts, 0)
+    nseg = np.where(mode == MODE_SEGMENTS, np.maximum(counts - 1, 0), 0)
+    lines = (need.astype(np.int64) + npath * (1 + tub) + tub * is_path + nseg * (1 + tub)
+             + (mode == MODE_POINT))
+    start = np.concatenate([[0], np.cumsum(lines)]).astype(np.int64)
+    state_rec = np.flatnonzero(need)
+    state_pos = start[state_rec]
+    # path points (outer pass, and inner pass for tubes)
+    pr = np.repeat(np.arange(m), npath)
+    k = np.arange(int(npath.sum())) - np.repeat(np.cumsum(npath) - npath, npath)
+    ppt = ps.offsets[:-1][pr] + k
+    ppos = start[pr] + need[pr] + k
+    kind = np.where(k == 0, 0, np.where(k == counts[pr] - 1, 2, 1)).astype(np.int8)
+    inner_r = np.flatnonzero(tub & is_path)
+    inner_state_pos = start[inner_r] + need[inner_r] + counts[inner_r]
+    ti = np.repeat(inner_r, counts[inner_r])
+    tk = np.arange(int(counts[inner_r].sum())) - np.repeat(np.cumsum(counts[inner_r]) - counts[inner_r], counts[inner_r])
+    path_pt = np.concatenate([ppt, ps.offsets[:-1][ti] + tk])
+    path_rec = np.concatenate([pr, ti])
+    path_pos = np.concatenate([ppos, start[ti] + need[ti] + counts[ti] + 1 + tk])
+    path_kind = np.concatenate([kind, np.where(tk == 0, 0, np.where(tk == counts[ti] - 1, 2, 1)).astype(np.int8)])
+    path_inner = np.concatenate([np.zeros(len(ppt), bool), np.ones(len(tk), bool)])
+    # segments: st.seg_* are in record order already
+    srec = st.seg_rec
+    first = np.concatenate([[0], np.cumsum(nseg)])[:-1]
+    sk = np.arange(len(srec)) - first[srec] if len(srec) else np.zeros(0, np.int64)
+    mult = 1 + tub[srec] if len(srec) else np.zeros(0, np.int64)
+    spos = start[srec] + need[srec] + sk * mult
+    ts = np.flatnonzero(tub[srec]) if len(srec) else np.zeros(0, np.int64)
+    seg_idx = np.concatenate([np.arange(len(srec)), ts])
+    seg_pos = np.concatenate([spos, spos[ts] + 1])
+    seg_inner = np.concatenate([np.zeros(len(srec), bool), np.ones(len(ts), bool)])
+    pt_rec = np.flatnonzero(mode == MODE_POINT)
+    return Layout(int(start[-1]), state_rec, state_pos, inner_r, inner_state_pos, path_pt,
+                  path_rec, path_pos, path_kind, path_inner, seg_idx, seg_pos, seg_inner,
+                  pt_rec, start[pt_rec])
+
+
+def drawn_extent(st: Styled) -> tuple[float, float, float, float] | None:
+    """xmin, ymin, xmax, ymax of what is drawn, stroke half-widths and point radii included."""
+    ps = st.ps
+    if ps.n_points == 0:
+        return None
+    xy = ps.points[:, :2]
+    pad = 0.0
+    if len(st.rec_width):
+        pad = float(np.max(st.rec_width)) * 0.5
+    if len(st.seg_width):
+        pad = max(pad, float(np.max(st.seg_width)) * 0.5)
+    if len(st.pt_radius):
+        pad = max(pad, float(np.max(st.pt_radius)) * 1.1)
+    lo = xy.min(axis=0) - pad
+    hi = xy.max(axis=0) + pad
+    return float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])
+
+
+# fast fixed-point text: numbers to ASCII matrices, lines scattered into one buffer ------
+_SPACE, _NL = 32, 10
+
+
+def fixed_matrix(x: np.ndarray, decimals: int) -> np.ndarray:
+    """(n, W) uint8: each number in fixed point with ``decimals`` digits, right aligned.
+
+    The same text as '%.{decimals}f' up to ties (which round to even here) and
+    without a sign on zero; every row has the same width so columns line up.
+    """
+    # keep the integer conversion in range whatever a projection produced
+    x = np.clip(np.nan_to_num(np.asarray(x, dtype=np.float64)), -1e6, 1e6)
+    n = len(x)
+    scale = 10 ** decimals
+    v = np.rint(x * scale).astype(np.int64)
+    neg = v < 0
+    a = np.abs(v)
+    ip = a // scale
+    fp = a - ip * scale
+    nd = np.ones(n, dtype=np.int64)
+    big = ip >= 10
+    while np.any(big):                       # digits of the integer part (a few passes)
+        nd += big
+        big = ip >= 10 ** nd
+    iw = int(nd.max()) if n else 1
+    w = 1 + iw + 1 + decimals
+    m = np.full((n, w), _SPACE, dtype=np.uint8)
+    f = fp
+    for k in range(decimals):
+        m[:, w - 1 - k] = 48 + f % 10
+        f = f // 10
+    m[:, w - 1 - decimals] = 46  # '.'
+    g = ip
+    for k in range(iw):
+        col = w - 2 - decimals - k
+        m[:, col] = np.where(k < nd, 48 + g % 10, m[:, col])
+        g = g // 10
+    rows = np.flatnonzero(neg)
+    m[rows, w - 2 - decimals - nd[rows]] = 45  # '-'
+    return m
+
+
+def text_matrix(lines: list[str]) -> np.ndarray:
+    """(n, W) uint8 of ASCII lines, padded with spaces."""
+    if not lines:
+        return np.zeros((0, 1), dtype=np.uint8)
+    s = np.array([ln.encode("ascii") for ln in lines])
+    w = s.dtype.itemsize
+    m = np.frombuffer(s.tobytes(), dtype=np.uint8).reshape(len(lines), w).copy()
+    m[m == 0] = _SPACE
+    return m
+
+
+def row_matrix(cols: list[tuple[np.ndarray, int]], suffix: str) -> np.ndarray:
+    """Rows of fixed-point numbers separated by spaces, then ``suffix``."""
+    n = len(cols[0][0])
+    parts = []
+    sep = np.full((n, 1), _SPACE, dtype=np.uint8)
+    for i, (c, d) in enumerate(cols):
+        if i:
+            parts.append(sep)
+        parts.append(fixed_matrix(c, d))
+    suf = np.frombuffer(suffix.encode("ascii"), dtype=np.uint8)
+    parts.append(np.broadcast_to(suf, (n, len(suf))))
+    return np.concatenate(parts, axis=1)
+
+
+def assemble(n_lines: int, blocks: list[tuple[np.ndarray, np.ndarray]]) -> bytes:
+    """Lines from (positions, row matrix) blocks, joined in position order with newlines.
+
+    Padding is squeezed out as the rows are placed: spaces at a line's start and
+    runs of spaces inside it become nothing and one space.
+    """
+    length = np.zeros(n_lines, dtype=np.int64)
+    packed = []
+    for pos, m in blocks:
+        if len(pos) == 0:
+            continue
+        sp = m == _SPACE
+        prev = np.ones_like(sp)
+        prev[:, 1:] = sp[:, :-1]
+        keep = ~(sp & prev)
+        # a trailing space (from padding at the end) goes too
+        last = m.shape[1] - 1
+        keep[:, last] &= ~sp[:, last]
+        lens = keep.sum(axis=1)
+        length[pos] = lens
+        packed.append((pos, m[keep], lens))
+    start = np.concatenate([[0], np.cumsum(length + 1)])
+    buf = np.full(int(start[-1]), _NL, dtype=np.uint8)
+    for pos, flat, lens in packed:
+        row_start = np.repeat(start[:-1][pos], lens)
+        within = np.arange(len(flat)) - np.repeat(np.cumsum(lens) - lens, lens)
+        buf[row_start + within] = flat
+    empty = np.flatnonzero(length == 0)
+    if len(empty):
+        keep_b = np.ones(len(buf), dtype=bool)
+        keep_b[start[:-1][empty]] = False
+        return buf[keep_b].tobytes()
+    return buf.tobytes()

@@ -1,0 +1,223 @@
+"""Algorithm 3: haloed lines.
+
+Every valid crossing in the projection (interior of both segments, depths
+apart by more than ``same_z``) cuts the far polyline and trims it by delta
+(or delta / sin(theta), clamped) on both sides, measured along the far
+polyline in the projection.  Trims run across segment boundaries, overlapping
+trims merge, and a polyline trimmed everywhere disappears.  New ends are
+flagged (FLAG_TRIM_START / FLAG_TRIM_END) for widening or darkening.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .intersect import find_crossings
+from .polylines import FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet, arc_lengths_2d, concat
+
+_T_EPS = 1e-9      # a crossing this close to a segment end is at a vertex
+_MIN_PIECE = 1e-9  # pieces shorter than this (projected) are dropped
+
+
+@dataclass
+class HaloStats:
+    segments: int = 0
+    crossings: int = 0
+    valid: int = 0
+    trimmed_polylines: int = 0
+    vanished: int = 0
+    extra: dict = field(default_factory=dict)
+
+
+def trim_intervals(ps: PolylineSet, delta: float, angular: bool = True, same_z: float = 0.03,
+                   max_factor: float = 4.0, obj_delta: np.ndarray | None = None,
+                   stats: HaloStats | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The trims the crossings ask for: (record, lo, hi) in projected arc length."""
+    starts = ps.segment_starts()
+    recs = ps.segment_records()
+    if stats is not None:
+        stats.segments = len(starts)
+    empty = (np.zeros(0, np.int64), np.zeros(0), np.zeros(0))
+    if len(starts) < 2:
+        return empty
+    a = ps.points[starts]
+    b = ps.points[starts + 1]
+    chained = np.zeros(len(starts), dtype=bool)
+    chained[:-1] = recs[1:] == recs[:-1]
+    i, j, ti, tj = find_crossings(a[:, :2], b[:, :2], chained=chained)
+    if stats is not None:
+        stats.crossings = len(i)
+    inside = (ti > _T_EPS) & (ti < 1 - _T_EPS) & (tj > _T_EPS) & (tj < 1 - _T_EPS)
+    zi = a[i, 2] + ti * (b[i, 2] - a[i, 2])
+    zj = a[j, 2] + tj * (b[j, 2] - a[j, 2])
+    valid = inside & (np.abs(zi - zj) > same_z)
+    i, j, ti, tj, zi, zj = i[valid], j[valid], ti[valid], tj[valid], zi[valid], zj[valid]
+    if stats is not None:
+        stats.valid = len(i)
+    if len(i) == 0:
+        return empty
+    far_i = zi < zj  # larger z is nearer the viewer
+    far = np.where(far_i, i, j)
+    near = np.where(far_i, j, i)
+    tf = np.where(far_i, ti, tj)
+    far_rec = recs[far]
+    d = np.full(len(far), float(delta))
+    if obj_delta is not None:
+        od = obj_delta[ps.obj[far_rec]]
+        d = np.where(np.isnan(od), d, od)
+    if angular:
+        df = b[far, :2] - a[far, :2]
+        dn = b[near, :2] - a[near, :2]
+        cr = np.abs(df[:, 0] * dn[:, 1] - df[:, 1] * dn[:, 0])
+        ln = np.hypot(df[:, 0], df[:, 1]) * np.hypot(dn[:, 0], dn[:, 1])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            sin = np.where(ln > 0, cr / ln, 1.0)
+        d = np.minimum(d / np.maximum(sin, 1e-12), max_factor * d)
+    arc = arc_lengths_2d(ps)
+    s0 = arc[starts[far]]
+    s = s0 + tf * (arc[starts[far] + 1] - s0)
+    keep = d > 0
+    return far_rec[keep], (s - d)[keep], (s + d)[keep]
+
+
+def _merge(rec: np.ndarray, lo: np.ndarray, hi: np.ndarray
+           ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Union of intervals per record: sorted, overlapping ones merged."""
+    if len(rec) == 0:
+        return rec, lo, hi
+    order = np.lexsort((lo, rec))
+    rec, lo, hi = rec[order], lo[order], hi[order]
+    # running maximum of hi within each record: offset records apart so one
+    # accumulate serves them all
+    span = float(np.max(hi) - np.min(lo)) + 1.0
+    base = (rec - rec[0]).astype(np.float64) * span
+    run_hi = np.maximum.accumulate(hi - np.min(lo) + base) - base + np.min(lo)
+    new = np.ones(len(rec), dtype=bool)
+    new[1:] = (rec[1:] != rec[:-1]) | (lo[1:] > run_hi[:-1])
+    first = np.flatnonzero(new)
+    last = np.append(first[1:], len(rec)) - 1
+    return rec[first], lo[first], run_hi[last]
+
+
+def apply_trims(ps: PolylineSet, rec: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+                stats: HaloStats | None = None) -> PolylineSet:
+    """Cut the records by the (record, lo, hi) intervals; untouched records pass as they are."""
+    if len(rec) == 0:
+        return ps
+    arc = arc_lengths_2d(ps)
+    counts = ps.counts()
+    last_pt = ps.offsets[1:] - 1
+    total = arc[last_pt]
+    pts = ps.points
+    closed = (counts >= 3) & np.all(pts[ps.offsets[:-1]] == pts[last_pt], axis=1)
+    # closed records: fold trims that run past either end onto the other end
+    L = total[rec]
+    c = closed[rec]
+    wrap_lo = c & (lo < 0)
+    wrap_hi = c & (hi > L)
+    rec = np.concatenate([rec, rec[wrap_lo], rec[wrap_hi]])
+    lo2 = np.concatenate([lo, (lo + L)[wrap_lo], np.zeros(int(wrap_hi.sum()))])
+    hi2 = np.concatenate([hi, L[wrap_lo], (hi - L)[wrap_hi]])
+    L = total[rec]
+    lo2 = np.clip(lo2, 0.0, L)
+    hi2 = np.clip(hi2, 0.0, L)
+    rec, lo, hi = _merge(rec, lo2, hi2)
+    cut = np.unique(rec)
+    # pieces: the gaps between a record's merged trims
+    first = np.ones(len(rec), dtype=bool)
+    first[1:] = rec[1:] != rec[:-1]
+    last = np.append(first[1:], True)
+    is_closed = closed[rec]
+    Lr = total[rec]
+    # piece after each trim: from its hi to the next trim's lo (or the record's end)
+    nxt_lo = np.append(lo[1:], 0.0)
+    first_lo = lo[np.maximum.accumulate(np.where(first, np.arange(len(rec)), 0))]
+    p_rec = rec.copy()
+    p_lo = hi.copy()
+    p_hi = np.where(last, np.where(is_closed, first_lo + Lr, Lr), nxt_lo)
+    p_fs = np.ones(len(rec), dtype=bool)                 # starts at a trim
+    p_fe = np.where(last, is_closed, True)               # ends at a trim
+    # open records also keep the part before their first trim
+    lead = first & ~is_closed
+    p_rec = np.concatenate([p_rec, rec[lead]])
+    p_lo = np.concatenate([p_lo, np.zeros(int(lead.sum()))])
+    p_hi = np.concatenate([p_hi, lo[lead]])
+    p_fs = np.concatenate([p_fs, np.zeros(int(lead.sum()), dtype=bool)])
+    p_fe = np.concatenate([p_fe, np.ones(int(lead.sum()), dtype=bool)])
+    # a trimmed end that is the record's own end is not a new end
+    p_fe &= ~((~closed[p_rec]) & (p_hi >= total[p_rec]))
+    p_fs &= ~((~closed[p_rec]) & (p_lo <= 0))
+    good = (p_hi - p_lo) > _MIN_PIECE
+    p_rec, p_lo, p_hi, p_fs, p_fe = p_rec[good], p_lo[good], p_hi[good], p_fs[good], p_fe[good]
+    pieces = _extract(ps, arc, total, closed, p_rec, p_lo, p_hi)
+    pf = ((ps.flags[p_rec] & np.uint8(~(FLAG_TRIM_START | FLAG_TRIM_END) & 0xFF))
+          | np.where(p_fs, FLAG_TRIM_START, 0).astype(np.uint8)
+          | np.where(p_fe, FLAG_TRIM_END, 0).astype(np.uint8))
+    pieces = pieces.with_flags(pf.astype(np.uint8))
+    keep = np.ones(ps.n_records, dtype=bool)
+    keep[cut] = False
+    if stats is not None:
+        stats.trimmed_polylines = len(cut)
+        stats.vanished = int(len(cut) - len(np.unique(p_rec)))
+    # put pieces where their record was, so drawing order is kept
+    untouched = np.flatnonzero(keep)
+    out = concat([ps.take(untouched), pieces])
+    key = np.concatenate([untouched, p_rec]).astype(np.float64)
+    key[len(untouched):] += (p_lo / (total[p_rec] * 2 + 1.0)) * 0.5
+    return out.take(np.argsort(key, kind="stable"))
+
+
+def _extract(ps: PolylineSet, arc: np.ndarray, total: np.ndarray, closed: np.ndarray,
+             rec: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> PolylineSet:
+    """Sub-polylines [lo, hi] of records (hi may pass the end of a closed record)."""
+    if len(rec) == 0:
+        return PolylineSet.empty()
+    # work on a copy of each involved record, doubled when closed so a piece can wrap
+    ur, inv = np.unique(rec, return_inverse=True)
+    cnt = ps.counts()[ur]
+    dbl = closed[ur]
+    wc = np.where(dbl, 2 * cnt - 1, cnt)
+    woff = np.concatenate([[0], np.cumsum(wc)]).astype(np.int64)
+    wr = np.repeat(np.arange(len(ur)), wc)
+    local = np.arange(woff[-1]) - woff[:-1][wr]
+    c_r = cnt[wr]
+    src_local = np.where(local < c_r, local, local - c_r + 1)
+    src = ps.offsets[:-1][ur][wr] + src_local
+    wpts = ps.points[src]
+    warc = arc[src] + np.where(local < c_r, 0.0, total[ur][wr])
+    # global monotone arc: records laid end to end with a gap
+    base = np.concatenate([[0.0], np.cumsum(total[ur] * 2 + 1.0)])[:-1]
+    g = warc + base[wr]
+    u = lo + base[inv]
+    v = hi + base[inv]
+    w0 = woff[:-1][inv]
+    w1 = woff[1:][inv] - 1
+    iu = np.clip(np.searchsorted(g, u, side="right") - 1, w0, w1 - 1)
+    iv = np.clip(np.searchsorted(g, v, side="left"), iu + 1, w1)
+    n_in = iv - iu - 1                                 # vertices strictly inside
+    npts = n_in + 2
+    off = np.concatenate([[0], np.cumsum(npts)]).astype(np.int64)
+    out = np.empty((off[-1], 3))
+
+    def interp(k: np.ndarray, x: np.ndarray) -> np.ndarray:
+        s0, s1 = g[k], g[k + 1]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = np.where(s1 > s0, (x - s0) / (s1 - s0), 0.0)
+        t = np.clip(t, 0.0, 1.0)[:, None]
+        return wpts[k] * (1 - t) + wpts[k + 1] * t
+
+    out[off[:-1]] = interp(iu, u)
+    out[off[1:] - 1] = interp(iv - 1, v)
+    pr = np.repeat(np.arange(len(rec)), n_in)
+    loc = np.arange(int(n_in.sum())) - np.repeat(np.cumsum(n_in) - n_in, n_in)
+    out[off[:-1][pr] + 1 + loc] = wpts[iu[pr] + 1 + loc]
+    return PolylineSet(out, off, ps.obj[rec], ps.flags[rec])
+
+
+def halo(ps: PolylineSet, delta: float, angular: bool = True, same_z: float = 0.03,
+         max_factor: float = 4.0, obj_delta: np.ndarray | None = None,
+         stats: HaloStats | None = None) -> PolylineSet:
+    """Algorithm 3 on a set: trim far polylines at valid crossings."""
+    rec, lo, hi = trim_intervals(ps, delta, angular, same_z, max_factor, obj_delta, stats)
+    return apply_trims(ps, rec, lo, hi, stats)

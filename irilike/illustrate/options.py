@@ -1,0 +1,253 @@
+"""Command-line flags of the two filters, with IRIT's letters, meanings and defaults.
+
+``parse_illustrt(argv)`` and ``parse_irit2ps(argv)`` return an options object
+and the list of file arguments; a bad flag raises :class:`UsageError` (one
+line).  Boolean flags follow IRIT's convention: ``-x`` turns the option on and
+``-x-`` turns it off.
+"""
+from __future__ import annotations
+
+import shlex
+from dataclasses import dataclass, fields
+from typing import Any
+
+DEFAULT_WIDTH = 0.004      # irit2ps line width in view units when no -W is given
+DEFAULT_SIZE = 7.0         # irit2ps printed size (inches) of the [-1, 1] square
+DEFAULT_POINT_SIZE = 0.02  # point radius in view units when -p gives none
+
+
+class UsageError(Exception):
+    """A bad command line: the message is one line, the exit status 2."""
+
+
+@dataclass
+class IllustrtOptions:
+    """illustrt's settings (IRIT's defaults, as its -z prints them)."""
+
+    isolines: tuple[int, int, int] = (10, 10, 10)   # -I u[:v[:w]]
+    poly_opti: int = 0                              # -f opt n|tol: 0 uniform, else adaptive
+    samples: float = 32.0                           # -f samples per curve (or tolerance)
+    sort: bool = False                              # -s
+    draw_mesh: bool = False                         # -M
+    draw_surface: bool = True                       # -P (-P- drops the curves themselves)
+    vertex_points: bool = False                     # -p
+    open_polys: bool = False                        # -O: keep both copies of shared edges
+    split: bool = False                             # -l given
+    max_len: float = 0.1                            # -l tau
+    angular: bool = True                            # -a (-a- for constant trimming)
+    trim: float = 0.03                              # -t delta
+    out: str | None = None                          # -o
+    same_z: float = 0.03                            # -Z InterSameZ
+    verbose: bool = False                           # -m
+    print_defaults: bool = False                    # -z
+    max_angle_factor: float = 4.0                   # clamp of delta / sin(theta), in delta
+    show_internal: bool = False                     # draw internal (Boolean/tessellation) edges
+    unit_matrix: bool = False                       # data already in view space
+    seed: int | None = None                         # random decorations
+    illustrt_attrs: bool = True                     # act on IllustrtShadeBG, waves, NoProcess
+
+
+@dataclass
+class Irit2psOptions:
+    """irit2ps's settings."""
+
+    size: float = DEFAULT_SIZE                      # -s
+    isolines: tuple[int, int, int] = (10, 10, 10)   # -I
+    poly_opti: int = 0                              # -f opt n|tol
+    samples: float = 32.0
+    draw_mesh: bool = False                         # -M
+    width: float = -1.0                             # -W (negative: a factor of the default)
+    widen: tuple[float, float] | None = None        # -w len width
+    background: tuple[int, int, int] | None = None  # -b r g b (0..255)
+    clip: tuple[float, float, float, float] | None = None  # -B x1 y1 x2 y2
+    color: bool = False                             # -c
+    show_internal: bool = False                     # -i
+    out: str | None = None                          # -o
+    depth_width: bool = False                       # -d
+    depth_gray: bool = False                        # -D
+    depth_range: tuple[float, float] | None = None  # zmin zmax of -d / -D
+    point_type: str = "f"                           # -p h|f|c size
+    point_size: float = DEFAULT_POINT_SIZE
+    unit_matrix: bool = False                       # -u
+    print_defaults: bool = False                    # -z
+    verbose: bool = False
+
+    @property
+    def depth_cue(self) -> bool:
+        return self.depth_width or self.depth_gray
+
+    def line_width(self) -> float:
+        """The default line width: -W value, or a factor of 0.004 when -W is negative."""
+        return self.width if self.width > 0 else -self.width * DEFAULT_WIDTH
+
+
+# flag tables: letter -> (field, kind, arity); kinds below ----------------------------
+_ILLUSTRT = {
+    "I": ("isolines", "iso", 1), "f": ("poly_opti", "opti", 2), "s": ("sort", "bool", 0),
+    "M": ("draw_mesh", "bool", 0), "P": ("draw_surface", "bool", 0),
+    "p": ("vertex_points", "bool", 0), "O": ("open_polys", "bool", 0),
+    "l": ("max_len", "split", 1), "a": ("angular", "bool", 0), "t": ("trim", "nonneg", 1),
+    "o": ("out", "str", 1), "Z": ("same_z", "nonneg", 1), "m": ("verbose", "bool", 0),
+    "z": ("print_defaults", "bool", 0),
+}
+_IRIT2PS = {
+    "s": ("size", "pos", 1), "I": ("isolines", "iso", 1), "f": ("poly_opti", "opti", 2),
+    "F": (None, "skip2", 2), "M": ("draw_mesh", "bool", 0), "W": ("width", "num", 1),
+    "w": ("widen", "widen", 2), "b": ("background", "rgb", 3), "B": ("clip", "box", 4),
+    "c": ("color", "bool", 0), "i": ("show_internal", "bool", 0), "o": ("out", "str", 1),
+    "d": ("depth_width", "depth", 0), "D": ("depth_gray", "depth", 0),
+    "p": ("point_type", "point", 2), "u": ("unit_matrix", "bool", 0),
+    "z": ("print_defaults", "bool", 0), "m": ("verbose", "bool", 0),
+}
+
+
+def _num(prog: str, flag: str, s: str) -> float:
+    try:
+        v = float(s)
+    except ValueError:
+        raise UsageError(f"{prog}: -{flag} expects a number, got {s!r}") from None
+    if v != v or v in (float("inf"), float("-inf")):
+        raise UsageError(f"{prog}: -{flag} expects a finite number, got {s!r}")
+    return v
+
+
+def _is_number(s: str) -> bool:
+    try:
+        float(s)
+        return True
+    except ValueError:
+        return False
+
+
+def _parse_iso(prog: str, s: str) -> tuple[int, int, int]:
+    parts = s.split(":")
+    try:
+        vals = [int(p) for p in parts]
+    except ValueError:
+        raise UsageError(f"{prog}: -I expects u[:v[:w]] isoline counts, got {s!r}") from None
+    if not 1 <= len(vals) <= 3 or any(v < 0 for v in vals):
+        raise UsageError(f"{prog}: -I expects u[:v[:w]] isoline counts, got {s!r}")
+    if len(vals) == 1:
+        vals = vals * 3
+    elif len(vals) == 2:
+        vals = [vals[0], vals[1], vals[0]]
+    return (vals[0], vals[1], vals[2])
+
+
+def _parse(prog: str, argv: list[str], table: dict, opts: Any) -> list[str]:
+    files: list[str] = []
+    i = 0
+    n = len(argv)
+
+    def need(k: int, flag: str) -> list[str]:
+        nonlocal i
+        if i + k > n:
+            raise UsageError(f"{prog}: -{flag} expects {k} argument{'s' if k > 1 else ''}")
+        vals = argv[i:i + k]
+        i += k
+        return vals
+
+    while i < n:
+        a = argv[i]
+        i += 1
+        if a == "-" or not a.startswith("-") or (len(a) > 1 and _is_number(a)):
+            files.append(a)
+            continue
+        letter, rest = a[1:2], a[2:]
+        if letter not in table or rest not in ("", "-"):
+            raise UsageError(f"{prog}: unknown flag {a!r} (try -z for the list)")
+        name, kind, arity = table[letter]
+        off = rest == "-"
+        if off and kind not in ("bool", "depth"):
+            raise UsageError(f"{prog}: flag -{letter} cannot be turned off with '-'")
+        if kind == "bool":
+            setattr(opts, name, not off)
+        elif kind == "iso":
+            opts.isolines = _parse_iso(prog, need(1, letter)[0])
+        elif kind == "opti":
+            o, v = need(2, letter)
+            opt = _num(prog, letter, o)
+            val = _num(prog, letter, v)
+            if opt not in (0, 1, 2) or val <= 0:
+                raise UsageError(f"{prog}: -f expects 'opt n|tol' with opt 0..2 and n|tol > 0")
+            opts.poly_opti, opts.samples = int(opt), val
+        elif kind == "skip2":
+            o, v = need(2, letter)
+            _num(prog, letter, o)
+            _num(prog, letter, v)
+        elif kind == "split":
+            v = _num(prog, letter, need(1, letter)[0])
+            if v <= 0:
+                raise UsageError(f"{prog}: -l expects a positive length")
+            opts.split, opts.max_len = True, v
+        elif kind in ("nonneg", "pos", "num"):
+            v = _num(prog, letter, need(1, letter)[0])
+            if (kind == "nonneg" and v < 0) or (kind == "pos" and v <= 0):
+                raise UsageError(f"{prog}: -{letter} expects a {'positive' if kind == 'pos' else 'non-negative'} number")
+            if kind == "num" and v == 0:
+                raise UsageError(f"{prog}: -{letter} expects a non-zero width")
+            setattr(opts, name, v)
+        elif kind == "str":
+            setattr(opts, name, need(1, letter)[0])
+        elif kind == "widen":
+            ln, w = (_num(prog, letter, s) for s in need(2, letter))
+            if ln <= 0 or w <= 0:
+                raise UsageError(f"{prog}: -w expects a positive length and width factor")
+            opts.widen = (ln, w)
+        elif kind == "rgb":
+            vals = [_num(prog, letter, s) for s in need(3, letter)]
+            if any(v < 0 or v > 255 for v in vals):
+                raise UsageError(f"{prog}: -b expects three integers 0..255")
+            opts.background = tuple(int(v) for v in vals)
+        elif kind == "box":
+            vals = [_num(prog, letter, s) for s in need(4, letter)]
+            if vals[0] >= vals[2] or vals[1] >= vals[3]:
+                raise UsageError(f"{prog}: -B expects x1 y1 x2 y2 with x1 < x2 and y1 < y2")
+            opts.clip = tuple(vals)
+        elif kind == "depth":
+            setattr(opts, name, not off)
+            # optional zmin zmax: two numbers right after the flag
+            if not off and i < n and _is_number(argv[i]):
+                if i + 1 >= n or not _is_number(argv[i + 1]):
+                    raise UsageError(f"{prog}: -{letter} expects no argument or 'zmin zmax'")
+                zmin, zmax = _num(prog, letter, argv[i]), _num(prog, letter, argv[i + 1])
+                i += 2
+                opts.depth_range = (zmin, zmax) if zmin != zmax else None
+        elif kind == "point":
+            t, s = need(2, letter)
+            if t.lower() not in ("h", "f", "c"):
+                raise UsageError(f"{prog}: -p expects h|f|c and a size, got {t!r}")
+            v = _num(prog, letter, s)
+            opts.point_type, opts.point_size = t.lower(), abs(v)
+    return files
+
+
+def parse_illustrt(argv: list[str]) -> tuple[IllustrtOptions, list[str]]:
+    """illustrt flags and the file arguments."""
+    opts = IllustrtOptions()
+    files = _parse("illustrt", list(argv), _ILLUSTRT, opts)
+    return opts, files
+
+
+def parse_irit2ps(argv: list[str]) -> tuple[Irit2psOptions, list[str]]:
+    """irit2ps flags and the file arguments."""
+    opts = Irit2psOptions()
+    files = _parse("irit2ps", list(argv), _IRIT2PS, opts)
+    if opts.depth_width and opts.depth_gray:
+        raise UsageError("irit2ps: only one of -d or -D at once")
+    if opts.widen is not None and not opts.depth_cue:
+        raise UsageError("irit2ps: -w needs -d or -D as well")
+    return opts, files
+
+
+def split_flags(text: str, prog: str) -> list[str]:
+    """A flag string as given to illustrate() or --illustrt / --irit2ps."""
+    try:
+        return shlex.split(text)
+    except ValueError as e:
+        raise UsageError(f"{prog}: cannot split flags {text!r}: {e}") from None
+
+
+def describe(opts: Any) -> str:
+    """The settings, one per line, for -z."""
+    return "\n".join(f"  {f.name:16s} = {getattr(opts, f.name)!r}" for f in fields(opts))

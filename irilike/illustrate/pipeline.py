@@ -1,0 +1,182 @@
+"""The illustration stages glued together, with per-stage timing and counts.
+
+illustrt:  scene (Algorithm 1) -> view -> halo (Algorithm 3) -> [hidden lines]
+           -> split (Algorithm 2) -> + decorations -> Z sort -> draw list
+irit2ps:   draw list -> styles -> PostScript / SVG
+
+``illustrt_stage`` and ``irit2ps_stage`` are the two filters; ``render`` runs
+both in one process on model objects (the `illustrate` built-in and the
+`irilike illustrate` command).
+"""
+from __future__ import annotations
+
+import sys
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..lang.errors import IritError
+from .halo import HaloStats, halo
+from .options import IllustrtOptions, Irit2psOptions
+from .polylines import FLAG_POINT, PolylineSet, concat
+from .scene import build_scene
+from .split_sort import sort_by_depth, split_long
+from .style import style_drawing
+from .styletable import StyleTable
+from .view import scene_matrix
+
+
+OUTPUT_DECIMALS = 7
+
+
+@dataclass
+class Report:
+    """Stage times (seconds) and counts, printed by -m."""
+
+    times: list[tuple[str, float]] = field(default_factory=list)
+    counts: dict[str, int] = field(default_factory=dict)
+    progress: Any = None        # a terminal stream: a stage bar once a run passes 2 s
+    started: float = field(default_factory=time.perf_counter)
+    _shown: bool = False
+
+    STAGES = ("scene", "halo", "split", "sort", "style", "write")
+
+    def stage(self, name: str, t0: float) -> float:
+        t = time.perf_counter()
+        self.times.append((name, t - t0))
+        if self.progress is not None and t - self.started > 2.0:
+            done = [n for n, _ in self.times]
+            k = len(done)
+            bar = "#" * k + "." * max(0, len(self.STAGES) - k)
+            self.progress.write(f"\r[{bar}] {name:6s} done, {t - self.started:6.1f} s ")
+            self.progress.flush()
+            self._shown = True
+        return t
+
+    def finish(self) -> None:
+        if self._shown and self.progress is not None:
+            self.progress.write("\n")
+            self.progress.flush()
+
+    def text(self) -> str:
+        lines = [f"  {name:10s} {sec * 1000:9.1f} ms" for name, sec in self.times]
+        total = sum(s for _, s in self.times)
+        lines.append(f"  {'total':10s} {total * 1000:9.1f} ms")
+        lines.append("  " + ", ".join(f"{k} {v}" for k, v in self.counts.items()))
+        return "\n".join(lines)
+
+
+@dataclass
+class Drawing:
+    """The illustrt result: records in drawing order (view space) and their styles."""
+
+    ps: PolylineSet
+    styles: StyleTable
+
+
+def hidden_lines(ps: PolylineSet, mode: str | None) -> PolylineSet:
+    """Stage 4 (hidden-line removal): a later issue; a clear error until then."""
+    if mode is None:
+        return ps
+    raise IritError("hidden-line removal is not supported yet")
+
+
+def illustrt_stage(value: Any, opts: IllustrtOptions, default_view: np.ndarray | None = None,
+                   report: Report | None = None, hidden: str | None = None,
+                   rng: np.random.Generator | None = None) -> Drawing:
+    """Algorithms 1, 3 and 2 on a scene: the processed, ordered draw list."""
+    rep = report if report is not None else Report()
+    t = time.perf_counter()
+    m = scene_matrix(value, default_view, unit=opts.unit_matrix)
+    sc = build_scene(value, opts, m, rng)
+    main = sc.main
+    rep.counts["objects"] = sc.counts.get("objects", 0)
+    rep.counts["polylines"] = int(np.sum(main.is_line()))
+    t = rep.stage("scene", t)
+    stats = HaloStats()
+    if opts.trim > 0:
+        obj_delta = sc.styles.array("halo", np.nan)
+        main = halo(main, opts.trim, opts.angular, opts.same_z, opts.max_angle_factor,
+                    obj_delta, stats)
+    else:
+        stats.segments = main.n_segments()
+    rep.counts["segments"] = stats.segments
+    rep.counts["crossings"] = stats.crossings
+    rep.counts["valid"] = stats.valid
+    rep.counts["trimmed"] = stats.trimmed_polylines
+    rep.counts["vanished"] = stats.vanished
+    t = rep.stage("halo", t)
+    if hidden is None:
+        asked = [s.hidden for s in sc.styles.styles if s.hidden is not None]
+        hidden = asked[0] if asked else None
+    main = hidden_lines(main, hidden)
+    if opts.split:
+        main = split_long(main, opts.max_len)
+        t = rep.stage("split", t)
+    main = concat([main, sc.waves])
+    if opts.sort:
+        main = sort_by_depth(main)
+        t = rep.stage("sort", t)
+    ps = concat([sc.pre, main, sc.post])
+    # fix the result's precision (1e-7 of the unit square, far below what a printer
+    # resolves): the data file then holds short exact numbers, so the pipe through a
+    # file draws exactly what the one-process path draws, and writes fast
+    ps = ps.with_points(np.round(ps.points, OUTPUT_DECIMALS))
+    rep.counts["pieces"] = ps.n_segments()
+    rep.counts["points"] = int(np.sum((ps.flags & FLAG_POINT) != 0))
+    return Drawing(ps, sc.styles)
+
+
+def irit2ps_scene(value: Any, opts: Irit2psOptions, default_view: np.ndarray | None = None,
+                  report: Report | None = None) -> Drawing:
+    """irit2ps on its own: any data to a draw list (no haloing, splitting or sorting)."""
+    rep = report if report is not None else Report()
+    t = time.perf_counter()
+    io = IllustrtOptions(isolines=opts.isolines, poly_opti=opts.poly_opti, samples=opts.samples,
+                         draw_mesh=opts.draw_mesh, open_polys=True,
+                         show_internal=opts.show_internal, unit_matrix=opts.unit_matrix,
+                         illustrt_attrs=False)
+    m = scene_matrix(value, default_view, unit=opts.unit_matrix)
+    sc = build_scene(value, io, m)
+    ps = concat([sc.pre, sc.main, sc.waves, sc.post])
+    rep.counts["polylines"] = int(np.sum(ps.is_line()))
+    rep.counts["segments"] = ps.n_segments()
+    rep.stage("read", t)
+    return Drawing(ps, sc.styles)
+
+
+def irit2ps_stage(d: Drawing, opts: Irit2psOptions, out: str | None, title: str,
+                  report: Report | None = None) -> int:
+    """Style and write a draw list; the file type follows the name (.svg or PostScript)."""
+    rep = report if report is not None else Report()
+    t = time.perf_counter()
+    st = style_drawing(d.ps, d.styles, opts)
+    t = rep.stage("style", t)
+    if out is not None and out.lower().endswith(".svg"):
+        from .svg import write_svg
+        size = write_svg(st, out, title)
+    else:
+        from .postscript import write_postscript
+        size = write_postscript(st, out, title)
+    rep.stage("write", t)
+    rep.counts["bytes"] = size
+    return size
+
+
+def render(value: Any, out: str | None, iopts: IllustrtOptions, popts: Irit2psOptions,
+           default_view: np.ndarray | None = None, title: str = "irilike",
+           verbose: bool = False, err: Any = None, rng: np.random.Generator | None = None
+           ) -> Report:
+    """Both filters in one process: the same drawing as the pipe, without the text round trip."""
+    rep = Report()
+    stream = err if err is not None else sys.stderr
+    if getattr(stream, "isatty", lambda: False)():
+        rep.progress = stream
+    d = illustrt_stage(value, iopts, default_view, rep, rng=rng)
+    irit2ps_stage(d, popts, out, title, rep)
+    rep.finish()
+    if verbose or iopts.verbose or popts.verbose:
+        print(rep.text(), file=err if err is not None else sys.stderr)
+    return rep

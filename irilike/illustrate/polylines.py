@@ -1,0 +1,146 @@
+"""PolylineSet: the struct-of-arrays line data every illustration stage passes on.
+
+A set holds M records over N points: record i is ``points[offsets[i]:offsets[i+1]]``.
+A record is a polyline (two or more points), a single point (``FLAG_POINT``), or
+a filled polygon (``FLAG_FILL``, drawn as a closed filled area).  Per-record
+arrays: ``obj`` (index into the scene's style table) and ``flags`` (bits below).
+Record order is drawing order.  Stages never modify a set in place.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+FLAG_TRIM_START = 1   # the record's first point is a new end made by haloing
+FLAG_TRIM_END = 2     # the record's last point is a new end made by haloing
+FLAG_POINT = 4        # a single point decoration (vertex point)
+FLAG_FILL = 8         # a closed polygon drawn filled (IllustrtShadeBG)
+FLAG_NOPROCESS = 16   # passes through haloing, splitting and sorting untouched
+
+_EMPTY3 = np.zeros((0, 3))
+
+
+@dataclass(frozen=True, slots=True)
+class PolylineSet:
+    """Records of points with per-record object index and flags."""
+
+    points: np.ndarray   # (N, 3) float64
+    offsets: np.ndarray  # (M + 1,) int64
+    obj: np.ndarray      # (M,) int32
+    flags: np.ndarray    # (M,) uint8
+
+    @staticmethod
+    def empty() -> "PolylineSet":
+        return PolylineSet(_EMPTY3, np.zeros(1, np.int64), np.zeros(0, np.int32),
+                           np.zeros(0, np.uint8))
+
+    @staticmethod
+    def from_records(records: list[np.ndarray], obj: int | list[int] = 0,
+                     flags: int | list[int] = 0) -> "PolylineSet":
+        """Build from a list of (k, 3) arrays (a convenience for tests and small inputs)."""
+        recs = [np.asarray(r, dtype=np.float64).reshape(-1, 3) for r in records]
+        counts = np.array([len(r) for r in recs], dtype=np.int64)
+        offsets = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+        pts = np.concatenate(recs) if recs else _EMPTY3
+        m = len(recs)
+        o = np.broadcast_to(np.asarray(obj, dtype=np.int32), (m,)).copy()
+        f = np.broadcast_to(np.asarray(flags, dtype=np.uint8), (m,)).copy()
+        return PolylineSet(pts, offsets, o, f)
+
+    @staticmethod
+    def from_csr(points: np.ndarray, offsets: np.ndarray, obj: int | np.ndarray = 0,
+                 flags: int | np.ndarray = 0) -> "PolylineSet":
+        offsets = np.asarray(offsets, dtype=np.int64)
+        m = len(offsets) - 1
+        o = np.broadcast_to(np.asarray(obj, dtype=np.int32), (m,)).copy()
+        f = np.broadcast_to(np.asarray(flags, dtype=np.uint8), (m,)).copy()
+        return PolylineSet(np.asarray(points, dtype=np.float64).reshape(-1, 3), offsets, o, f)
+
+    # sizes -------------------------------------------------------------------
+    @property
+    def n_records(self) -> int:
+        return len(self.offsets) - 1
+
+    @property
+    def n_points(self) -> int:
+        return len(self.points)
+
+    def counts(self) -> np.ndarray:
+        return np.diff(self.offsets)
+
+    def record(self, i: int) -> np.ndarray:
+        return self.points[self.offsets[i]:self.offsets[i + 1]]
+
+    def is_line(self) -> np.ndarray:
+        """Per record: a polyline (not a point, not a fill)."""
+        return (self.flags & (FLAG_POINT | FLAG_FILL)) == 0
+
+    # segments ----------------------------------------------------------------
+    def segment_starts(self, mask: np.ndarray | None = None) -> np.ndarray:
+        """Index of the first point of every segment of the line records (or of ``mask``)."""
+        counts = self.counts()
+        ok = self.is_line() if mask is None else mask
+        nseg = np.where(ok, np.maximum(counts - 1, 0), 0)
+        rec = np.repeat(np.arange(self.n_records), nseg)
+        first = np.cumsum(nseg) - nseg
+        local = np.arange(len(rec)) - np.repeat(first, nseg)
+        return self.offsets[:-1][rec] + local
+
+    def segment_records(self, mask: np.ndarray | None = None) -> np.ndarray:
+        counts = self.counts()
+        ok = self.is_line() if mask is None else mask
+        nseg = np.where(ok, np.maximum(counts - 1, 0), 0)
+        return np.repeat(np.arange(self.n_records), nseg)
+
+    def n_segments(self) -> int:
+        counts = self.counts()
+        return int(np.sum(np.where(self.is_line(), np.maximum(counts - 1, 0), 0)))
+
+    # selection and joining ------------------------------------------------------
+    def take(self, idx: np.ndarray) -> "PolylineSet":
+        """The records ``idx`` in that order (a new set)."""
+        idx = np.asarray(idx, dtype=np.int64)
+        counts = self.counts()[idx]
+        new_off = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+        starts = self.offsets[:-1][idx]
+        pidx = np.repeat(starts - new_off[:-1], counts) + np.arange(new_off[-1])
+        return PolylineSet(self.points[pidx], new_off, self.obj[idx], self.flags[idx])
+
+    def select(self, mask: np.ndarray) -> "PolylineSet":
+        return self.take(np.flatnonzero(mask))
+
+    def with_flags(self, flags: np.ndarray) -> "PolylineSet":
+        return PolylineSet(self.points, self.offsets, self.obj, np.asarray(flags, np.uint8))
+
+    def with_points(self, points: np.ndarray) -> "PolylineSet":
+        return PolylineSet(np.asarray(points, np.float64), self.offsets, self.obj, self.flags)
+
+
+def concat(sets: list[PolylineSet]) -> PolylineSet:
+    """Records of all sets, in order."""
+    sets = [s for s in sets if s.n_records > 0]
+    if not sets:
+        return PolylineSet.empty()
+    if len(sets) == 1:
+        return sets[0]
+    pts = np.concatenate([s.points for s in sets])
+    base = np.cumsum([0] + [s.n_points for s in sets[:-1]])
+    offs = np.concatenate([sets[0].offsets[:1]] + [s.offsets[1:] + b for s, b in zip(sets, base)])
+    return PolylineSet(pts, offs.astype(np.int64), np.concatenate([s.obj for s in sets]),
+                       np.concatenate([s.flags for s in sets]))
+
+
+def arc_lengths_2d(ps: PolylineSet) -> np.ndarray:
+    """Per point: the projected (xy) arc length from its record's first point."""
+    if ps.n_points == 0:
+        return np.zeros(0)
+    d = np.zeros(ps.n_points)
+    seg = np.hypot(np.diff(ps.points[:, 0]), np.diff(ps.points[:, 1]))
+    d[1:] = seg
+    # zero the step into each record's first point, then cumulative sums per record
+    d[ps.offsets[:-1][ps.counts() > 0]] = 0.0
+    c = np.cumsum(d)
+    counts = ps.counts()
+    base = np.repeat(c[np.minimum(ps.offsets[:-1], ps.n_points - 1)], counts)
+    return c - base

@@ -1,0 +1,332 @@
+"""Algorithm 1: a scene (value tree) to polylines in view space.
+
+Polygonal objects give the boundary of each polygon, every shared edge once
+(both copies with ``open_polys``); polylines and points pass as they are;
+curves are sampled and surfaces give isocurves in both directions.  Objects
+with ``IllustrtNoProcess`` skip the later stages (<= 0 drawn first, > 0
+last); ``IllustrtShadeBG`` adds a grey copy drawn behind everything.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..lang.errors import IritError
+from ..model.geom import POINTS, POLYGONS, POLYLINES, Curve, PolyObj, Surface
+from ..model.values import CtlPt, IritList, Matrix, Point, Vector, ptype_dim, ptype_rational, walk
+from .decorations import object_decorations
+from .options import IllustrtOptions
+from .polylines import (FLAG_FILL, FLAG_NOPROCESS, FLAG_POINT, FLAG_TRIM_END,
+                        FLAG_TRIM_START, PolylineSet, concat)
+from .styletable import ObjStyle, StyleTable, style_from_attrs
+from .view import to_view
+
+
+@dataclass
+class Scene:
+    """Polylines in view space, in four drawing groups, and the style table."""
+
+    pre: PolylineSet       # no-process (<= 0) and shaded backgrounds: drawn first
+    main: PolylineSet      # haloed, split and sorted
+    waves: PolylineSet     # decorations: sorted with the main set, not trimmed or split
+    post: PolylineSet      # no-process (> 0): drawn last
+    styles: StyleTable
+    matrix: np.ndarray
+    counts: dict = field(default_factory=dict)
+
+
+# polygon boundaries ------------------------------------------------------------------
+def _vertex_ids(verts: np.ndarray) -> np.ndarray:
+    """Ids equal for coincident vertices (the paper's unique vertex enumeration)."""
+    if len(verts) == 0:
+        return np.zeros(0, np.int64)
+    q = np.round(verts, 9) + 0.0  # +0.0 folds -0.0 into 0.0
+    _, inv = np.unique(q, axis=0, return_inverse=True)
+    return inv.reshape(-1).astype(np.int64)
+
+
+def polygon_boundaries(p: PolyObj, open_polys: bool = False,
+                       show_internal: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """Boundaries of a polygonal object as polylines, shared edges once.
+
+    Runs of consecutive kept edges of a polygon become one polyline (closed when
+    the whole boundary is kept).  Returns (points (P, 3), offsets (R + 1,)).
+    """
+    counts = p.counts()
+    good = counts >= 2
+    if not np.all(good):
+        p = PolyObj(POLYGONS, p.verts, *_keep_records(p, good),
+                    internal=None if p.internal is None else p.internal[_corner_mask(p, good)])
+        counts = p.counts()
+    k = len(p.index)
+    if k == 0:
+        return np.zeros((0, 3)), np.zeros(1, np.int64)
+    m = len(counts)
+    rec = np.repeat(np.arange(m), counts)
+    start = p.offsets[:-1][rec]
+    cnt = counts[rec]
+    pos = np.arange(k) - start
+    nxt = start + (pos + 1) % cnt
+    ids = _vertex_ids(p.verts)[p.index]
+    a, b = ids, ids[nxt]
+    kept = a != b
+    lo, hi = np.minimum(a, b), np.maximum(a, b)
+    key = lo * (int(ids.max()) + 1) + hi
+    if not show_internal and p.internal is not None and np.any(p.internal):
+        # an edge is internal when any of its copies says so
+        kept &= ~np.isin(key, key[p.internal])
+    if not open_polys:
+        _, first = np.unique(np.where(kept, key, -1 - np.arange(k)), return_index=True)
+        once = np.zeros(k, dtype=bool)
+        once[first] = True
+        kept &= once
+    # rotate every polygon to start just after its first dropped edge, so that a
+    # run never wraps around the polygon's first corner
+    big = np.where(~kept, pos, cnt)
+    first_bad = np.minimum.reduceat(big, p.offsets[:-1])
+    shift = np.where(first_bad >= counts, 0, first_bad + 1)
+    order = start + (pos + shift[rec]) % cnt
+    kr = kept[order]
+    prev = np.concatenate([[False], kr[:-1]])
+    prev[pos == 0] = False
+    run_start = kr & ~prev
+    nxt_k = np.concatenate([kr[1:], [False]])
+    nxt_k[pos == cnt - 1] = False
+    run_end = kr & ~nxt_k
+    e = np.flatnonzero(kr)
+    if len(e) == 0:
+        return np.zeros((0, 3)), np.zeros(1, np.int64)
+    run_id = np.cumsum(run_start)[e] - 1
+    n_runs = int(run_start.sum())
+    out_pos = np.arange(len(e)) + run_id
+    total = len(e) + n_runs
+    vidx = np.empty(total, dtype=np.int64)
+    vidx[out_pos] = p.index[order[e]]
+    last = run_end[e]
+    vidx[out_pos[last] + 1] = p.index[nxt[order[e[last]]]]
+    run_len = np.bincount(run_id, minlength=n_runs) + 1
+    offsets = np.concatenate([[0], np.cumsum(run_len)]).astype(np.int64)
+    return p.verts[vidx], offsets
+
+
+def _corner_mask(p: PolyObj, good: np.ndarray) -> np.ndarray:
+    return np.repeat(good, p.counts())
+
+
+def _keep_records(p: PolyObj, good: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    counts = p.counts()[good]
+    return np.concatenate([[0], np.cumsum(counts)]), p.index[_corner_mask(p, good)]
+
+
+# freeforms -------------------------------------------------------------------------
+def _tess():
+    try:
+        from ..geom import tessellate
+    except ImportError:
+        raise IritError("illustrating curves and surfaces is not supported yet "
+                        "(irilike.geom.tessellate is missing)") from None
+    return tessellate
+
+
+def _euclid(ptype: str, c: np.ndarray) -> np.ndarray:
+    c = c.reshape(-1, c.shape[-1])
+    dim = min(ptype_dim(ptype), 3)
+    out = np.zeros((len(c), 3))
+    if ptype_rational(ptype):
+        w = np.where(c[:, :1] == 0, 1.0, c[:, :1])
+        out[:, :dim] = c[:, 1:1 + dim] / w
+    else:
+        out[:, :dim] = c[:, :dim]
+    return out
+
+
+def _relative(attrs: dict, key: str) -> float | None:
+    item = attrs.get(key)
+    if item is None:
+        return None
+    try:
+        v = float(item[1])
+    except (TypeError, ValueError):
+        raise IritError(f"attribute {item[0]} must be a number") from None
+    if not np.isfinite(v) or v <= 0:
+        raise IritError(f"attribute {item[0]} must be a positive number")
+    return v
+
+
+def curve_polylines(crv: Curve, opts: Any, attrs: dict) -> tuple[np.ndarray, np.ndarray]:
+    """A curve sampled (uniform n samples, or adaptive to a tolerance), control polygon on -M."""
+    recs = []
+    res = _relative(attrs, "crv_resolution") or 1.0
+    if opts.draw_surface:
+        t = _tess()
+        if opts.poly_opti == 0:
+            recs.append(np.asarray(t.sample_curve(crv, max(2, int(opts.samples * res))), float))
+        else:
+            recs.append(np.asarray(t.curve_polyline_adaptive(crv, opts.samples / res), float))
+    if opts.draw_mesh:
+        recs.append(_euclid(crv.ptype, crv.ctlpts))
+    return _stack(recs)
+
+
+def surface_polylines(srf: Surface, opts: Any, attrs: dict) -> tuple[np.ndarray, np.ndarray]:
+    """Isocurves in both directions (-I, scaled by num_of_isolines); control mesh on -M."""
+    pts_list, off_list = [], []
+    if opts.draw_surface:
+        rel = _relative(attrs, "num_of_isolines") or 1.0
+        res = _relative(attrs, "crv_resolution") or 1.0
+        nu = max(2, int(opts.isolines[0] * rel))
+        nv = max(2, int(opts.isolines[1] * rel))
+        ns = max(2, int(opts.samples * res)) if opts.poly_opti == 0 else 32
+        pts, off = _tess().surface_isocurves(srf, nu, nv, ns)
+        pts_list.append(np.asarray(pts, float).reshape(-1, 3))
+        off_list.append(np.asarray(off, np.int64))
+    if opts.draw_mesh:
+        nv_, nu_, _ = srf.ctlpts.shape
+        grid = _euclid(srf.ptype, srf.ctlpts).reshape(nv_, nu_, 3)
+        rows = [grid[j] for j in range(nv_)] + [grid[:, i] for i in range(nu_)]
+        p, o = _stack(rows)
+        pts_list.append(p)
+        off_list.append(o)
+    return _merge_csr(pts_list, off_list)
+
+
+def _stack(recs: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    recs = [r.reshape(-1, 3) for r in recs if len(r) >= 1]
+    if not recs:
+        return np.zeros((0, 3)), np.zeros(1, np.int64)
+    counts = [len(r) for r in recs]
+    return np.concatenate(recs), np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+
+
+def _merge_csr(pts: list[np.ndarray], offs: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    if not pts:
+        return np.zeros((0, 3)), np.zeros(1, np.int64)
+    base = np.cumsum([0] + [len(p) for p in pts[:-1]])
+    return (np.concatenate(pts),
+            np.concatenate([offs[0][:1]] + [o[1:] + b for o, b in zip(offs, base)]).astype(np.int64))
+
+
+# the scene --------------------------------------------------------------------------
+def leaf_polylines(leaf: Any, attrs: dict, opts: Any) -> tuple[np.ndarray, np.ndarray, bool]:
+    """(points, offsets, is_points) of one leaf in object space; None for non-geometry."""
+    if isinstance(leaf, PolyObj):
+        if leaf.kind == POLYGONS:
+            p, o = polygon_boundaries(leaf, opts.open_polys, opts.show_internal)
+            return p, o, False
+        if leaf.kind == POINTS:
+            v = leaf.verts[leaf.index]
+            return v, np.arange(len(v) + 1, dtype=np.int64), True
+        return leaf.verts[leaf.index], leaf.offsets.copy(), False
+    if isinstance(leaf, Curve):
+        p, o = curve_polylines(leaf, opts, attrs)
+        return p, o, False
+    if isinstance(leaf, Surface):
+        p, o = surface_polylines(leaf, opts, attrs)
+        return p, o, False
+    if isinstance(leaf, (Point, Vector)):
+        return leaf.xyz[None].copy(), np.array([0, 1], np.int64), True
+    if isinstance(leaf, CtlPt):
+        return _euclid(leaf.ptype, leaf.coords[None]), np.array([0, 1], np.int64), True
+    return None  # type: ignore[return-value]
+
+
+def _widen_flags(leaf: PolyObj) -> np.ndarray:
+    """Trimmed-end flags of polylines read back from a data file ("widenend" 1 start, 2 end)."""
+    flags = np.zeros(leaf.n_records, dtype=np.uint8)
+    for r, ra in (leaf.rec_attrs or {}).items():
+        item = ra.get("widenend")
+        if item is None or not 0 <= r < len(flags):
+            continue
+        try:
+            bits = int(float(item[1]))
+        except (TypeError, ValueError):
+            continue
+        flags[r] = (FLAG_TRIM_START if bits & 1 else 0) | (FLAG_TRIM_END if bits & 2 else 0)
+    return flags
+
+
+def _vertex_points(leaf: Any) -> np.ndarray:
+    """Distinct vertices of a polygonal or polyline object (for -p)."""
+    if not isinstance(leaf, PolyObj) or len(leaf.index) == 0:
+        return np.zeros((0, 3))
+    v = leaf.verts[leaf.index]
+    keep = np.unique(_vertex_ids(v), return_index=True)[1]
+    return v[np.sort(keep)]
+
+
+def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
+                rng: np.random.Generator | None = None) -> Scene:
+    """Algorithm 1 plus the view transform: the value tree to grouped polylines."""
+    rng = rng if rng is not None else np.random.default_rng(opts.seed if opts.seed is not None else 0)
+    styles = StyleTable()
+    groups: dict[str, list[PolylineSet]] = {"pre": [], "main": [], "waves": [], "post": []}
+    counts = {"objects": 0}
+    for leaf, attrs in walk(value):
+        if isinstance(leaf, (Matrix, float, str)) or leaf is None or isinstance(leaf, IritList):
+            continue
+        got = leaf_polylines(leaf, attrs, opts)
+        if got is None:
+            continue
+        name = getattr(leaf, "name", None)
+        style = style_from_attrs(attrs, name)
+        oi = styles.add(style)
+        counts["objects"] += 1
+        pts, off, is_pts = got
+        flag: Any = FLAG_POINT if is_pts else 0
+        if isinstance(leaf, PolyObj) and leaf.kind == POLYGONS and "fill" in attrs:
+            # a filled polygon object (IRIT's IllustrtShadeBG output) stays filled
+            pts, off, flag = leaf.verts[leaf.index], leaf.offsets, FLAG_FILL
+        elif isinstance(leaf, PolyObj) and leaf.kind == POLYLINES and leaf.rec_attrs:
+            flag = _widen_flags(leaf)
+        vpts = to_view(matrix, pts)
+        act = getattr(opts, "illustrt_attrs", True)
+        nop = attrs.get("illustrtnoprocess") if act else None
+        ps = PolylineSet.from_csr(vpts, off, oi, flag)
+        ps = ps.select(ps.counts() >= (1 if is_pts else 2))
+        if nop is not None:
+            try:
+                first = float(nop[1]) <= 0
+            except (TypeError, ValueError):
+                first = True
+            ps = ps.with_flags(ps.flags | FLAG_NOPROCESS)
+            groups["pre" if first else "post"].append(ps)
+        else:
+            groups["main"].append(ps)
+            if opts.vertex_points and not is_pts:
+                vp = to_view(matrix, _vertex_points(leaf))
+                if len(vp):
+                    groups["main"].append(PolylineSet.from_csr(
+                        vp, np.arange(len(vp) + 1), oi, FLAG_POINT))
+        if not act:
+            continue
+        if style.shade_bg is not None:
+            groups["pre"].insert(0, _shade_copy(leaf, style, styles, vpts, off, matrix, opts))
+        for wp, wo, w in object_decorations(leaf, attrs, name, rng):
+            if len(wp) == 0:
+                continue
+            ws = ObjStyle(name=(name or "") + "_waves", width=w, rgb=style.rgb, gray=style.gray,
+                          attrs={"width": ("width", w)})
+            wi = styles.add(ws)
+            groups["waves"].append(PolylineSet.from_csr(to_view(matrix, wp), wo, wi, 0))
+    sc = Scene(*(concat(groups[k]) for k in ("pre", "main", "waves", "post")), styles=styles,
+               matrix=matrix, counts=counts)
+    return sc
+
+
+def _shade_copy(leaf: Any, style: ObjStyle, styles: StyleTable, vpts: np.ndarray,
+                off: np.ndarray, matrix: np.ndarray, opts: Any) -> PolylineSet:
+    """The IllustrtShadeBG copy: polygons filled (grey g, colour times g), else grey lines."""
+    g = style.shade_bg or 0.0
+    rgb = None if style.rgb is None else tuple(int(min(255, c * g)) for c in style.rgb)
+    bg = ObjStyle(name=style.name, width=style.width, gray=g, rgb=rgb, depth_cue=False,
+                  attrs={k: v for k, v in style.attrs.items() if k != "illustrtshadebg"})
+    bi = styles.add(bg)
+    if isinstance(leaf, Surface):
+        # a freeform's shaded copy: its tessellation, filled
+        leaf = _tess().surface_triangles(leaf, 24)
+    if isinstance(leaf, PolyObj) and leaf.kind == POLYGONS:
+        pts = to_view(matrix, leaf.verts[leaf.index])
+        return PolylineSet.from_csr(pts, leaf.offsets, bi, FLAG_FILL | FLAG_NOPROCESS)
+    return PolylineSet.from_csr(vpts, off, bi, FLAG_NOPROCESS)

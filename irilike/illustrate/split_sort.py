@@ -1,0 +1,99 @@
+"""Algorithm 2: split segments to pieces no longer than tau; Z sort of pieces and points.
+
+Splitting keeps each polyline one record (with more points).  Sorting breaks
+the lines into their pieces, orders pieces and points by the z of their
+middles, farthest (smallest z) first, and joins consecutive pieces that follow
+each other along the same polyline back into one record, so the writer can
+still emit paths.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .polylines import (FLAG_FILL, FLAG_POINT, FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet)
+
+
+def split_long(ps: PolylineSet, tau: float) -> PolylineSet:
+    """Every segment longer than tau becomes ceil(len / tau) equal pieces."""
+    if ps.n_points == 0 or tau <= 0:
+        return ps
+    starts = ps.segment_starts()
+    if len(starts) == 0:
+        return ps
+    seg = ps.points[starts + 1] - ps.points[starts]
+    ln = np.sqrt(np.einsum("ij,ij->i", seg, seg))
+    n = np.maximum(1, np.ceil(ln / tau - 1e-9)).astype(np.int64)
+    if np.all(n == 1):
+        return ps
+    e = np.ones(ps.n_points, dtype=np.int64)
+    e[starts] = n
+    src = np.repeat(np.arange(ps.n_points), e)
+    k = np.arange(int(e.sum())) - np.repeat(np.cumsum(e) - e, e)
+    frac = (k / e[src])[:, None]
+    nxt = np.minimum(src + 1, ps.n_points - 1)
+    pts = ps.points[src] + frac * (ps.points[nxt] - ps.points[src])
+    cum = np.concatenate([[0], np.cumsum(e)]).astype(np.int64)
+    return PolylineSet(pts, cum[ps.offsets], ps.obj, ps.flags)
+
+
+def sort_by_depth(ps: PolylineSet) -> PolylineSet:
+    """Pieces and points ordered by middle z, farthest first; fills keep their place first."""
+    is_line = ps.is_line()
+    starts = ps.segment_starts()
+    srec = ps.segment_records()
+    counts = ps.counts()
+    # the pieces' own trim flags: only a record's first / last piece keeps them
+    first_seg = np.concatenate([[True], srec[1:] != srec[:-1]]) if len(srec) else np.zeros(0, bool)
+    last_seg = np.concatenate([srec[1:] != srec[:-1], [True]]) if len(srec) else np.zeros(0, bool)
+    rf = ps.flags[srec]
+    sflags = (rf & np.uint8(~(FLAG_TRIM_START | FLAG_TRIM_END) & 0xFF))
+    sflags |= np.where(first_seg, rf & FLAG_TRIM_START, 0).astype(np.uint8)
+    sflags |= np.where(last_seg, rf & FLAG_TRIM_END, 0).astype(np.uint8)
+    zseg = 0.5 * (ps.points[starts, 2] + ps.points[starts + 1, 2])
+    prec = np.flatnonzero(ps.flags & FLAG_POINT)
+    zpt = ps.points[ps.offsets[:-1][prec], 2] if len(prec) else np.zeros(0)
+    frec = np.flatnonzero(ps.flags & FLAG_FILL)
+    ns, npt = len(starts), len(prec)
+    z = np.concatenate([zseg, zpt])
+    order = np.argsort(z, kind="stable")
+    is_seg = order < ns
+    # consecutive pieces along the same record join into one record
+    o_seg = np.where(is_seg, order, 0)
+    rec_of = np.where(is_seg, srec[o_seg] if ns else 0, -1)
+    cont = np.zeros(len(order), dtype=bool)
+    if len(order) > 1:
+        cont[1:] = (is_seg[1:] & is_seg[:-1] & (rec_of[1:] == rec_of[:-1])
+                    & (o_seg[1:] == o_seg[:-1] + 1))
+    run = np.cumsum(~cont) - 1
+    n_runs = int(run[-1]) + 1 if len(run) else 0
+    run_first = np.flatnonzero(~cont)
+    run_last = np.append(run_first[1:], len(order)) - 1
+    run_is_seg = is_seg[run_first]
+    run_len = run_last - run_first + 1
+    npts = np.where(run_is_seg, run_len + 1, 1)
+    off = np.concatenate([[0], np.cumsum(npts)]).astype(np.int64)
+    pts = np.empty((off[-1], 3))
+    # segment runs: start point of every piece, then the end point of the last one
+    seg_items = np.flatnonzero(is_seg)
+    pos = off[run[seg_items]] + (seg_items - run_first[run[seg_items]])
+    pts[pos] = ps.points[starts[order[seg_items]]]
+    sr = np.flatnonzero(run_is_seg)
+    pts[off[sr] + run_len[sr]] = ps.points[starts[order[run_last[sr]]] + 1]
+    # point runs (one point each)
+    pr = np.flatnonzero(~run_is_seg)
+    pts[off[pr]] = ps.points[ps.offsets[:-1][prec[order[run_first[pr]] - ns]]]
+    obj = np.empty(n_runs, dtype=np.int32)
+    flags = np.empty(n_runs, dtype=np.uint8)
+    so = order[run_first[sr]]
+    obj[sr] = ps.obj[srec[so]]
+    fl_first = sflags[so] & ~np.uint8(FLAG_TRIM_END)
+    fl_last = sflags[order[run_last[sr]]] & np.uint8(FLAG_TRIM_END)
+    flags[sr] = fl_first | fl_last
+    po = prec[order[run_first[pr]] - ns]
+    obj[pr] = ps.obj[po]
+    flags[pr] = ps.flags[po]
+    out = PolylineSet(pts, off, obj, flags)
+    if len(frec):
+        from .polylines import concat
+        out = concat([ps.take(frec), out])
+    return out

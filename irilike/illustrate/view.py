@@ -1,0 +1,59 @@
+"""The view: which matrices a scene carries and how points go to view space.
+
+View space: x, y in about [-1, 1] map to the page; larger z is nearer the viewer.
+"""
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ..model.values import IritList, Matrix
+
+# IRIT's default isometric view (LANGUAGE.md section 5), row-vector form.
+ISOMETRIC = np.array([[-0.707107, -0.408248, 0.577350, 0.0],
+                      [0.707107, -0.408248, 0.577350, 0.0],
+                      [0.0, 0.816496, 0.577350, 0.0],
+                      [0.0, 0.0, 0.0, 1.0]])
+
+
+def find_view_matrices(value: Any) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """VIEW_MAT and PRSP_MAT matrices found (by name) anywhere in a value tree."""
+    view = prsp = None
+    stack = [value]
+    while stack:
+        v = stack.pop()
+        if isinstance(v, IritList):
+            stack.extend(reversed(v.items))
+        elif isinstance(v, Matrix) and v.name:
+            key = v.name.lower()
+            if key == "view_mat" and view is None:
+                view = v.m
+            elif key == "prsp_mat" and prsp is None:
+                prsp = v.m
+    return view, prsp
+
+
+def scene_matrix(value: Any, default_view: np.ndarray | None = None,
+                 unit: bool = False) -> np.ndarray:
+    """The 4x4 matrix taking the scene to view space: view, then perspective if given."""
+    if unit:
+        return np.eye(4)
+    view, prsp = find_view_matrices(value)
+    if view is None:
+        view = ISOMETRIC if default_view is None else default_view
+    return view @ prsp if prsp is not None else view
+
+
+def to_view(m: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """(N, 3) points through a row-vector 4x4 matrix, divided by w when projective."""
+    if len(pts) == 0:
+        return np.zeros((0, 3))
+    # explicit multiply-adds: a BLAS call on (N, 3) x (3, 4) is slower than this
+    h = pts[:, 0:1] * m[0] + pts[:, 1:2] * m[1] + pts[:, 2:3] * m[2] + m[3]
+    w = h[:, 3:4]
+    if np.all(m[:, 3] == [0.0, 0.0, 0.0, 1.0]):
+        return np.ascontiguousarray(h[:, :3])
+    # a point behind the eye (w <= 0) has no image; keep it finite rather than flipping
+    w = np.where(np.abs(w) < 1e-12, 1e-12, w)
+    return np.ascontiguousarray(h[:, :3] / w)

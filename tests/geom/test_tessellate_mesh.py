@@ -1,0 +1,128 @@
+"""Tessellation contract: sampled curves, isocurves, welded triangle meshes."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import trimesh
+
+from irilike.geom import freeform as ff
+from irilike.geom import nurbs as nb
+from irilike.geom import tessellate as ts
+from irilike.model.geom import Surface
+from irilike.model.transform import rot_axis, transform, translate
+from irilike.model.values import CtlPt
+
+
+def E3(x: float, y: float, z: float) -> CtlPt:
+    return CtlPt("E3", [x, y, z])
+
+
+def torus(R: float = 2.0, r: float = 0.5) -> Surface:
+    c = transform(transform(ff.circle((0, 0, 0), r), rot_axis(0, 90)), translate([R, 0, 0]))
+    return ff.surfrev(c)
+
+
+def as_trimesh(p) -> trimesh.Trimesh:
+    assert p.kind == "polygons" and p.is_triangles()
+    return trimesh.Trimesh(p.verts, p.index.reshape(-1, 3), process=False)
+
+
+@pytest.mark.parametrize("res", [8, 20, 33])
+def test_torus_is_watertight_and_outward(res: int) -> None:
+    m = as_trimesh(ts.surface_triangles(torus(), res))
+    assert m.is_watertight and m.is_winding_consistent
+    exact = 2 * math.pi ** 2 * 2.0 * 0.25
+    assert m.volume > 0 and abs(m.volume - exact) / exact < (0.08 if res == 8 else 0.02)
+    assert m.euler_number == 0
+
+
+def test_closed_surfrev_with_poles_is_watertight() -> None:
+    profile = ff.join_ctlpt(ff.join_ctlpt(ff.join_ctlpt(E3(0, 0, -1), E3(1, 0, -1)), E3(1, 0, 1)),
+                            E3(0, 0, 1))
+    m = as_trimesh(ts.surface_triangles(ff.surfrev(profile), 20))
+    assert m.is_watertight and m.euler_number == 2
+    assert m.volume == pytest.approx(2 * math.pi, rel=0.03)
+    # a sphere from a half circle: poles on the axis
+    half = transform(ff.arc360((0, 0, 0), 1.0, -90, 90), rot_axis(0, 90))
+    s = as_trimesh(ts.surface_triangles(ff.surfrev(half), 20))
+    assert s.is_watertight and s.volume == pytest.approx(4 / 3 * math.pi, rel=0.02)
+
+
+def test_exact_normals_on_a_sphere() -> None:
+    half = transform(ff.arc360((0, 0, 0), 1.0, -90, 90), rot_axis(0, 90))
+    p = ts.surface_triangles(ff.surfrev(half), 16, normals=True)
+    corners = p.verts[p.index]
+    assert p.normals.shape == corners.shape
+    assert np.allclose(np.linalg.norm(p.normals, axis=1), 1, atol=1e-9)
+    # outward unit normal of the unit sphere is the position itself (poles included)
+    assert np.abs(p.normals - corners).max() < 1e-6
+
+
+def test_open_patch_triangles() -> None:
+    rng = np.random.default_rng(0)
+    s = Surface((4, 4), "E3", rng.random((4, 4, 3)))
+    p = ts.surface_triangles(s, 10)
+    per = 5
+    assert len(p.verts) == (per + 1) ** 2 and p.n_records == 2 * per * per
+    m = as_trimesh(p)
+    assert not m.is_watertight and m.is_winding_consistent
+
+
+def test_isocurve_counts_and_seams() -> None:
+    rng = np.random.default_rng(1)
+    patch = Surface((3, 3), "E3", rng.random((3, 3, 3)))
+    pts, off = ts.surface_isocurves(patch, 5, 5, 16)
+    assert len(off) == 11 and pts.shape == (10 * 16, 3) and off.dtype == np.int64
+    # the first constant-u curve is the u = 0 boundary, the last the u = 1 boundary
+    assert np.abs(pts[:16] - nb.surface_grid(patch, [0.0], np.linspace(0, 1, 16))[:, 0]).max() < 1e-12
+    assert np.abs(pts[4 * 16:5 * 16] - nb.surface_grid(patch, [1.0], np.linspace(0, 1, 16))[:, 0]).max() < 1e-12
+    # a torus is closed both ways: the seam isocurve is not doubled
+    pts, off = ts.surface_isocurves(torus(), 4, 3, 12)
+    curves = [pts[off[i]:off[i + 1]] for i in range(len(off) - 1)]
+    assert len(curves) == 7
+    firsts = np.array([c[0] for c in curves[:4]])
+    assert len(np.unique(np.round(firsts, 9), axis=0)) == 4
+
+
+def test_sample_curve_pads_to_3d() -> None:
+    c = ff.cbspline(3, [CtlPt("E2", [0, 0]), CtlPt("E2", [1, 1]), CtlPt("E2", [2, 0])], nb.KV_OPEN)
+    p = ts.sample_curve(c, 7)
+    assert p.shape == (7, 3) and np.all(p[:, 2] == 0)
+    assert np.allclose(p[0], [0, 0, 0]) and np.allclose(p[-1], [2, 0, 0])
+
+
+@pytest.mark.parametrize("tol", [1e-2, 1e-4])
+def test_adaptive_polyline_meets_the_tolerance(tol: float) -> None:
+    c = ff.circle((0, 0, 0), 1.0)
+    p = ts.curve_polyline_adaptive(c, tol)
+    # chord sagitta of a unit circle: 1 - cos(half angle)
+    ang = np.arctan2(p[:, 1], p[:, 0])
+    step = np.abs(np.diff(np.unwrap(ang)))
+    assert np.all(1 - np.cos(step / 2) <= tol * 1.01)
+    assert np.abs(np.linalg.norm(p, axis=1) - 1).max() < 1e-12
+    assert len(p) < 4 * math.pi / math.sqrt(8 * tol) + 20   # not wastefully dense
+
+
+def test_polyline_keeps_corners() -> None:
+    c = ff.join_ctlpt(ff.join_ctlpt(E3(0, 0, 0), E3(1, 0, 0)), E3(1, 1, 0))
+    p = ts.curve_polyline_adaptive(c, 1e-3)
+    assert any(np.allclose(q, [1, 0, 0]) for q in p)
+    f = ts.freeform_polylines(c, 10)
+    assert f.kind == "polylines" and f.n_records == 1
+    assert any(np.allclose(q, [1, 0, 0]) for q in f.verts)
+    s = ts.freeform_polylines(torus(), 20)
+    assert s.n_records == 20
+
+
+def test_million_points_under_a_second() -> None:
+    import time
+    rng = np.random.default_rng(2)
+    patches = [Surface((4, 4), "E3", rng.random((4, 4, 3))) for _ in range(32)]
+    g = np.linspace(0, 1, 180)
+    t = time.perf_counter()
+    total = sum(nb.surface_grid(s, g, g).shape[0] * 180 for s in patches)
+    dt = time.perf_counter() - t
+    assert total == 32 * 180 * 180
+    assert dt < 1.5   # about 0.1 s measured; generous for slow CI machines
