@@ -17,7 +17,8 @@ TYPE_CONSTANTS = {
 }
 COLOR_CONSTANTS = {"BLACK": 0.0, "BLUE": 1.0, "GREEN": 2.0, "CYAN": 3.0, "RED": 4.0,
                    "MAGENTA": 5.0, "YELLOW": 6.0, "WHITE": 7.0}
-GEOM_CONSTANTS = {"BEZIER_TYPE": 1.0, "BSPLINE_TYPE": 2.0, "POWER_TYPE": 3.0}
+# Distinct from the object type numbers above, so coerce(x, POINT_TYPE) is unambiguous.
+GEOM_CONSTANTS = {"BEZIER_TYPE": 1401.0, "BSPLINE_TYPE": 1402.0, "POWER_TYPE": 1403.0}
 
 # Fallbacks used until the freeform library defines its own (it owns these names).
 _FALLBACK_PTYPES = {f"E{i}": float(i) for i in range(1, 10)} | \

@@ -18,8 +18,8 @@ from ..lang import operators as ops
 from ..lang.builtins import ANY, NUM, P, builtin
 from ..lang.errors import IritError
 from ..model.geom import Curve, PolyObj, Surface
-from .constants import GEOM_CONSTANTS, TYPE_CONSTANTS
 from ..model.values import PTYPES, CtlPt, IritList, Point, Vector, ptype_dim, ptype_rational
+from .constants import GEOM_CONSTANTS, TYPE_CONSTANTS
 
 # IRIT numbers its point types E1=1100, P1=1101, E2=1102, ...
 PTYPE_CONSTANTS: dict[str, float] = {
@@ -712,17 +712,9 @@ def _gpolygon(st: Any, obj: Any, normals: float) -> PolyObj:
         else:
             raise IritError(f"gpolygon: expects surfaces, found {getattr(leaf, 'TYPE_NAME', 'number')}",
                             arg=0)
-    if bool(normals) and not all(p.normals is not None for p in parts):
-        parts = [p if p.normals is not None else _no_normals(p) for p in parts]
-    out = _merge(parts, "polygons")
+    out = _merge(parts, "polygons")      # normals kept only when every part has them
     src = obj if not isinstance(obj, IritList) else None
     return _keep(src, out) if src is not None else out
-
-
-def _no_normals(p: PolyObj) -> PolyObj:
-    out = p.copy()
-    out.normals = None
-    return out
 
 
 @builtin("gpolyline", P("freeforms", ANY), P("optimal", NUM, 0.0), group="freeform",

@@ -10,7 +10,25 @@ from irilike.geom import freeform as ff
 from irilike.geom import nurbs as nb
 from irilike.model.geom import Curve, Surface
 
-from test_nurbs_eval import rational_curve, rational_surface
+
+
+def _knots(rng: np.random.Generator, n: int, k: int) -> np.ndarray:
+    inner = np.sort(rng.random(n - k))
+    if n - k >= 2:
+        inner[1] = inner[0]          # a double knot somewhere
+    return np.concatenate([np.zeros(k), inner, np.ones(k)])
+
+
+def rational_curve(rng: np.random.Generator, k: int, n: int) -> Curve:
+    w = rng.uniform(0.3, 2.0, n)
+    raw = np.concatenate([w[:, None], rng.uniform(-2, 2, (n, 3)) * w[:, None]], axis=1)
+    return Curve(k, "P3", raw, _knots(rng, n, k))
+
+
+def rational_surface(rng: np.random.Generator, ku: int, kv: int, nu: int, nv: int) -> Surface:
+    w = rng.uniform(0.3, 2.0, (nv, nu))
+    raw = np.concatenate([w[..., None], rng.uniform(-2, 2, (nv, nu, 3)) * w[..., None]], axis=2)
+    return Surface((ku, kv), "P3", raw, _knots(rng, nu, ku), _knots(rng, nv, kv))
 
 
 def dense(crv: Curve, t0: float | None = None, t1: float | None = None, n: int = 301) -> np.ndarray:
