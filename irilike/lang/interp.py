@@ -72,6 +72,18 @@ def _stopped(e: BaseException, span: Span) -> IritError:
     return IritError(why, span, kind="stopped")
 
 
+def _guarded(fn: Callable[..., Any], span: Span, *args: Any) -> Any:
+    """Run an overload-table row; errors leave it located at ``span``."""
+    try:
+        return fn(*args)
+    except IritError as e:
+        raise _located(e, span)
+    except (ExitRequest, Interrupt, RecursionError):
+        raise
+    except Exception as e:
+        raise _internal(e, span)
+
+
 def _located(e: IritError, span: Span | None) -> IritError:
     if e.span is None:
         e.span = span
@@ -166,14 +178,7 @@ class Compiler:
         st = self.st
 
         def generic(a: Any, b: Any) -> Any:
-            try:
-                return ops.apply_binary(op, a, b, st)
-            except IritError as e:
-                raise _located(e, span)
-            except (ExitRequest, Interrupt, RecursionError):
-                raise
-            except Exception as e:
-                raise _internal(e, span)
+            return _guarded(ops.apply_binary, span, op, a, b, st)
 
         if op == "+":
             def code(f: list) -> Any:
@@ -278,14 +283,7 @@ class Compiler:
                     sp = spans
             else:
                 sp = spans
-            try:
-                return ops.apply_chain("+", vals, st)
-            except IritError as e:
-                raise _located(e, sp[0] if sp else first_span)
-            except (ExitRequest, Interrupt, RecursionError):
-                raise
-            except Exception as e:
-                raise _internal(e, first_span)
+            return _guarded(ops.apply_chain, sp[0] if sp else first_span, "+", vals, st)
         return code
 
     def c_Unary(self, node: ast.Unary) -> Code:
@@ -296,14 +294,7 @@ class Compiler:
                 a = operand(f)
                 if type(a) is float:
                     return -a
-                try:
-                    return ops.apply_unary("-", a)
-                except IritError as e:
-                    raise _located(e, span)
-                except (ExitRequest, Interrupt, RecursionError):
-                    raise
-                except Exception as e:
-                    raise _internal(e, span)
+                return _guarded(ops.apply_unary, span, "-", a)
             return neg
 
         def not_(f: list) -> Any:
