@@ -98,7 +98,7 @@ class Builtin:
         for i, a in enumerate(args):
             p = self.params[i] if i < len(self.params) else self.varargs
             if p.types[0] is not object and not isinstance(a, p.types):
-                if float in p.types and type(a) in (int, bool):
+                if (float in p.types and type(a) in (int, bool)) or _accepted(a, p.types):
                     continue
                 raise IritError(f"{self.name}: argument {i + 1} ({p.name}) must be "
                                 f"{_types_name(p.types)}, got {type_name(a)}", arg=i)
@@ -108,6 +108,18 @@ class Builtin:
 
 
 REGISTRY: dict[str, Builtin] = {}
+# Types a parameter accepts besides its declared ones (IRIT takes a vector where a
+# point is asked for and the other way round): expected type -> accepted types.
+_ALSO_ACCEPTED: dict[type, tuple[type, ...]] = {}
+
+
+def also_accept(expected: type, *others: type) -> None:
+    """Let parameters declared as ``expected`` accept values of ``others`` too."""
+    _ALSO_ACCEPTED[expected] = _ALSO_ACCEPTED.get(expected, ()) + others
+
+
+def _accepted(a: Any, types: tuple[type, ...]) -> bool:
+    return any(isinstance(a, _ALSO_ACCEPTED.get(t, ())) for t in types)
 
 
 def builtin(name: str, *params: P, help: str, varargs: P | None = None,

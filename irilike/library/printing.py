@@ -76,7 +76,7 @@ def _one(spec: re.Match, v: Any, pos: int) -> str:
         want = {"p": Point, "v": Vector, "P": Plane}[conv[0]]
         if not isinstance(v, (want, CtlPt)):
             raise IritError(f"printf: %{conv} (item {pos}) needs a {want.TYPE_NAME}, got {type_name(v)}")
-        coords = v.xyz if not isinstance(v, CtlPt) else v.coords
+        coords = v.xyz if not isinstance(v, CtlPt) else v.euclidean()
         return ", ".join((pfx + conv[1]) % float(c) for c in coords)
     if len(conv) == 2 and conv[0] == "D":
         from .files import format_data

@@ -7,11 +7,15 @@ from typing import Any
 import numpy as np
 
 from ..lang import operators as ops
-from ..lang.builtins import ANY, NUM, P, builtin, type_name
+from ..lang.builtins import ANY, NUM, P, also_accept, builtin, type_name
 from ..lang.errors import IritError
 from ..model import transform as tf
 from ..model.geom import Curve, PolyObj, Surface
 from ..model.values import CtlPt, IObj, IritList, Matrix, Plane, Point, Vector, copy_value
+
+# IRIT takes points and vectors for one another in built-in arguments.
+also_accept(Point, Vector)
+also_accept(Vector, Point)
 
 # -- constructors --------------------------------------------------------------
 

@@ -85,3 +85,10 @@ def test_compat_report(tmp_path):
 
 def test_coord_of_ctlpt_counts_weight_slot_first():
     assert run('c = point(1, 2, 3); printf("%g %g\\n", list(coord(c, 0), coord(c, 2)));') == "1 3\n"
+
+
+def test_vector_accepted_where_a_point_is_asked_and_back():
+    # IRIT scripts write circle(vector(0, 0, 0), 1) and trans(point(...)).
+    out = run('c = circle(vector(0, 0, 0), 1); printf("%5.3pf\\n", list(ceval(c, 0.5)));'
+              'p = point(1, 2, 3) * trans(point(1, 1, 1)); printf("%pf\\n", list(p));')
+    assert out == "0.707, 0.707, 0.000\n2.000000, 3.000000, 4.000000\n"
