@@ -634,12 +634,14 @@ def _closed_mesh(verts: np.ndarray, offsets: np.ndarray, index: np.ndarray) -> b
     counts = np.diff(offsets)
     if len(counts) == 0 or np.any(counts < 3):
         return False
-    _, wid = np.unique(verts, axis=0, return_inverse=True)
-    wid = wid.reshape(-1)
+    # ids by a lexsort and edges as int64 keys: np.unique over rows is several times slower
+    wid = _position_ids(np.asarray(verts, dtype=np.float64) + 0.0)
     nxt = np.arange(len(index)) + 1
     nxt[offsets[1:] - 1] = offsets[:-1]
-    e = np.sort(np.stack([wid[index], wid[index[nxt]]], axis=1), axis=1)
-    _, cnt = np.unique(e, axis=0, return_counts=True)
+    a, b = wid[index], wid[index[nxt]]
+    key = np.sort(np.minimum(a, b) * (int(wid.max()) + 1) + np.maximum(a, b))
+    brk = np.flatnonzero(np.diff(key)) + 1
+    cnt = np.diff(np.concatenate([[0], brk, [len(key)]]))
     return bool(np.all(cnt == 2))
 
 

@@ -3,7 +3,9 @@
 The draw list becomes a unit VIEW_MAT (the data is in view space already)
 followed by one object per run of consecutive records of the same source
 object and kind, carrying that object's attributes: polylines (a record
-attribute ``widenend`` = 1 start, 2 end marks trimmed ends), point lists, and
+attribute ``widenend`` = 1 start, 2 end marks trimmed ends, ``hidden`` = 1 a
+hidden piece, ``silhouette`` = 1 a silhouette piece; an object with such
+records carries the resolved ``hidden`` mode and ``hiddenwidth``), point lists, and
 filled polygons (attribute ``fill``).  irit2ps reads these through the normal
 scene path, so the pipe draws what the one-process command draws.
 """
@@ -16,11 +18,12 @@ import numpy as np
 from ..model.geom import POINTS, POLYGONS, POLYLINES, PolyObj
 from ..model.values import Matrix
 from .pipeline import Drawing
-from .polylines import FLAG_FILL, FLAG_POINT, FLAG_TRIM_END, FLAG_TRIM_START
+from .polylines import (FLAG_FILL, FLAG_HIDDEN, FLAG_POINT, FLAG_SILHOUETTE, FLAG_TRIM_END,
+                        FLAG_TRIM_START)
 
 # attributes consumed by illustrt itself: not passed on to irit2ps
 _CONSUMED = {"illustrtshadebg", "speedwave", "heatwave", "illustrtnoprocess", "speed", "halo",
-             "num_of_isolines", "crv_resolution"}
+             "num_of_isolines", "crv_resolution", "silhouette", "hidden", "hiddenwidth"}
 
 
 def drawing_to_objects(d: Drawing) -> list[Any]:
@@ -43,6 +46,7 @@ def drawing_to_objects(d: Drawing) -> list[Any]:
         verts = ps.points[p0:p1]
         offs = ps.offsets[r0:r1 + 1] - p0
         k = int(kind[r0])
+        rec_attrs = None
         if k == 1:
             obj = PolyObj(POINTS, verts, [0, len(verts)], np.arange(len(verts)))
         elif k == 2:
@@ -50,13 +54,18 @@ def drawing_to_objects(d: Drawing) -> list[Any]:
         else:
             fl = ps.flags[r0:r1]
             bits = (np.where(fl & FLAG_TRIM_START, 1, 0) | np.where(fl & FLAG_TRIM_END, 2, 0))
-            marked = np.flatnonzero(bits)
-            rec_attrs = {int(i): {"widenend": ("widenend", float(bits[i]))} for i in marked} or None
+            rec_attrs = _record_attrs(bits, (fl & FLAG_HIDDEN) != 0, (fl & FLAG_SILHOUETTE) != 0)
             obj = PolyObj(POLYLINES, verts, offs, np.arange(len(verts)), rec_attrs=rec_attrs)
         obj.name = style.name
         for key, (nm, val) in style.attrs.items():
             if key not in _CONSUMED:
                 obj.set_attr(nm, val)
+        if rec_attrs and k == 0:
+            # how irit2ps draws the hidden pieces: the mode and width resolved here
+            if style.hidden in ("thin", "dashed", "gray"):
+                obj.set_attr("hidden", style.hidden)
+            if style.hidden_width is not None:
+                obj.set_attr("hiddenwidth", float(style.hidden_width))
         if k == 2:
             obj.set_attr("fill", 1.0)
             obj.set_attr("gray", float(style.gray))
@@ -64,6 +73,23 @@ def drawing_to_objects(d: Drawing) -> list[Any]:
                 obj.set_attr("rgb", "%d,%d,%d" % style.rgb)
         out.append(obj)
     return out
+
+
+def _record_attrs(bits: np.ndarray, hidden: np.ndarray, sil: np.ndarray) -> dict | None:
+    """Record attributes of one polyline object: ``widenend`` (trimmed ends), ``hidden``
+    (a hidden piece) and ``silhouette`` (a silhouette piece), on the records that have them."""
+    marked = np.flatnonzero((bits != 0) | hidden | sil)
+    out: dict[int, dict] = {}
+    for i in marked.tolist():          # one step per marked record, to build the attribute dicts
+        d = {}
+        if bits[i]:
+            d["widenend"] = ("widenend", float(bits[i]))
+        if hidden[i]:
+            d["hidden"] = ("hidden", 1.0)
+        if sil[i]:
+            d["silhouette"] = ("silhouette", 1.0)
+        out[i] = d
+    return out or None
 
 
 def dumps_objects(objs: list[Any]) -> str:

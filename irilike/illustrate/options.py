@@ -3,7 +3,9 @@
 ``parse_illustrt(argv)`` and ``parse_irit2ps(argv)`` return an options object
 and the list of file arguments; a bad flag raises :class:`UsageError` (one
 line).  Boolean flags follow IRIT's convention: ``-x`` turns the option on and
-``-x-`` turns it off.
+``-x-`` turns it off.  illustrt also takes three flags of our own (IRIT has
+them in a separate tool, poly3d-h): ``-H`` remove hidden lines, ``-h width``
+keep them drawn thin with that width, ``-S`` add silhouette curves.
 """
 from __future__ import annotations
 
@@ -45,6 +47,21 @@ class IllustrtOptions:
     unit_matrix: bool = False                       # data already in view space
     seed: int | None = None                         # random decorations
     illustrt_attrs: bool = True                     # act on IllustrtShadeBG, waves, NoProcess
+    # our own flags (not IRIT's): hidden-line removal and silhouettes
+    hidden: str | None = None                       # -H "remove"; -h w "thin"
+    hidden_width: float | None = None               # -h width of hidden pieces
+    silhouettes: bool = False                       # -S
+    occluder_resolution: int | None = None          # occluding surfaces' facets (None: auto)
+
+
+def occluder_resolution(opts: IllustrtOptions) -> int:
+    """Tessellation resolution of occluding surfaces: as asked, else following the curve
+    sampling (finer curves need finer occluders to gain accuracy), 20 at the least."""
+    if opts.occluder_resolution is not None:
+        return max(4, int(opts.occluder_resolution))
+    if opts.poly_opti == 0:
+        return int(min(max(20, opts.samples // 2), 96))
+    return 20
 
 
 @dataclass
@@ -89,6 +106,9 @@ _ILLUSTRT = {
     "l": ("max_len", "split", 1), "a": ("angular", "bool", 0), "t": ("trim", "nonneg", 1),
     "o": ("out", "str", 1), "Z": ("same_z", "nonneg", 1), "m": ("verbose", "bool", 0),
     "z": ("print_defaults", "bool", 0),
+    # ours, not IRIT's
+    "H": ("hidden", "hremove", 0), "h": ("hidden_width", "hthin", 1),
+    "S": ("silhouettes", "bool", 0),
 }
 _IRIT2PS = {
     "s": ("size", "pos", 1), "I": ("isolines", "iso", 1), "f": ("poly_opti", "opti", 2),
@@ -158,10 +178,17 @@ def _parse(prog: str, argv: list[str], table: dict, opts: Any) -> list[str]:
             raise UsageError(f"{prog}: unknown flag {a!r} (try -z for the list)")
         name, kind, arity = table[letter]
         off = rest == "-"
-        if off and kind not in ("bool", "depth"):
+        if off and kind not in ("bool", "depth", "hremove"):
             raise UsageError(f"{prog}: flag -{letter} cannot be turned off with '-'")
         if kind == "bool":
             setattr(opts, name, not off)
+        elif kind == "hremove":
+            opts.hidden = None if off else "remove"
+        elif kind == "hthin":
+            v = _num(prog, letter, need(1, letter)[0])
+            if v <= 0:
+                raise UsageError(f"{prog}: -h expects a positive width for hidden lines")
+            opts.hidden, opts.hidden_width = "thin", v
         elif kind == "iso":
             opts.isolines = _parse_iso(prog, need(1, letter)[0])
         elif kind == "opti":

@@ -1,6 +1,6 @@
 """The illustration stages glued together, with per-stage timing and counts.
 
-illustrt:  scene (Algorithm 1) -> view -> halo (Algorithm 3) -> [hidden lines]
+illustrt:  scene (Algorithm 1) -> view -> halo (Algorithm 3) -> [hidden lines, stage 4]
            -> split (Algorithm 2) -> + decorations -> Z sort -> draw list
 irit2ps:   draw list -> styles -> PostScript / SVG
 
@@ -17,15 +17,15 @@ from typing import Any
 
 import numpy as np
 
-from ..lang.errors import IritError
 from .halo import HaloStats, halo
-from .options import IllustrtOptions, Irit2psOptions
+from .options import IllustrtOptions, Irit2psOptions, occluder_resolution
 from .polylines import FLAG_POINT, PolylineSet, concat
 from .scene import build_scene
 from .split_sort import sort_by_depth, split_long
 from .style import style_drawing
 from .styletable import StyleTable
 from .view import scene_matrix
+from .visibility import HiddenStats, hidden_stage, mode_array, resolve_styles
 
 
 OUTPUT_DECIMALS = 7
@@ -41,7 +41,7 @@ class Report:
     started: float = field(default_factory=time.perf_counter)
     _shown: bool = False
 
-    STAGES = ("scene", "halo", "split", "sort", "style", "write")
+    STAGES = ("scene", "halo", "hidden", "split", "sort", "style", "write")
 
     def stage(self, name: str, t0: float) -> float:
         t = time.perf_counter()
@@ -76,17 +76,18 @@ class Drawing:
     styles: StyleTable
 
 
-def hidden_lines(ps: PolylineSet, mode: str | None) -> PolylineSet:
-    """Stage 4 (hidden-line removal): a later issue; a clear error until then."""
-    if mode is None:
-        return ps
-    raise IritError("hidden-line removal is not supported yet")
+def hidden_lines(ps: PolylineSet, value: Any, matrix: np.ndarray, styles: StyleTable,
+                 resolution: int = 20, stats: HiddenStats | None = None) -> PolylineSet:
+    """Stage 4: visibility of the (haloed) lines against the scene's opaque faces, each
+    object's hidden pieces removed or flagged as its resolved style says."""
+    return hidden_stage(ps, value, matrix, styles, resolution, stats)
 
 
 def illustrt_stage(value: Any, opts: IllustrtOptions, default_view: np.ndarray | None = None,
                    report: Report | None = None, hidden: str | None = None,
                    rng: np.random.Generator | None = None) -> Drawing:
-    """Algorithms 1, 3 and 2 on a scene: the processed, ordered draw list."""
+    """Algorithms 1, 3 and 2 (and stage 4 when asked) on a scene: the processed, ordered
+    draw list.  ``hidden`` overrides the -H / -h mode of the options."""
     rep = report if report is not None else Report()
     t = time.perf_counter()
     m = scene_matrix(value, default_view, unit=opts.unit_matrix)
@@ -108,10 +109,16 @@ def illustrt_stage(value: Any, opts: IllustrtOptions, default_view: np.ndarray |
     rep.counts["trimmed"] = stats.trimmed_polylines
     rep.counts["vanished"] = stats.vanished
     t = rep.stage("halo", t)
-    if hidden is None:
-        asked = [s.hidden for s in sc.styles.styles if s.hidden is not None]
-        hidden = asked[0] if asked else None
-    main = hidden_lines(main, hidden)
+    # per-object modes: the object's own attribute, else the -H / -h flag (or ``hidden``)
+    mode = hidden if hidden is not None else opts.hidden
+    styles = resolve_styles(sc.styles, mode, opts.hidden_width)
+    if np.any(mode_array(styles) > 0):
+        hs = HiddenStats()
+        main = hidden_lines(main, value, m, styles, occluder_resolution(opts), hs)
+        rep.counts["occluders"] = hs.triangles
+        rep.counts["hidden"] = hs.hidden
+        rep.counts["removed"] = hs.removed
+        t = rep.stage("hidden", t)
     if opts.split:
         main = split_long(main, opts.max_len)
         t = rep.stage("split", t)
@@ -126,7 +133,7 @@ def illustrt_stage(value: Any, opts: IllustrtOptions, default_view: np.ndarray |
     ps = ps.with_points(np.round(ps.points, OUTPUT_DECIMALS))
     rep.counts["pieces"] = ps.n_segments()
     rep.counts["points"] = int(np.sum((ps.flags & FLAG_POINT) != 0))
-    return Drawing(ps, sc.styles)
+    return Drawing(ps, styles)
 
 
 def irit2ps_scene(value: Any, opts: Irit2psOptions, default_view: np.ndarray | None = None,

@@ -4,7 +4,9 @@ A set holds M records over N points: record i is ``points[offsets[i]:offsets[i+1
 A record is a polyline (two or more points), a single point (``FLAG_POINT``), or
 a filled polygon (``FLAG_FILL``, drawn as a closed filled area).  Per-record
 arrays: ``obj`` (index into the scene's style table) and ``flags`` (bits below).
-Record order is drawing order.  Stages never modify a set in place.
+Record order is drawing order.  ``FLAG_HIDDEN`` and ``FLAG_SILHOUETTE`` only
+choose a style; they do not change how a record is processed (except that
+silhouettes are classified as contours by the hidden-line stage).  Stages never modify a set in place.
 """
 from __future__ import annotations
 
@@ -17,6 +19,8 @@ FLAG_TRIM_END = 2     # the record's last point is a new end made by haloing
 FLAG_POINT = 4        # a single point decoration (vertex point)
 FLAG_FILL = 8         # a closed polygon drawn filled (IllustrtShadeBG)
 FLAG_NOPROCESS = 16   # passes through haloing, splitting and sorting untouched
+FLAG_HIDDEN = 32      # a piece behind an opaque face (kept only to be drawn thin/dashed/grey)
+FLAG_SILHOUETTE = 64  # a silhouette (contour) curve, drawn with its own style
 
 _EMPTY3 = np.zeros((0, 3))
 

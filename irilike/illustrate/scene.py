@@ -18,8 +18,8 @@ from ..model.geom import POINTS, POLYGONS, POLYLINES, Curve, PolyObj, Surface
 from ..model.values import CtlPt, IritList, Matrix, Point, Vector, ptype_dim, ptype_rational, walk
 from .decorations import object_decorations
 from .options import IllustrtOptions
-from .polylines import (FLAG_FILL, FLAG_NOPROCESS, FLAG_POINT, FLAG_TRIM_END,
-                        FLAG_TRIM_START, PolylineSet, concat)
+from .polylines import (FLAG_FILL, FLAG_HIDDEN, FLAG_NOPROCESS, FLAG_POINT, FLAG_SILHOUETTE,
+                        FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet, concat)
 from .styletable import ObjStyle, StyleTable, style_from_attrs
 from .view import to_view
 
@@ -48,9 +48,12 @@ def _vertex_ids(verts: np.ndarray) -> np.ndarray:
 
 
 def polygon_boundaries(p: PolyObj, open_polys: bool = False,
-                       show_internal: bool = False) -> tuple[np.ndarray, np.ndarray]:
+                       show_internal: bool = False, exclude: np.ndarray | None = None
+                       ) -> tuple[np.ndarray, np.ndarray]:
     """Boundaries of a polygonal object as polylines, shared edges once.
 
+    ``exclude`` (E, 2, 3): edges (by end positions) left out, e.g. the silhouette
+    edges drawn as silhouette records instead.
     Runs of consecutive kept edges of a polygon become one polyline (closed when
     the whole boundary is kept).  Returns (points (P, 3), offsets (R + 1,)).
     """
@@ -69,11 +72,17 @@ def polygon_boundaries(p: PolyObj, open_polys: bool = False,
     cnt = counts[rec]
     pos = np.arange(k) - start
     nxt = start + (pos + 1) % cnt
-    ids = _vertex_ids(p.verts)[p.index]
+    ex = np.zeros((0, 3)) if exclude is None else np.asarray(exclude, np.float64).reshape(-1, 3)
+    all_ids = _vertex_ids(np.concatenate([p.verts, ex]))
+    ids = all_ids[:len(p.verts)][p.index]
     a, b = ids, ids[nxt]
     kept = a != b
     lo, hi = np.minimum(a, b), np.maximum(a, b)
-    key = lo * (int(ids.max()) + 1) + hi
+    nid = int(all_ids.max()) + 1
+    key = lo * nid + hi
+    if len(ex):
+        e = all_ids[len(p.verts):].reshape(-1, 2)
+        kept &= ~np.isin(key, np.minimum(e[:, 0], e[:, 1]) * nid + np.maximum(e[:, 0], e[:, 1]))
     if not show_internal and p.internal is not None and np.any(p.internal):
         # an edge is internal when any of its copies says so
         kept &= ~np.isin(key, key[p.internal])
@@ -232,18 +241,29 @@ def leaf_polylines(leaf: Any, attrs: dict, opts: Any) -> tuple[np.ndarray, np.nd
     return None  # type: ignore[return-value]
 
 
+def _record_flag(item: Any) -> int:
+    try:
+        return int(float(item[1]))
+    except (TypeError, ValueError):
+        return 0
+
+
 def _widen_flags(leaf: PolyObj) -> np.ndarray:
-    """Trimmed-end flags of polylines read back from a data file ("widenend" 1 start, 2 end)."""
+    """Record flags of polylines read back from a data file: trimmed ends ("widenend"
+    1 start, 2 end), hidden pieces ("hidden" 1), silhouette pieces ("silhouette" 1)."""
     flags = np.zeros(leaf.n_records, dtype=np.uint8)
-    for r, ra in (leaf.rec_attrs or {}).items():
-        item = ra.get("widenend")
-        if item is None or not 0 <= r < len(flags):
+    for r, ra in (leaf.rec_attrs or {}).items():     # only the marked records
+        if not 0 <= r < len(flags):
             continue
-        try:
-            bits = int(float(item[1]))
-        except (TypeError, ValueError):
-            continue
-        flags[r] = (FLAG_TRIM_START if bits & 1 else 0) | (FLAG_TRIM_END if bits & 2 else 0)
+        f = 0
+        if (item := ra.get("widenend")) is not None:
+            bits = _record_flag(item)
+            f |= (FLAG_TRIM_START if bits & 1 else 0) | (FLAG_TRIM_END if bits & 2 else 0)
+        if (item := ra.get("hidden")) is not None and _record_flag(item):
+            f |= FLAG_HIDDEN
+        if (item := ra.get("silhouette")) is not None and _record_flag(item):
+            f |= FLAG_SILHOUETTE
+        flags[r] = f
     return flags
 
 
@@ -271,9 +291,19 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
             continue
         name = getattr(leaf, "name", None)
         style = style_from_attrs(attrs, name)
+        style.polygonal = isinstance(leaf, PolyObj) and leaf.kind == POLYGONS
         oi = styles.add(style)
         counts["objects"] += 1
         pts, off, is_pts = got
+        act = getattr(opts, "illustrt_attrs", True)
+        sil = None
+        if act and "illustrtnoprocess" not in attrs and "fill" not in attrs and \
+                _wants_silhouette(leaf, style, opts):
+            sil = _silhouette(leaf, matrix)
+            if style.polygonal and len(sil[0]):
+                # the silhouette edges are drawn once, as silhouette records
+                pts, off = polygon_boundaries(leaf, opts.open_polys, opts.show_internal,
+                                              _chain_segments(*sil))
         flag: Any = FLAG_POINT if is_pts else 0
         if isinstance(leaf, PolyObj) and leaf.kind == POLYGONS and "fill" in attrs:
             # a filled polygon object (IRIT's IllustrtShadeBG output) stays filled
@@ -281,7 +311,6 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
         elif isinstance(leaf, PolyObj) and leaf.kind == POLYLINES and leaf.rec_attrs:
             flag = _widen_flags(leaf)
         vpts = to_view(matrix, pts)
-        act = getattr(opts, "illustrt_attrs", True)
         nop = attrs.get("illustrtnoprocess") if act else None
         ps = PolylineSet.from_csr(vpts, off, oi, flag)
         ps = ps.select(ps.counts() >= (1 if is_pts else 2))
@@ -294,6 +323,9 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
             groups["pre" if first else "post"].append(ps)
         else:
             groups["main"].append(ps)
+            if sil is not None and len(sil[0]):
+                groups["main"].append(PolylineSet.from_csr(to_view(matrix, sil[0]), sil[1], oi,
+                                                           FLAG_SILHOUETTE))
             if opts.vertex_points and not is_pts:
                 vp = to_view(matrix, _vertex_points(leaf))
                 if len(vp):
@@ -313,6 +345,30 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
     sc = Scene(*(concat(groups[k]) for k in ("pre", "main", "waves", "post")), styles=styles,
                matrix=matrix, counts=counts)
     return sc
+
+
+def _wants_silhouette(leaf: Any, style: ObjStyle, opts: Any) -> bool:
+    """Silhouettes asked for this leaf (its ``silhouette`` attribute, else -S), and it has one."""
+    on = style.silhouette if style.silhouette is not None else getattr(opts, "silhouettes", False)
+    return bool(on) and (isinstance(leaf, Surface) or
+                         (isinstance(leaf, PolyObj) and leaf.kind == POLYGONS))
+
+
+def _silhouette(leaf: Any, matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Object-space silhouette polylines of a leaf for the scene matrix (perspective: from
+    the eye point, else along the view direction)."""
+    from .silhouette import eye_point, leaf_silhouette, view_direction
+    eye = eye_point(matrix)
+    if eye is not None:
+        return leaf_silhouette(leaf, eye=eye)
+    return leaf_silhouette(leaf, view_direction(matrix))
+
+
+def _chain_segments(pts: np.ndarray, off: np.ndarray) -> np.ndarray:
+    """(E, 2, 3) segments of CSR polylines."""
+    ps = PolylineSet.from_csr(pts, off)
+    st = ps.segment_starts()
+    return np.stack([pts[st], pts[st + 1]], axis=1)
 
 
 def _shade_copy(leaf: Any, style: ObjStyle, styles: StyleTable, vpts: np.ndarray,

@@ -14,6 +14,7 @@ import numpy as np
 from .options import Irit2psOptions
 from .polylines import FLAG_FILL, FLAG_POINT, FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet, arc_lengths_2d
 from .styletable import StyleTable
+from .variants import with_variants
 
 DEPTH_EPS = 1e-3
 MODE_PATH, MODE_SEGMENTS, MODE_POINT, MODE_FILL = 0, 1, 2, 3
@@ -83,7 +84,9 @@ def _widen_scale(ps: PolylineSet, seg_start: np.ndarray, seg_rec: np.ndarray,
 
 
 def style_drawing(ps: PolylineSet, styles: StyleTable, opts: Irit2psOptions) -> Styled:
-    """Compute the style of every record, segment and point of a draw list."""
+    """Compute the style of every record, segment and point of a draw list (hidden and
+    silhouette records in their derived styles, see ``variants``)."""
+    ps, styles = with_variants(ps, styles, opts)
     m = ps.n_records
     base_w = opts.line_width()
     ow = styles.array("width", np.nan)

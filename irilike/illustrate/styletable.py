@@ -100,7 +100,11 @@ class ObjStyle:
     width_cue: bool = True
     halo: float | None = None            # trim delta where this object is the far one
     shade_bg: float | None = None
-    hidden: str | None = None            # hidden-line treatment asked for (a later stage)
+    hidden: str | None = None            # hidden-line treatment: remove, thin, dashed, gray
+    hidden_width: float | None = None    # width of thin hidden pieces (attribute hiddenwidth / -h)
+    silhouette: bool | None = None       # draw silhouettes of this object (None: as -S says)
+    sil_width: float | None = None       # width of silhouette lines (attribute silwidth)
+    polygonal: bool = False              # a polygonal solid's boundary (set by the scene)
     attrs: dict = field(default_factory=dict)  # the raw attributes, for data-file output
 
 
@@ -131,10 +135,17 @@ def style_from_attrs(attrs: dict[str, tuple[str, Any]], name: str | None) -> Obj
     if (v := get("halo")) is not None:
         s.halo = _number(v, "halo", name, 0.0, 10.0)
     if (v := get("hidden")) is not None:
-        if not isinstance(v, str) or v.strip().lower() not in HIDDEN_MODES:
+        mode = v.strip().lower().replace("grey", "gray") if isinstance(v, str) else None
+        if mode not in HIDDEN_MODES:
             raise IritError(f"attribute hidden of {_obj_label(name)} must be one of "
                             f"{', '.join(HIDDEN_MODES)}")
-        s.hidden = v.strip().lower()
+        s.hidden = mode
+    if (v := get("hiddenwidth")) is not None:
+        s.hidden_width = _number(v, "hiddenwidth", name, 0.0, 10.0)
+    if (v := get("silhouette")) is not None:
+        s.silhouette = _truthy(v)
+    if (v := get("silwidth")) is not None:
+        s.sil_width = _number(v, "silwidth", name, 0.0, 10.0)
     if (v := get("illustrtshadebg")) is not None:
         s.shade_bg = _number(v, "IllustrtShadeBG", name, 0.0, 1.0)
     return s

@@ -66,7 +66,11 @@ def run_illustration(st, value: Any, out: str, iflags: str = "", pflags: str = "
               "cues and decorations, written as EPS (or SVG when the name ends in .svg). The two "
               "flag strings take IRIT's illustrt and irit2ps flags, e.g. \"-s -l 0.02 -t 0.03\" "
               "and \"-W 0.04 -d\". A view_mat inside the list sets the view. With no objects, "
-              "or a file name first, the display list is drawn.")
+              "or a file name first, the display list is drawn. Beyond IRIT, illustrt also takes "
+              "our own -H (remove hidden lines), -h width (draw hidden lines thin with that "
+              "width) and -S (add silhouette curves); per object, the attribute hidden "
+              "(\"remove\", \"thin\", \"dashed\", \"gray\") and hiddenwidth choose how its hidden "
+              "lines are drawn, silhouette (on/off) and silwidth its silhouettes.")
 def _illustrate(st, objects: Any, file: Any, iflags: str, pflags: str) -> None:
     if isinstance(objects, str):
         # illustrate("out.ps" [, flags...]): the display list

@@ -135,16 +135,18 @@ def test_view_matrix_in_the_list_sets_the_view():
     assert np.isclose(sc.main.points[:, 0].max(), 2.0)
 
 
-def test_hidden_attribute_is_checked_and_not_supported_yet():
+def test_hidden_attribute_is_checked_and_applied():
     from irilike.illustrate.pipeline import illustrt_stage
+    from irilike.illustrate.polylines import FLAG_HIDDEN
     from irilike.lang.errors import IritError
     b = box([0, 0, 0], 1, 1, 1)
     b.set_attr("hidden", "sideways")
     with pytest.raises(IritError, match="hidden"):
         build_scene(b, IllustrtOptions(), I4)
     b.set_attr("hidden", "thin")
-    with pytest.raises(IritError, match="not supported yet"):
-        illustrt_stage(b, IllustrtOptions())
+    d = illustrt_stage(b, IllustrtOptions(trim=0))
+    # the default (isometric) view hides the three edges at the far corner
+    assert int(np.sum((d.ps.flags & FLAG_HIDDEN) != 0)) == 3 and d.ps.n_records == 12
 
 
 def test_perspective_matrix_divides_by_w():

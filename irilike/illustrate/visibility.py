@@ -1,0 +1,125 @@
+"""Stage 4 on a scene: hidden-line removal of the haloed lines, per object.
+
+Each object's hidden pieces are treated as its ``hidden`` attribute says
+("remove", "thin", "dashed", "gray"), else as the global flag (-H remove,
+-h width thin); objects with neither pass through untouched (not even split).
+The lines are classified against the opaque faces of the whole scene
+(``hidden.scene_occluders``, then ``hidden.classify_visibility`` with mesh
+edges matched to their own faces, silhouettes marked as contours); hidden
+pieces are dropped ("remove") or kept with ``FLAG_HIDDEN`` for the style
+stage, and the pieces of polygonal solids are cut into single edges (see
+``split_edges``).  Hidden vertex points are always dropped: a marker for a
+vertex nobody sees has no thin or dashed form.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from .hidden import apply_to_set, classify_visibility, mesh_edge_owner, scene_occluders
+from .polylines import (FLAG_FILL, FLAG_HIDDEN, FLAG_NOPROCESS, FLAG_POINT, FLAG_SILHOUETTE,
+                        FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet, concat)
+from .styletable import HIDDEN_MODES, StyleTable
+
+#: per-object mode codes: 0 untouched, then HIDDEN_MODES in order (1 = remove)
+MODE_CODES = {m: i + 1 for i, m in enumerate(HIDDEN_MODES)}
+
+
+@dataclass
+class HiddenStats:
+    """Counts for -m: occluding triangles, records classified, pieces made / hidden / dropped."""
+
+    triangles: int = 0
+    records: int = 0
+    pieces: int = 0
+    hidden: int = 0
+    removed: int = 0
+
+
+def resolve_styles(styles: StyleTable, mode: str | None, width: float | None) -> StyleTable:
+    """The style table with every object's effective hidden mode and thin width filled in
+    (the object's own attributes first, then the global -H / -h settings)."""
+    out = []
+    for s in styles.styles:
+        m = s.hidden if s.hidden is not None else mode
+        w = s.hidden_width if s.hidden_width is not None else (width if m == "thin" else None)
+        out.append(replace(s, hidden=m, hidden_width=w) if (m, w) != (s.hidden, s.hidden_width) else s)
+    return StyleTable(out)
+
+
+def mode_array(styles: StyleTable) -> np.ndarray:
+    """Per object: the hidden mode code (0 = not processed)."""
+    return np.array([MODE_CODES.get(s.hidden or "", 0) for s in styles.styles] or [0], dtype=np.int8)
+
+
+def hidden_stage(ps: PolylineSet, value: Any, matrix: np.ndarray, styles: StyleTable,
+                 resolution: int = 20, stats: HiddenStats | None = None) -> PolylineSet:
+    """Split ``ps`` (view space) by visibility against the scene's opaque faces; drop or
+    flag the hidden pieces per object (see the module text).  Record order is kept."""
+    st = stats if stats is not None else HiddenStats()
+    codes = mode_array(styles)
+    work = (codes[ps.obj] > 0) & ((ps.flags & (FLAG_FILL | FLAG_NOPROCESS)) == 0) if ps.n_records \
+        else np.zeros(0, dtype=bool)
+    idx = np.flatnonzero(work)
+    if len(idx) == 0:
+        return ps
+    tris, closed = scene_occluders(value, matrix, resolution)
+    st.triangles = len(tris)
+    st.records = len(idx)
+    if len(tris) == 0:
+        return ps
+    sub = ps.take(idx)
+    contour = (sub.flags & FLAG_SILHOUETTE) != 0
+    owner = mesh_edge_owner(sub.points, sub.offsets, tris)
+    vis = classify_visibility(sub.points, sub.offsets, tris, edge_owner=owner, closed=closed,
+                              contour=contour)
+    pieces = apply_to_set(sub, vis)
+    flags = np.where(vis.hidden, pieces.flags | np.uint8(FLAG_HIDDEN), pieces.flags)
+    pieces = pieces.with_flags(flags.astype(np.uint8))
+    # polygonal solids are written edge by edge (as IRIT's poly3d-h does): which runs of
+    # edges a boundary polyline holds depends on the face order, not on the drawing
+    poly = np.array([s.polygonal for s in styles.styles] or [False])
+    pieces, from_rec = split_edges(pieces, poly[pieces.obj] & pieces.is_line())
+    src = idx[vis.record][from_rec]
+    hid = (pieces.flags & FLAG_HIDDEN) != 0
+    drop = hid & ((codes[pieces.obj] == MODE_CODES["remove"]) | ((pieces.flags & FLAG_POINT) != 0))
+    st.pieces = pieces.n_records
+    st.hidden = int(np.count_nonzero(hid))
+    st.removed = int(np.count_nonzero(drop))
+    pieces = pieces.select(~drop)
+    src = src[~drop]
+    rest = np.flatnonzero(~work)
+    if len(rest) == 0:
+        return pieces
+    # back into place: pieces take the position of their record (stable, so in order)
+    both = concat([pieces, ps.take(rest)])
+    order = np.argsort(np.concatenate([src, rest]), kind="stable")
+    return both.take(order)
+
+
+def split_edges(ps: PolylineSet, mask: np.ndarray) -> tuple[PolylineSet, np.ndarray]:
+    """Every segment of the records in ``mask`` as a record of its own (others kept).
+
+    Trim flags stay on the record's own first / last edge.  Returns the new set
+    and, per new record, the index of the record it came from (non-decreasing).
+    """
+    counts = ps.counts()
+    m = np.asarray(mask, dtype=bool) & (counts >= 3)
+    if not m.any():
+        return ps, np.arange(ps.n_records)
+    nrec = np.where(m, counts - 1, 1)                 # records each old record becomes
+    src = np.repeat(np.arange(ps.n_records), nrec)
+    k = np.arange(len(src)) - np.repeat(np.cumsum(nrec) - nrec, nrec)
+    split = m[src]
+    npts = np.where(split, 2, counts[src])
+    off = np.concatenate([[0], np.cumsum(npts)]).astype(np.int64)
+    first = ps.offsets[:-1][src] + np.where(split, k, 0)
+    pidx = np.repeat(first - off[:-1], npts) + np.arange(off[-1])
+    fl = ps.flags[src].copy()
+    not_first = split & (k > 0)
+    not_last = split & (k < nrec[src] - 1)
+    fl[not_first] &= ~np.uint8(FLAG_TRIM_START)
+    fl[not_last] &= ~np.uint8(FLAG_TRIM_END)
+    return PolylineSet(ps.points[pidx], off, ps.obj[src], fl), src
