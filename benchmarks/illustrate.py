@@ -6,6 +6,8 @@ file, each size in a fresh process, and prints per-stage times, segment and
 crossing counts and peak memory, so the cost curve is visible.
 
     python benchmarks/illustrate.py [--max 256] [--out DIR]
+    python benchmarks/illustrate.py --cases    # teapot and il_wiggl.itd, one process and pipe
+    python benchmarks/illustrate.py --finder   # the crossing finder alone
 """
 from __future__ import annotations
 
@@ -62,18 +64,63 @@ def finder() -> int:
     return 0
 
 
+TEAPOT_VIEW = "rotx(-65) * rotz(-25) * scale(vector(0.25, 0.25, 0.25))"
+
+
+def _median_wall(cmd: list[str] | str, runs: int, env: dict | None = None) -> float:
+    """Median wall time of a command (a list, or a shell pipe as a string)."""
+    times = []
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        subprocess.run(cmd, shell=isinstance(cmd, str), check=True, env=env,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        times.append(time.perf_counter() - t0)
+    return sorted(times)[len(times) // 2]
+
+
+def cases(out_dir: str, runs: int = 3) -> int:
+    """The issue's two reference runs (IRIT itself: il_wiggl pipe 1.9 s, teapot 1.2 s):
+    wall time of a fresh `irilike` process, one-process and through the two-process pipe."""
+    exe = [sys.executable, "-m", "irilike"]
+    data = os.environ.get("IRIT_DATA", os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                                     "..", "..", "shared", "data"))
+    wig = os.path.join(data, "il_wiggl.itd")
+    ps = os.path.join(out_dir, "bench.ps")
+    mid = os.path.join(out_dir, "bench.itd")
+    # the teapot written as a data file once, so both runs read the same input
+    tp_itd = os.path.join(out_dir, "teapot.itd")
+    subprocess.run(exe + ["-e", f'include("teapot.irs"); view_mat = {TEAPOT_VIEW}; '
+                          f'save("{tp_itd}", list(view_mat, teapot));'], check=True)
+    for name, src, iflags, pflags in (
+            ("il_wiggl", wig, "-s -I 100 -l 0.002 -t 0.02", "-W 0.01 -d -u"),
+            ("teapot", tp_itd, "-s -I 60 -l 0.003 -t 0.02", "-W 0.01 -d -u")):
+        one = _median_wall(exe + ["illustrate", src, "-o", ps, "--illustrt", iflags,
+                                  "--irit2ps", pflags], runs)
+        size = os.path.getsize(ps) / 1e6
+        q = " ".join(exe)
+        pipe = _median_wall(f"{q} illustrt {iflags} {src} | {q} irit2ps {pflags} - > {ps}", runs)
+        subprocess.run(exe + ["illustrt"] + iflags.split() + ["-o", mid, src], check=True)
+        print(f"{name:9s} one process {one:6.2f} s   pipe {pipe:6.2f} s   "
+              f"EPS {size:5.1f} MB   data file {os.path.getsize(mid) / 1e6:5.1f} MB  (median of {runs})")
+    return 0
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--max", type=int, default=256)
     ap.add_argument("--one", type=int, help=argparse.SUPPRESS)
     ap.add_argument("--finder", action="store_true",
                     help="time only the crossing finder on random segments")
+    ap.add_argument("--cases", action="store_true",
+                    help="time the teapot and il_wiggl.itd runs (one process and pipe)")
     ap.add_argument("--out", default=None, help="directory for the EPS files (default: a temp dir)")
     a = ap.parse_args()
     out_dir = a.out or tempfile.mkdtemp(prefix="illus-bench-")
     os.makedirs(out_dir, exist_ok=True)
     if a.finder:
         return finder()
+    if a.cases:
+        return cases(out_dir)
     if a.one:
         print(json.dumps(one(a.one, out_dir)))
         return 0

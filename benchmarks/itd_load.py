@@ -59,7 +59,9 @@ def main() -> None:
         size = os.path.getsize(path)
         lw, lc, objs = _best(lambda: load_itd(path), a.repeat)
     q = objs[0]
-    assert np.array_equal(q.verts, p.verts), "round trip changed the vertices"
+    assert np.array_equal(q.verts.view(np.int64), p.verts.view(np.int64)), \
+        "round trip changed the vertices"
+    print(f"load average {os.getloadavg()[0]:.2f} (2 cores)")
     print(f"{n} vertices, {p.n_records} polygons, normals={a.normals}, "
           f"full precision={a.full}, file {size / 1e6:.1f} MB, best of {a.repeat}")
     print(f"save: {sw:.2f} s wall, {sc:.2f} s cpu  ({n / sw / 1e6:.2f} M vertices/s)")

@@ -110,6 +110,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     if argv and argv[0] in SUBCOMMANDS:
         return _subcommand(argv[0], argv[1:])
     args = _parser().parse_args(argv)
+    if not args.debug:
+        # numpy's overflow/invalid RuntimeWarnings name library lines, not the user's;
+        # the interpreter reports non-finite results as errors itself.
+        import warnings
+        warnings.filterwarnings("ignore", category=RuntimeWarning)
     from .lang.errors import ExitRequest
     from .lang.interp import set_recursion_limit
     from .library.setup import new_interpreter

@@ -12,12 +12,23 @@ operands is rewritten to an operation on plain solids, flipping the result
 when it is itself a complement.
 
 Provenance: each operand is one triangle run with its own reserved
-``run_original_id``, and each triangle's ``face_id`` is its input polygon;
+``run_original_id``, and each triangle's ``face_id`` is its input face (its
+polygon, or for an operand that is itself a Boolean result the smallest
+polygon of the triangles joined to it through internal edges);
 manifold3d keeps both through the operation, so the result knows for every
 face which operand and which input polygon it came from.  ``source`` of the
 result numbers operands left to right, continuing an operand's own
 numbering, so ``(a + b) + c`` gives 0, 1, 2.  Edges between two
-triangles from the same input polygon are flagged ``internal``.
+triangles from the same input face are flagged ``internal``.
+
+IRIT also accepts open operands.  An operand with boundary edges is closed
+when that cannot change the result of an intersection or subtraction: a lone
+planar polygon becomes the prism behind it (the half-space it bounds), and
+planar holes lying outside the other operands' extent get cap polygons (an
+uncapped cylinder through a box).  Anything else is reported as open.
+
+``intersection_curves`` gives IRIT's InterCrv result: the edges where the
+operands' boundaries cross, chained into polylines.
 """
 from __future__ import annotations
 
@@ -44,6 +55,10 @@ class BooleanError(polyops.GeometryError):
     def __init__(self, message: str, operand: int | None = None) -> None:
         super().__init__(message)
         self.operand = operand
+
+
+class _OpenOperand(BooleanError):
+    """An operand has boundary edges (it may still be closed by capping planar holes)."""
 
 
 @dataclass
@@ -116,7 +131,7 @@ def _mesh_arrays(obj: PolyObj, label: str, i: int) -> tuple[np.ndarray, np.ndarr
         welded = polyops.weld(tri, tol)
         boundary, nonmanifold = polyops.edge_stats(welded)
     if boundary:
-        raise BooleanError(f"{label} is not a closed solid: {boundary} boundary edge"
+        raise _OpenOperand(f"{label} is not a closed solid: {boundary} boundary edge"
                            f"{'s' if boundary != 1 else ''} (an open primitive such as a cylinder "
                            "without caps, or a single surface, has no inside)", i)
     if nonmanifold:
@@ -181,8 +196,51 @@ def _solids(objs: Sequence[Any], resolution: int) -> list[_Solid]:
     n = len(objs)
     labels = [operand_label(i, n) for i in range(n)]
     polys = [_as_polyobj(o, labels[i], i, resolution) for i, o in enumerate(objs)]
-    arrays = _mesh_arrays_many(polys, labels)
+    capped: set[int] = set()
+    while True:
+        try:
+            arrays = _mesh_arrays_many(polys, labels)
+            break
+        except _OpenOperand as e:
+            # IRIT accepts open objects such as uncapped cylinders: close their planar
+            # holes once, then report what is still open.
+            i = e.operand
+            if i is None or i in capped:
+                raise
+            capped.add(i)
+            sheet = _sheet_prism(polys[i], polys)
+            if sheet is not None:
+                polys[i] = sheet
+                continue
+            others = [p.verts for k, p in enumerate(polys) if k != i and len(p.verts)]
+            box = ((np.min([v.min(axis=0) for v in others], axis=0),
+                    np.max([v.max(axis=0) for v in others], axis=0)) if others else None)
+            polys[i] = polyops.cap_planar_holes(polys[i], away_from=box)
     return [_solid(polys[i], arrays[i], i, labels[i]) for i in range(n)]
+
+
+def _sheet_prism(poly: PolyObj, polys: list[PolyObj]) -> PolyObj | None:
+    """A single planar polygon as the solid behind it, or None if poly is not one.
+
+    IRIT classifies against a lone polygon by its side: what lies behind it
+    (against its normal), within its outline, is inside.  The prism reaches
+    past every operand, so it acts as that half-space.
+    """
+    from . import primitives
+
+    if poly.n_records != 1 or poly.counts()[0] < 3:
+        return None
+    pts = poly.verts[poly.index[poly.offsets[0]:poly.offsets[1]]]
+    normal = polyops.newell_vectors(poly)[0]
+    ln = float(np.linalg.norm(normal))
+    if ln == 0.0:
+        return None
+    normal = normal / ln
+    allv = np.concatenate([p.verts for p in polys])
+    depth = 2.0 * float(np.linalg.norm(allv.max(axis=0) - allv.min(axis=0))) + 1.0
+    prism = primitives.extrude_polygon(pts, -depth * normal, 3, True)
+    prism.copy_attrs_from(poly)
+    return prism
 
 
 def _solid(poly: PolyObj, arrays: tuple[np.ndarray, np.ndarray, np.ndarray], i: int, label: str) -> _Solid:
@@ -190,7 +248,9 @@ def _solid(poly: PolyObj, arrays: tuple[np.ndarray, np.ndarray, np.ndarray], i: 
 
     verts, tris, src = arrays
     original_id = int(m3d.Manifold.reserve_ids(1))
-    face_id = np.ascontiguousarray(src, dtype=np.uint64)
+    # One face id per face, not per triangle: an operand that is itself a Boolean
+    # result is triangles joined by internal edges, which must stay internal.
+    face_id = np.ascontiguousarray(polyops.internal_face_groups(poly)[src], dtype=np.uint64)
     run_index = np.array([0, 3 * len(tris)], dtype=np.uint64)
     run_id = np.array([original_id], dtype=np.uint32)
     verts64 = np.ascontiguousarray(verts, dtype=np.float64)
@@ -303,16 +363,7 @@ def _from_manifold(result: Any, solids: list[_Solid], complement: bool, first: A
     poly = np.asarray(mesh.face_id, dtype=np.int64).reshape(-1)
     if len(poly) != len(tris):
         poly = np.zeros(len(tris), dtype=np.int64)
-    # Runs are contiguous triangle ranges, each from one original mesh (operand).
-    run_start = np.asarray(mesh.run_index, dtype=np.int64).reshape(-1) // 3
-    run_ids = np.asarray(mesh.run_original_id, dtype=np.int64).reshape(-1)
-    ids = np.array([sd.original_id for sd in solids], dtype=np.int64)
-    order = np.argsort(ids)
-    pos = np.clip(np.searchsorted(ids[order], run_ids), 0, len(ids) - 1)
-    run_operand = np.where(ids[order][pos] == run_ids, order[pos], -1)
-    run_len = np.diff(run_start)[:len(run_ids)] if len(run_start) > len(run_ids) else np.zeros(len(run_ids), np.int64)
-    operand = np.repeat(run_operand, run_len)
-    operand = np.concatenate([operand, np.full(max(len(tris) - len(operand), 0), -1, np.int64)])[:len(tris)]
+    operand = _triangle_operands(mesh, solids, len(tris))
     # One table of every operand's polygons: source numbers continue from operand to operand.
     widths = np.array([int(sd.source.max()) + 1 if len(sd.source) else 1 for sd in solids])
     base = np.concatenate([[0], np.cumsum(widths)[:-1]])
@@ -337,7 +388,7 @@ def _from_manifold(result: Any, solids: list[_Solid], complement: bool, first: A
         planes[missing] = polyops.compute_planes(out)[missing]
     out.planes = planes
     out.source = source.astype(np.int32)
-    out.internal = _same_face_edges(tris, fid)
+    out.internal = _same_face_edges(tris, fid, operand, planes)
     if isinstance(first, (PolyObj, Surface)):
         out.copy_attrs_from(first)
     if timing is not None:
@@ -346,8 +397,77 @@ def _from_manifold(result: Any, solids: list[_Solid], complement: bool, first: A
     return out
 
 
-def _same_face_edges(tris: np.ndarray, fid: np.ndarray) -> np.ndarray:
-    """Per corner: the edge to the next corner separates two triangles of one input polygon."""
+def _triangle_operands(mesh: Any, solids: list[_Solid], ntris: int) -> np.ndarray:
+    """Per result triangle: the operand it came from (-1 if unknown)."""
+    # Runs are contiguous triangle ranges, each from one original mesh (operand).
+    run_start = np.asarray(mesh.run_index, dtype=np.int64).reshape(-1) // 3
+    run_ids = np.asarray(mesh.run_original_id, dtype=np.int64).reshape(-1)
+    ids = np.array([sd.original_id for sd in solids], dtype=np.int64)
+    order = np.argsort(ids)
+    pos = np.clip(np.searchsorted(ids[order], run_ids), 0, len(ids) - 1)
+    run_operand = np.where(ids[order][pos] == run_ids, order[pos], -1)
+    run_len = np.diff(run_start)[:len(run_ids)] if len(run_start) > len(run_ids) else np.zeros(len(run_ids), np.int64)
+    operand = np.repeat(run_operand, run_len)
+    return np.concatenate([operand, np.full(max(ntris - len(operand), 0), -1, np.int64)])[:ntris]
+
+
+def intersection_curves(a: Any, b: Any, op: str = UNION, resolution: int = DEFAULT_RESOLUTION) -> PolyObj:
+    """IRIT's InterCrv mode: where the boundaries of a and b cross, as polylines.
+
+    The Boolean is computed as usual; the result's edges between a triangle
+    of ``a`` and one of ``b`` are the intersection curve, chained into
+    polylines (closed loops end on their first point).  Empty when the two
+    do not meet.
+    """
+    import manifold3d as m3d
+
+    from ..illustrate.silhouette import chain_edges  # the shared edge chainer
+
+    if op not in _OPS:
+        raise ValueError(f"unknown Boolean operation {op!r}")
+    sa, sb = _solids([a, b], resolution)
+    real_op, swap, _ = _COMPLEMENT_TABLE[(op, sa.inverted, sb.inverted)]
+    x, y = (sb, sa) if swap else (sa, sb)
+    result = _apply(real_op, x.manifold, y.manifold)
+    mesh = result.to_mesh64()
+    if result.status() != m3d.Error.NoError:
+        raise BooleanError(f"the Boolean operation failed in manifold3d: {_status_text(result.status())}")
+    verts = np.asarray(mesh.vert_properties, dtype=np.float64)[:, :3]
+    tris = np.asarray(mesh.tri_verts, dtype=np.int64).reshape(-1, 3)
+    operand = _triangle_operands(mesh, [sa, sb], len(tris))
+    if len(tris) == 0:
+        return PolyObj("polylines", np.zeros((0, 3)), np.zeros(1, np.int64), np.zeros(0, np.int64))
+    # manifold3d may split a vertex by property; weld by position so edges match.
+    _, vid = np.unique(verts, axis=0, return_inverse=True)
+    vid = vid.reshape(-1)
+    t = vid[tris]
+    ea, eb = t.reshape(-1), np.roll(t, -1, axis=1).reshape(-1)
+    owner = np.repeat(operand, 3)
+    nv = int(vid.max()) + 1
+    key, twin = ea * nv + eb, eb * nv + ea
+    order = np.argsort(key, kind="stable")
+    pos = np.minimum(np.searchsorted(key[order], twin), len(key) - 1)
+    found = key[order][pos] == twin
+    other = np.where(found, owner[order][pos], -1)
+    # Each crossing edge once: as the triangle of the first operand walks it.
+    keep = (owner == 0) & (other == 1)
+    coords = np.zeros((nv, 3))
+    coords[vid] = verts
+    pts, offs = chain_edges(ea[keep], eb[keep], coords)
+    out = PolyObj("polylines", pts, offs, np.arange(len(pts), dtype=np.int64))
+    if isinstance(a, (PolyObj, Surface)):
+        out.copy_attrs_from(a)
+    return out
+
+
+def _same_face_edges(tris: np.ndarray, fid: np.ndarray, operand: np.ndarray | None = None,
+                     planes: np.ndarray | None = None) -> np.ndarray:
+    """Per corner: the edge to the next corner lies inside one face, so it is not drawn.
+
+    That is, it separates two triangles of one input face, or two coplanar
+    triangles from different operands (where coincident faces of the two meet,
+    as when a solid loses a piece it had already lost).
+    """
     if len(tris) == 0:
         return np.zeros(0, bool)
     a = tris.reshape(-1)
@@ -361,7 +481,18 @@ def _same_face_edges(tris: np.ndarray, fid: np.ndarray) -> np.ndarray:
     pos = np.minimum(pos, len(key) - 1)
     found = key[order][pos] == twin
     other = owner[order][pos]
-    return found & (fid[owner] == fid[other])
+    same = fid[owner] == fid[other]
+    if operand is not None and planes is not None:
+        n = planes[:, :3]
+        ln = np.linalg.norm(n, axis=1)
+        ln[ln == 0] = 1.0
+        nu = n / ln[:, None]
+        du = planes[:, 3] / ln
+        scale = float(np.abs(du).max()) + 1.0
+        coplanar = ((np.einsum("ij,ij->i", nu[owner], nu[other]) > 1 - 1e-9)
+                    & (np.abs(du[owner] - du[other]) <= 1e-9 * scale))
+        same |= (operand[owner] != operand[other]) & coplanar
+    return found & same
 
 
 def inside_out(obj: PolyObj) -> PolyObj:

@@ -603,6 +603,56 @@ def sweepsrf(cross: Curve, axis: Curve, frame: Any = None) -> Surface:
     return Surface((cs.order, kx), cs.ptype, pts, tu, ax.knots, cs.periodic, False)
 
 
+def swpsclsrf(cross: Curve, axis: Curve, scale: float | Curve, frame: Any = None,
+              refine: int = 0) -> Surface:
+    """Sweep like :func:`sweepsrf`, the cross-section scaled along the axis.
+
+    ``scale`` is a number or a curve whose domain is mapped onto the axis's:
+    its first coordinate for a scalar curve, its second (Y) for a curve of
+    two or more coordinates.  The sweep places one copy of the
+    cross-section per axis control point; each copy is scaled about its axis
+    point by the scale at that point's Greville parameter.  ``refine`` adds that
+    many evenly spaced knots to the axis first, so a varying scale is followed
+    more closely.
+    """
+    if not isinstance(scale, Curve) and not np.isfinite(scale):
+        raise FreeformError("the scale is not a finite number", 2)
+    ax = axis
+    if refine > 0:
+        ax = to_bspline(axis)
+        t0, t1 = nb.curve_domain(ax)
+        ins = np.linspace(t0, t1, int(refine) + 2)[1:-1]
+        ax = crefine(ax, False, [float(t) for t in ins])
+    full = sweepsrf(cross, ax, frame)
+    # The same sweep of a cross-section shrunk to a point gives each row's axis point.
+    zero = Curve(cross.order, cross.ptype, _shrink(cross), cross.knots, cross.periodic)
+    centers = sweepsrf(zero, ax, frame).ctlpts
+    kv = full.knots_v
+    g = nb.greville(kv, full.orders[1], full.ctlpts.shape[0])
+    if isinstance(scale, Curve):
+        a0, a1 = float(kv[full.orders[1] - 1]), float(kv[-full.orders[1]])
+        f0, f1 = nb.curve_domain(scale)
+        t = f0 + (g - a0) * (f1 - f0) / ((a1 - a0) or 1.0)
+        sv = nb.curve_eval(scale, np.clip(t, f0, f1))
+        # a scalar curve gives the scale; an E2 curve is (parameter, scale), IRIT's
+        # common form for profiles of the scale along the axis
+        sv = np.asarray(sv, dtype=np.float64).reshape(len(g), -1)
+        sv = sv[:, 1] if sv.shape[1] >= 2 else sv[:, 0]
+    else:
+        sv = np.full(len(g), float(scale))
+    pts = centers + sv[:, None, None] * (full.ctlpts - centers)
+    # (weights come out unchanged: both sweeps carry the same ones)
+    return Surface(full.orders, full.ptype, pts, full.knots_u, full.knots_v, full.periodic_u, full.periodic_v)
+
+
+def _shrink(crv: Curve) -> np.ndarray:
+    """Control points of the curve with every (weighted) coordinate zeroed, weights kept."""
+    pts = np.zeros_like(crv.ctlpts)
+    if ptype_rational(crv.ptype):
+        pts[:, 0] = crv.ctlpts[:, 0]
+    return pts
+
+
 # ------------------------------------------------------------ joining
 def _line(p0: np.ndarray, p1: np.ndarray, ptype: str) -> Curve:
     return Curve(2, ptype, np.stack([p0, p1]), nb.knots_open(2, 2))

@@ -170,8 +170,17 @@ def _is_closed_mesh(faces: np.ndarray) -> bool:
     """Every undirected edge used exactly twice."""
     if faces.shape[0] == 0:
         return False
-    e = np.sort(np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), axis=1)
-    _, cnt = np.unique(e, axis=0, return_counts=True)
+    f = np.asarray(faces, dtype=np.int64)
+    a = f.reshape(-1)
+    b = f[:, [1, 2, 0]].reshape(-1)
+    # one int64 key per undirected edge and a plain sort: np.unique over rows
+    # (axis=0) goes through a structured-dtype path several times slower
+    lo, hi = np.minimum(a, b), np.maximum(a, b)
+    if lo.min() < 0:
+        return False
+    key = np.sort(lo * (int(hi.max()) + 1) + hi)
+    brk = np.flatnonzero(key[1:] != key[:-1]) + 1
+    cnt = np.diff(np.concatenate([[0], brk, [len(key)]]))
     return bool(np.all(cnt == 2))
 
 

@@ -61,7 +61,17 @@ def layout(st: Styled, tubular: np.ndarray, state_always: bool) -> Layout:
     if state_always:
         need = is_path | (mode == MODE_SEGMENTS)
     else:
-        need = ((is_path | (mode == MODE_SEGMENTS)) & ~prev_same) | tub
+        # a depth-cued segment sets its own width and colour: a run of such records
+        # needs a state line only where the dash changes (Z sorting interleaves the
+        # objects, and one state line per record was most of a sorted file's lines)
+        is_seg = mode == MODE_SEGMENTS
+        dash_id = np.unique(np.array([repr(s.dash) for s in st.styles.styles] or ["None"]),
+                            return_inverse=True)[1].reshape(-1)
+        seg_same = np.zeros(m, dtype=bool)
+        if m > 1:
+            seg_same[1:] = (is_seg[1:] & is_seg[:-1] & (dash_id[obj[1:]] == dash_id[obj[:-1]])
+                            & ~tub[:-1])
+        need = (is_path & ~prev_same) | (is_seg & ~seg_same) | tub
     need &= counts >= 1
     npath = np.where(is_path, counts, 0)
     nseg = np.where(mode == MODE_SEGMENTS, np.maximum(counts - 1, 0), 0)

@@ -557,7 +557,13 @@ def apply_to_set(ps: PolylineSet, vis: Visibility) -> PolylineSet:
     flags = ps.flags[vis.record].copy()
     flags = np.where(vis.first, flags, flags & ~np.uint8(FLAG_TRIM_START)).astype(np.uint8)
     flags = np.where(vis.last, flags, flags & ~np.uint8(FLAG_TRIM_END)).astype(np.uint8)
-    return PolylineSet(vis.points, vis.offsets, ps.obj[vis.record], flags)
+    out = PolylineSet(vis.points, vis.offsets, ps.obj[vis.record], flags)
+    if ps.ends is not None:
+        # a piece keeping one of its record's ends keeps that end's offset
+        e = ps.ends[vis.record]
+        out = out.with_ends(np.stack([np.where(vis.first, e[:, 0], 0.0),
+                                      np.where(vis.last, e[:, 1], 0.0)], axis=1))
+    return out
 
 
 # --------------------------------------------------------------------------- mesh helpers

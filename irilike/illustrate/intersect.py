@@ -67,46 +67,66 @@ def find_crossings(a: np.ndarray, b: np.ndarray, cell: float | None = None,
     cx = c0[seg, 0] + local % nxs
     cy = c0[seg, 1] + local // nxs
     key = cy * gx + cx
-    order = np.argsort(key, kind="stable")
-    key = key[order]
-    seg = seg[order]
-    # groups of equal cell key; pairs within each group
-    starts = np.flatnonzero(np.concatenate([[True], key[1:] != key[:-1]]))
-    sizes = np.diff(np.append(starts, len(key)))
-    multi = sizes > 1
-    starts, sizes = starts[multi], sizes[multi]
-    if len(starts) == 0:
+    # within a cell only the parts of segments inside it can cross there: each entry's
+    # x-interval clipped to its cell, entries sorted by (cell, clipped x start); an entry
+    # then pairs only with the later entries of its cell that start before it ends (a
+    # sweep in x per cell), which cuts the candidates of dense cells several times over
+    cell_x0 = origin[0] + cx * h
+    elo = np.maximum(lo[seg, 0], cell_x0) - cell_x0
+    ehi = np.minimum(hi[seg, 0], cell_x0 + h) - cell_x0
+    cell_y0 = origin[1] + cy * h
+    eylo = np.maximum(lo[seg, 1], cell_y0) - cell_y0
+    eyhi = np.minimum(hi[seg, 1], cell_y0 + h) - cell_y0
+    # one monotone float per entry, cells 2h apart (an entry's clipped x lies in [0, h]):
+    # sorting it sorts by (cell, x start), and one searchsorted finds, for every entry,
+    # the end of its sweep, never past its own cell; the slack only adds candidates
+    kb = (key - key.min()).astype(np.float64) * (2.0 * h)
+    comp = kb + elo
+    order = np.argsort(comp)
+    key, seg, comp = key[order], seg[order], comp[order]
+    kb, ehi = kb[order], ehi[order]
+    # clipped y-intervals as float32 with the slack added: a cheap first test of a pair
+    ylo32 = (eylo[order] - 1e-6 * h).astype(np.float32)
+    yhi32 = (eyhi[order] + 1e-6 * h).astype(np.float32)
+    slack = 1e-7 * h + 8.0 * np.finfo(np.float64).eps * float(kb[-1] + h)
+    end = np.searchsorted(comp, kb + ehi + slack, side="right")
+    cnt = np.maximum(end - np.arange(total) - 1, 0)
+    if not np.any(cnt):
         return empty
-    npairs = sizes * (sizes - 1) // 2
     geo = (a[:, 0].copy(), a[:, 1].copy(), b[:, 0] - a[:, 0], b[:, 1] - a[:, 1])
     out_i, out_j, out_ti, out_tj = [], [], [], []
-    # batch groups so that one batch's candidate pairs stay bounded
-    cum = np.cumsum(npairs)
-    bounds = np.searchsorted(cum, np.arange(_PAIR_CHUNK, int(cum[-1]) + _PAIR_CHUNK, _PAIR_CHUNK))
-    g0 = 0
-    for g1 in np.unique(np.append(np.minimum(bounds + 1, len(starts)), len(starts))):
-        if g1 <= g0:
+    # batch entries so that one batch's candidate pairs stay bounded
+    ent = np.flatnonzero(cnt)
+    cum = np.cumsum(cnt[ent])
+    cuts = np.searchsorted(cum, np.arange(_PAIR_CHUNK, int(cum[-1]), _PAIR_CHUNK), side="right")
+    for e0, e1 in zip(np.concatenate([[0], cuts]).tolist(),
+                      np.concatenate([cuts, [len(ent)]]).tolist()):   # one step per batch
+        if e1 <= e0:
             continue
-        res = _pairs_in_groups(starts[g0:g1], sizes[g0:g1], key, seg, geo, c0, c1, gx, origin, h,
-                               chained)
+        res = _pairs_of_entries(ent[e0:e1], cnt[ent[e0:e1]], key, seg, geo, c0, c1, gx,
+                                origin, h, chained, (ylo32, yhi32))
         if res is not None:
             out_i.append(res[0]); out_j.append(res[1]); out_ti.append(res[2]); out_tj.append(res[3])
-        g0 = g1
     if not out_i:
         return empty
     return (np.concatenate(out_i), np.concatenate(out_j), np.concatenate(out_ti),
             np.concatenate(out_tj))
 
 
-def _pairs_in_groups(starts, sizes, key, seg, g, c0, c1, gx, origin, h, chained=None):
-    # each entry at rank r of a group of size c pairs with the c - 1 - r entries after it
-    tot = int(sizes.sum())
-    first = np.repeat(starts, sizes)
-    rank = np.arange(tot) - np.repeat(np.cumsum(sizes) - sizes, sizes)
-    ent = first + rank
-    cnt = np.repeat(sizes, sizes) - 1 - rank
+def _pairs_of_entries(ent, cnt, key, seg, g, c0, c1, gx, origin, h, chained=None, yiv=None):
+    """Test entry ent[k] against the cnt[k] entries after it (same cell) exactly."""
     p = np.repeat(ent, cnt)
     q = p + 1 + (np.arange(int(cnt.sum())) - np.repeat(np.cumsum(cnt) - cnt, cnt))
+    if yiv is not None:
+        ylo, yhi = yiv
+        ok = (ylo[q] <= yhi[p]) & (ylo[p] <= yhi[q])
+        p, q = p[ok], q[ok]
+    return _test_pairs(p, q, key, seg, g, c0, c1, gx, origin, h, chained)
+
+
+def _test_pairs(p, q, key, seg, g, c0, c1, gx, origin, h, chained=None):
+    """Exact crossing test of the segments of entries p, q; each crossing kept by the one
+    cell that holds its point."""
     s1, s2 = seg[p], seg[q]
     if chained is not None:
         lo = np.minimum(s1, s2)

@@ -3,7 +3,8 @@
 The draw list becomes a unit VIEW_MAT (the data is in view space already)
 followed by one object per run of consecutive records of the same source
 object and kind, carrying that object's attributes: polylines (a record
-attribute ``widenend`` = 1 start, 2 end marks trimmed ends, ``hidden`` = 1 a
+attribute ``widenend`` = 1 start, 2 end marks trimmed ends, ``trimstart`` /
+``trimend`` the arc length from a piece to the trimmed end it belongs to, ``hidden`` = 1 a
 hidden piece, ``silhouette`` = 1 a silhouette piece; an object with such
 records carries the resolved ``hidden`` mode and ``hiddenwidth``), point lists, and
 filled polygons (attribute ``fill``).  irit2ps reads these through the normal
@@ -54,7 +55,9 @@ def drawing_to_objects(d: Drawing) -> list[Any]:
         else:
             fl = ps.flags[r0:r1]
             bits = (np.where(fl & FLAG_TRIM_START, 1, 0) | np.where(fl & FLAG_TRIM_END, 2, 0))
-            rec_attrs = _record_attrs(bits, (fl & FLAG_HIDDEN) != 0, (fl & FLAG_SILHOUETTE) != 0)
+            ends = ps.ends[r0:r1] if ps.ends is not None else None
+            rec_attrs = _record_attrs(bits, (fl & FLAG_HIDDEN) != 0, (fl & FLAG_SILHOUETTE) != 0,
+                                      ends)
             obj = PolyObj(POLYLINES, verts, offs, np.arange(len(verts)), rec_attrs=rec_attrs)
         obj.name = style.name
         for key, (nm, val) in style.attrs.items():
@@ -75,15 +78,26 @@ def drawing_to_objects(d: Drawing) -> list[Any]:
     return out
 
 
-def _record_attrs(bits: np.ndarray, hidden: np.ndarray, sil: np.ndarray) -> dict | None:
-    """Record attributes of one polyline object: ``widenend`` (trimmed ends), ``hidden``
-    (a hidden piece) and ``silhouette`` (a silhouette piece), on the records that have them."""
+def _record_attrs(bits: np.ndarray, hidden: np.ndarray, sil: np.ndarray,
+                  ends: np.ndarray | None = None) -> dict | None:
+    """Record attributes of one polyline object: ``widenend`` (trimmed ends), ``trimstart``
+    / ``trimend`` (arc length from a piece of a trimmed polyline to its start / end),
+    ``hidden`` (a hidden piece) and ``silhouette`` (a silhouette piece), on the records
+    that have them."""
     marked = np.flatnonzero((bits != 0) | hidden | sil)
     out: dict[int, dict] = {}
+    e = ends.tolist() if ends is not None else None
     for i in marked.tolist():          # one step per marked record, to build the attribute dicts
         d = {}
         if bits[i]:
             d["widenend"] = ("widenend", float(bits[i]))
+            # both offsets, whichever end is trimmed: together they give the length
+            # of the whole trimmed polyline, which shortens the ramp of a short one
+            if e is not None:
+                if e[i][0] > 0:
+                    d["trimstart"] = ("trimstart", e[i][0])
+                if e[i][1] > 0:
+                    d["trimend"] = ("trimend", e[i][1])
         if hidden[i]:
             d["hidden"] = ("hidden", 1.0)
         if sil[i]:

@@ -93,6 +93,9 @@ def illustrt_stage(value: Any, opts: IllustrtOptions, default_view: np.ndarray |
     m = scene_matrix(value, default_view, unit=opts.unit_matrix)
     sc = build_scene(value, opts, m, rng)
     main = sc.main
+    # before haloing and splitting, which size grids and piece counts by the extent
+    for part in (sc.pre, main, sc.waves, sc.post):
+        check_drawable(part)
     rep.counts["objects"] = sc.counts.get("objects", 0)
     rep.counts["polylines"] = int(np.sum(main.is_line()))
     t = rep.stage("scene", t)
@@ -154,11 +157,36 @@ def irit2ps_scene(value: Any, opts: Irit2psOptions, default_view: np.ndarray | N
     return Drawing(ps, sc.styles)
 
 
+# Largest |x|, |y| drawn, in view units (the [-1, 1] square is the page): far past any
+# paper, and small enough that page coordinates stay exact in PostScript and SVG.
+MAX_DRAW_XY = 1e4
+# Largest |z|: depth cues take differences of z, which must stay finite.
+MAX_DRAW_Z = 1e100
+
+
+def check_drawable(ps: PolylineSet) -> None:
+    """Raise an IritError when a point of the draw list cannot be written (NaN, inf, or a
+    coordinate far outside the page), so no writer ever formats such a number."""
+    if ps.n_points == 0:
+        return
+    p = ps.points
+    with np.errstate(invalid="ignore"):
+        bad_xy = ~(np.abs(p[:, :2]) <= MAX_DRAW_XY)      # NaN compares False: caught too
+        bad_z = ~(np.abs(p[:, 2]) <= MAX_DRAW_Z)
+    if np.any(bad_xy) or np.any(bad_z):
+        from ..lang.errors import IritError
+        worst = p[np.flatnonzero(np.any(bad_xy, axis=1) | bad_z)[0]]
+        raise IritError("coordinates too large to draw: a point at (%.6g, %.6g, %.6g) in view "
+                        "space (the page spans -1..1; at most %g allowed)"
+                        % (worst[0], worst[1], worst[2], MAX_DRAW_XY))
+
+
 def irit2ps_stage(d: Drawing, opts: Irit2psOptions, out: str | None, title: str,
                   report: Report | None = None) -> int:
     """Style and write a draw list; the file type follows the name (.svg or PostScript)."""
     rep = report if report is not None else Report()
     t = time.perf_counter()
+    check_drawable(d.ps)
     st = style_drawing(d.ps, d.styles, opts)
     t = rep.stage("style", t)
     if out is not None and out.lower().endswith(".svg"):

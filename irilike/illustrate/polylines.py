@@ -4,7 +4,11 @@ A set holds M records over N points: record i is ``points[offsets[i]:offsets[i+1
 A record is a polyline (two or more points), a single point (``FLAG_POINT``), or
 a filled polygon (``FLAG_FILL``, drawn as a closed filled area).  Per-record
 arrays: ``obj`` (index into the scene's style table) and ``flags`` (bits below).
-Record order is drawing order.  ``FLAG_HIDDEN`` and ``FLAG_SILHOUETTE`` only
+Record order is drawing order.  Optional ``ends`` (M, 2): for a record that is a
+part of a longer haloed polyline (cut by splitting, sorting or visibility), the
+projected arc length from its first point back to that polyline's start and from
+its last point on to its end, so trimmed-end cues (-w) are measured along the
+whole trimmed polyline; None means zeros (each record is a whole polyline).  ``FLAG_HIDDEN`` and ``FLAG_SILHOUETTE`` only
 choose a style; they do not change how a record is processed (except that
 silhouettes are classified as contours by the hidden-line stage).  Stages never modify a set in place.
 """
@@ -33,6 +37,11 @@ class PolylineSet:
     offsets: np.ndarray  # (M + 1,) int64
     obj: np.ndarray      # (M,) int32
     flags: np.ndarray    # (M,) uint8
+    ends: np.ndarray | None = None  # (M, 2) float64 or None (zeros)
+
+    def end_offsets(self) -> np.ndarray:
+        """(M, 2) arc length before the first and after the last point (zeros if none)."""
+        return self.ends if self.ends is not None else np.zeros((self.n_records, 2))
 
     @staticmethod
     def empty() -> "PolylineSet":
@@ -109,16 +118,31 @@ class PolylineSet:
         new_off = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
         starts = self.offsets[:-1][idx]
         pidx = np.repeat(starts - new_off[:-1], counts) + np.arange(new_off[-1])
-        return PolylineSet(self.points[pidx], new_off, self.obj[idx], self.flags[idx])
+        ends = self.ends[idx] if self.ends is not None else None
+        return PolylineSet(self.points[pidx], new_off, self.obj[idx], self.flags[idx], ends)
 
     def select(self, mask: np.ndarray) -> "PolylineSet":
         return self.take(np.flatnonzero(mask))
 
     def with_flags(self, flags: np.ndarray) -> "PolylineSet":
-        return PolylineSet(self.points, self.offsets, self.obj, np.asarray(flags, np.uint8))
+        return PolylineSet(self.points, self.offsets, self.obj, np.asarray(flags, np.uint8),
+                           self.ends)
 
     def with_points(self, points: np.ndarray) -> "PolylineSet":
-        return PolylineSet(np.asarray(points, np.float64), self.offsets, self.obj, self.flags)
+        return PolylineSet(np.asarray(points, np.float64), self.offsets, self.obj, self.flags,
+                           self.ends)
+
+    def with_obj(self, obj: np.ndarray) -> "PolylineSet":
+        return PolylineSet(self.points, self.offsets, np.asarray(obj, np.int32), self.flags,
+                           self.ends)
+
+    def with_ends(self, ends: np.ndarray | None) -> "PolylineSet":
+        """The same records with new end offsets (None or all zeros: no offsets)."""
+        if ends is not None:
+            ends = np.asarray(ends, dtype=np.float64).reshape(self.n_records, 2)
+            if not np.any(ends):
+                ends = None
+        return PolylineSet(self.points, self.offsets, self.obj, self.flags, ends)
 
 
 def concat(sets: list[PolylineSet]) -> PolylineSet:
@@ -131,8 +155,11 @@ def concat(sets: list[PolylineSet]) -> PolylineSet:
     pts = np.concatenate([s.points for s in sets])
     base = np.cumsum([0] + [s.n_points for s in sets[:-1]])
     offs = np.concatenate([sets[0].offsets[:1]] + [s.offsets[1:] + b for s, b in zip(sets, base)])
+    ends = None
+    if any(s.ends is not None for s in sets):
+        ends = np.concatenate([s.end_offsets() for s in sets])
     return PolylineSet(pts, offs.astype(np.int64), np.concatenate([s.obj for s in sets]),
-                       np.concatenate([s.flags for s in sets]))
+                       np.concatenate([s.flags for s in sets]), ends)
 
 
 def arc_lengths_2d(ps: PolylineSet) -> np.ndarray:

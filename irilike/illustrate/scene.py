@@ -267,6 +267,27 @@ def _widen_flags(leaf: PolyObj) -> np.ndarray:
     return flags
 
 
+def _trim_distances(leaf: PolyObj) -> np.ndarray | None:
+    """End offsets of polylines read back from a data file (illustrt's ``trimstart`` /
+    ``trimend``: arc length from a piece back to its trimmed start, on to its trimmed end)."""
+    ends = None
+    for r, ra in (leaf.rec_attrs or {}).items():     # only the marked records
+        if not 0 <= r < leaf.n_records:
+            continue
+        for col, key in ((0, "trimstart"), (1, "trimend")):
+            if (item := ra.get(key)) is None:
+                continue
+            try:
+                v = float(item[1])
+            except (TypeError, ValueError):
+                continue
+            if np.isfinite(v) and v > 0:
+                if ends is None:
+                    ends = np.zeros((leaf.n_records, 2))
+                ends[r, col] = v
+    return ends
+
+
 def _vertex_points(leaf: Any) -> np.ndarray:
     """Distinct vertices of a polygonal or polyline object (for -p)."""
     if not isinstance(leaf, PolyObj) or len(leaf.index) == 0:
@@ -308,11 +329,15 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
         if isinstance(leaf, PolyObj) and leaf.kind == POLYGONS and "fill" in attrs:
             # a filled polygon object (IRIT's IllustrtShadeBG output) stays filled
             pts, off, flag = leaf.verts[leaf.index], leaf.offsets, FLAG_FILL
-        elif isinstance(leaf, PolyObj) and leaf.kind == POLYLINES and leaf.rec_attrs:
+        ends = None
+        if not is_pts and isinstance(leaf, PolyObj) and leaf.kind == POLYLINES and leaf.rec_attrs:
             flag = _widen_flags(leaf)
+            ends = _trim_distances(leaf)
         vpts = to_view(matrix, pts)
         nop = attrs.get("illustrtnoprocess") if act else None
         ps = PolylineSet.from_csr(vpts, off, oi, flag)
+        if ends is not None:
+            ps = ps.with_ends(ends)
         ps = ps.select(ps.counts() >= (1 if is_pts else 2))
         if nop is not None:
             try:

@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .polylines import (FLAG_FILL, FLAG_POINT, FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet)
+from .polylines import (FLAG_FILL, FLAG_POINT, FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet,
+                        arc_lengths_2d)
 
 
 def split_long(ps: PolylineSet, tau: float) -> PolylineSet:
@@ -33,7 +34,7 @@ def split_long(ps: PolylineSet, tau: float) -> PolylineSet:
     nxt = np.minimum(src + 1, ps.n_points - 1)
     pts = ps.points[src] + frac * (ps.points[nxt] - ps.points[src])
     cum = np.concatenate([[0], np.cumsum(e)]).astype(np.int64)
-    return PolylineSet(pts, cum[ps.offsets], ps.obj, ps.flags)
+    return PolylineSet(pts, cum[ps.offsets], ps.obj, ps.flags, ps.ends)
 
 
 def sort_by_depth(ps: PolylineSet) -> PolylineSet:
@@ -42,13 +43,9 @@ def sort_by_depth(ps: PolylineSet) -> PolylineSet:
     starts = ps.segment_starts()
     srec = ps.segment_records()
     counts = ps.counts()
-    # the pieces' own trim flags: only a record's first / last piece keeps them
-    first_seg = np.concatenate([[True], srec[1:] != srec[:-1]]) if len(srec) else np.zeros(0, bool)
-    last_seg = np.concatenate([srec[1:] != srec[:-1], [True]]) if len(srec) else np.zeros(0, bool)
-    rf = ps.flags[srec]
-    sflags = (rf & np.uint8(~(FLAG_TRIM_START | FLAG_TRIM_END) & 0xFF))
-    sflags |= np.where(first_seg, rf & FLAG_TRIM_START, 0).astype(np.uint8)
-    sflags |= np.where(last_seg, rf & FLAG_TRIM_END, 0).astype(np.uint8)
+    # every piece keeps its record's trim flags; the arc length from a run of pieces
+    # to its record's ends goes into the new records' end offsets (see polylines)
+    sflags = ps.flags[srec]
     zseg = 0.5 * (ps.points[starts, 2] + ps.points[starts + 1, 2])
     prec = np.flatnonzero(ps.flags & FLAG_POINT)
     zpt = ps.points[ps.offsets[:-1][prec], 2] if len(prec) else np.zeros(0)
@@ -86,13 +83,26 @@ def sort_by_depth(ps: PolylineSet) -> PolylineSet:
     flags = np.empty(n_runs, dtype=np.uint8)
     so = order[run_first[sr]]
     obj[sr] = ps.obj[srec[so]]
-    fl_first = sflags[so] & ~np.uint8(FLAG_TRIM_END)
-    fl_last = sflags[order[run_last[sr]]] & np.uint8(FLAG_TRIM_END)
-    flags[sr] = fl_first | fl_last
+    flags[sr] = sflags[so]
     po = prec[order[run_first[pr]] - ns]
     obj[pr] = ps.obj[po]
     flags[pr] = ps.flags[po]
-    out = PolylineSet(pts, off, obj, flags)
+    ends = None
+    trimmed = (sflags & (FLAG_TRIM_START | FLAG_TRIM_END)) != 0
+    if np.any(trimmed) or ps.ends is not None:
+        arc = arc_lengths_2d(ps)
+        e = ps.end_offsets()
+        total = arc[ps.offsets[1:] - 1]
+        so_last = order[run_last[sr]]
+        r = srec[so]
+        ends = np.zeros((n_runs, 2))
+        ends[sr, 0] = e[r, 0] + arc[starts[so]]
+        ends[sr, 1] = e[r, 1] + total[r] - arc[starts[so_last] + 1]
+        ends[pr] = e[po]
+        # round as the drawing's points are (pipeline.OUTPUT_DECIMALS): the pipe then
+        # carries the same numbers as the one-process path
+        ends = np.round(ends, 7)
+    out = PolylineSet(pts, off, obj, flags, ends if ends is not None and np.any(ends) else None)
     if len(frec):
         from .polylines import concat
         out = concat([ps.take(frec), out])

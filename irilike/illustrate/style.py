@@ -68,8 +68,11 @@ def _widen_scale(ps: PolylineSet, seg_start: np.ndarray, seg_rec: np.ndarray,
     if not np.any(has):
         return scale
     arc = arc_lengths_2d(ps)
-    length = arc[ps.offsets[1:] - 1][seg_rec]
-    mid = 0.5 * (arc[seg_start] + arc[seg_start + 1])
+    # positions along the whole trimmed polyline: a record cut out of it by splitting
+    # or sorting starts ends[:, 0] after its start and stops ends[:, 1] before its end
+    e = ps.end_offsets()[seg_rec]
+    length = arc[ps.offsets[1:] - 1][seg_rec] + e[:, 0] + e[:, 1]
+    mid = 0.5 * (arc[seg_start] + arc[seg_start + 1]) + e[:, 0]
     wl, wf = opts.widen
     # a short polyline gets a shorter, lower ramp (half its length at most)
     half = 0.5 * length

@@ -77,4 +77,4 @@ def with_variants(ps: PolylineSet, styles: StyleTable, opts: Irit2psOptions
         new_ids = np.array([table.add(make(styles.styles[int(k)], opts)) for k in used],
                            dtype=np.int32)
         obj[mask] = new_ids[np.searchsorted(used, ps.obj[mask])]
-    return PolylineSet(ps.points, ps.offsets, obj, ps.flags), table
+    return ps.with_obj(obj), table

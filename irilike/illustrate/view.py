@@ -50,7 +50,9 @@ def to_view(m: np.ndarray, pts: np.ndarray) -> np.ndarray:
     if len(pts) == 0:
         return np.zeros((0, 3))
     # explicit multiply-adds: a BLAS call on (N, 3) x (3, 4) is slower than this
-    h = pts[:, 0:1] * m[0] + pts[:, 1:2] * m[1] + pts[:, 2:3] * m[2] + m[3]
+    # (inf * 0 of a huge input gives NaN quietly: the drawing check reports it)
+    with np.errstate(invalid="ignore", over="ignore"):
+        h = pts[:, 0:1] * m[0] + pts[:, 1:2] * m[1] + pts[:, 2:3] * m[2] + m[3]
     w = h[:, 3:4]
     if np.all(m[:, 3] == [0.0, 0.0, 0.0, 1.0]):
         return np.ascontiguousarray(h[:, :3])

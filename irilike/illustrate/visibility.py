@@ -20,7 +20,8 @@ import numpy as np
 
 from .hidden import apply_to_set, classify_visibility, mesh_edge_owner, scene_occluders
 from .polylines import (FLAG_FILL, FLAG_HIDDEN, FLAG_NOPROCESS, FLAG_POINT, FLAG_SILHOUETTE,
-                        FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet, concat)
+                        FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet, arc_lengths_2d,
+                        concat)
 from .styletable import HIDDEN_MODES, StyleTable
 
 #: per-object mode codes: 0 untouched, then HIDDEN_MODES in order (1 = remove)
@@ -117,9 +118,12 @@ def split_edges(ps: PolylineSet, mask: np.ndarray) -> tuple[PolylineSet, np.ndar
     off = np.concatenate([[0], np.cumsum(npts)]).astype(np.int64)
     first = ps.offsets[:-1][src] + np.where(split, k, 0)
     pidx = np.repeat(first - off[:-1], npts) + np.arange(off[-1])
-    fl = ps.flags[src].copy()
-    not_first = split & (k > 0)
-    not_last = split & (k < nrec[src] - 1)
-    fl[not_first] &= ~np.uint8(FLAG_TRIM_START)
-    fl[not_last] &= ~np.uint8(FLAG_TRIM_END)
-    return PolylineSet(ps.points[pidx], off, ps.obj[src], fl), src
+    # every edge keeps its record's trim flags, with the arc length to the record's
+    # ends as offsets, so a -w ramp is still measured along the whole record
+    arc = arc_lengths_2d(ps)
+    e = ps.end_offsets()[src]
+    total = arc[ps.offsets[1:] - 1][src]
+    d0 = np.where(split, e[:, 0] + arc[first], e[:, 0])
+    d1 = np.where(split, e[:, 1] + total - arc[np.minimum(first + 1, len(arc) - 1)], e[:, 1])
+    out = PolylineSet(ps.points[pidx], off, ps.obj[src], ps.flags[src].copy())
+    return out.with_ends(np.stack([d0, d1], axis=1)), src

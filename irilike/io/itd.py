@@ -4,19 +4,24 @@ Reading goes in vectorized passes over the whole text and a small Python walk
 over the objects:
 
 1. *Tokenize*: the bytes are classified with ``bytes.translate`` and token
-   starts and ends found with numpy; every number token of the file is
-   converted in one ``np.fromstring`` call.
+   starts and ends found with numpy; short decimal numbers (nearly all of a
+   file) are decoded exactly, eight digits per integer operation
+   (irilike.io.itd_numbers); the rest in one ``np.fromstring`` call.
 2. *Brackets*: depths come from a cumulative sum and every ``[`` is matched
    with its ``]`` level by level, so the walk can jump over any sub-tree.
 3. *Walk*: objects, attributes, curves and surfaces are read in Python (control
    points as one array slice); polygonal bodies are only noted.
-4. *Polygons*: every polygonal body of the file is decoded in one batch with
-   array operations grouped by bracket depth (no Python loop per vertex), then
-   cut into its objects.
+4. *Polygons*: a big body whose records are mostly plain ``[KW n [x y z] ...]``
+   is checked by token positions and sliced out directly, its few other
+   records decoded apart; every other polygonal body of the file is decoded in
+   one batch with array operations grouped by bracket depth (no Python loop
+   per vertex; simple ``[name number]`` record attributes without parsing).
 
-Writing builds one template (``%s`` per number) and formats all numbers in one
-vectorized fixed-point call that is exact: every number reads back bit for bit
-(numbers with no exact fixed-point form, i.e. full-precision ones, use repr).
+Writing collects every number and the id of the text that follows it; all
+numbers are formatted in one vectorized fixed-point call that is exact (every
+number reads back bit for bit; numbers with no exact fixed-point form, i.e.
+full-precision ones, use repr) and laid out with their texts as the rows of
+one byte matrix.
 """
 from __future__ import annotations
 
@@ -28,6 +33,7 @@ from typing import Any
 
 import numpy as np
 
+from irilike.io.itd_numbers import fast_decimals, fixed_rows, words_view
 from irilike.lang.errors import IritError
 from irilike.model.geom import POINTS, POLYGONS, POLYLINES, Curve, PolyObj, Surface
 from irilike.model.values import (PTYPES, CtlPt, IObj, IritList, Matrix, Plane, Point, Vector,
@@ -47,6 +53,7 @@ _UNSUPPORTED_KW = {"TRIMSRF", "TRIVAR", "MODEL", "MDLTSRF", "MULTIVAR", "TRIANGS
                    "INSTANCE", "VMODEL", "TRISRF", "MULTIVARIATE", "TRIMCRV"}
 _BODY_KW = _BULK_KW | _SIMPLE_KW | _UNSUPPORTED_KW
 _REC_KINDS = {"POLYGON": POLYGONS, "POLYLINE": POLYLINES, "POINTLIST": POINTS}
+_PLAIN_MIN = 64  # bodies of at least this many tokens try the plain fast path
 
 # byte classes: 0 space, 1 '[', 2 ']', 3 string start, 4 string body (set later),
 # 5 a character numbers use, 6 any other character
@@ -77,7 +84,7 @@ class _Tokens:
     def __init__(self, data: bytes, source: str) -> None:
         self.data = data
         self.source = source
-        self.u64: np.ndarray | None = None  # unaligned uint64 view, made on first use
+        self.u64 = np.zeros(0, dtype=np.uint64)  # unaligned uint64 view: bytes i..i+7 at i
         self._scan(self._first_bracket(data))
 
     @staticmethod
@@ -105,15 +112,16 @@ class _Tokens:
     def _scan(self, base: int) -> None:
         data = self.data
         body = data[base:]
-        # bytes.translate classifies and blanks at memory speed (numpy lookups do not)
-        cls = np.frombuffer(bytearray(body.translate(_CLS_TABLE)), dtype=np.uint8)
-        numbuf = bytearray(body.translate(_NUMBUF_TABLE))
+        # bytes.translate classifies at memory speed (numpy lookups do not)
+        cls = np.frombuffer(body.translate(_CLS_TABLE), dtype=np.uint8)
         str_ends: list[int] = []
+        blanks: list[tuple[int, int]] = []  # strings and comments: no numbers in there
         if b'"' in body or b"#" in body:
+            cls = cls.copy()  # writable
             # strings and comments are few: a regex finds them, the rest stays numpy
             for m in _STR_OR_COMMENT.finditer(data, base):
                 s, e = m.start() - base, m.end() - base
-                numbuf[s:e] = b" " * (e - s)
+                blanks.append((s, e))
                 if data[m.start()] == ord("#"):
                     cls[s:e] = 0
                     continue
@@ -142,19 +150,22 @@ class _Tokens:
         if str_ends:
             ends[kinds == 3] = np.asarray(str_ends, dtype=np.int64)
         run_idx = np.flatnonzero(is_run)
-        run_s = starts[run_idx]
         raw = np.frombuffer(body, dtype=np.uint8)
         self.starts = starts + base
         self.ends = ends + base
         # a number starts like one; a word like "200,0,200" fails the conversion
         # below and sends us to the exact (slower) classification
-        numeric = _NUMSTART[raw[run_s]]
-        vals = self._convert(numbuf, starts, ends, run_idx, numeric)
-        if vals is None:
-            numeric = numeric & ~np.logical_or.reduceat(cls == 6, run_s)
-            vals = self._convert(numbuf, starts, ends, run_idx, numeric)
-            if vals is None:
-                self._bad_number(run_idx[numeric])
+        numeric = _NUMSTART[raw[run_starts]]
+        cand = run_idx[numeric]
+        # one unaligned uint64 view of the file serves the number decoder and _word_keys
+        words = words_view(data)
+        self.u64 = words[8:]
+        ns = run_starts[numeric]
+        vals, ok = fast_decimals(data, ns + base, run_ends[numeric] - ns, words)
+        if not ok.all():
+            # other shapes (exponents, long mantissas, words): the general conversion
+            vals, numeric = self._convert_rest(body, cls, blanks, starts, ends, run_idx,
+                                               numeric, run_starts, cand, vals, ok)
         if not np.all(np.isfinite(vals)):
             t = int(run_idx[numeric][np.flatnonzero(~np.isfinite(vals))[0]])
             raise self.err(int(starts[t]) + base, f"number '{self.text(t)}' is out of range")
@@ -165,6 +176,36 @@ class _Tokens:
         self.numidx = np.cumsum(out == NUM, dtype=np.int64) - 1  # token -> index into nums
         self._brackets()
 
+    def _convert_rest(self, body: bytes, cls: np.ndarray, blanks: list[tuple[int, int]],
+                      starts: np.ndarray, ends: np.ndarray, run_idx: np.ndarray,
+                      numeric: np.ndarray, run_s: np.ndarray, cand: np.ndarray,
+                      vals: np.ndarray, ok: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Values of the number tokens the fast decoder left, and the final number mask:
+        few of them are converted one by one, many (a full-precision file) with one
+        fromstring over the whole text (which also sorts out words that look numeric)."""
+        rest = cand[~ok]
+        if len(rest) * 8 < len(cand):
+            rs, re_ = starts[rest].tolist(), ends[rest].tolist()
+            try:
+                # float() also takes '1_0' and 'infinity': those go the general way
+                rv = [float(body[a:b]) if b"_" not in body[a:b] else None for a, b in zip(rs, re_)]
+            except ValueError:
+                rv = [None]
+            if None not in rv:
+                vals = vals.copy()
+                vals[~ok] = rv
+                return vals, numeric
+        numbuf = bytearray(body.translate(_NUMBUF_TABLE))
+        for s, e in blanks:
+            numbuf[s:e] = b" " * (e - s)
+        out = self._convert(numbuf, starts, ends, run_idx, numeric)
+        if out is None:
+            numeric = numeric & ~np.logical_or.reduceat(cls == 6, run_s)
+            out = self._convert(numbuf, starts, ends, run_idx, numeric)
+            if out is None:
+                self._bad_number(run_idx[numeric])
+        return out, numeric
+
     @staticmethod
     def _convert(numbuf: bytearray, starts: np.ndarray, ends: np.ndarray, run_idx: np.ndarray,
                  numeric: np.ndarray) -> np.ndarray | None:
@@ -173,15 +214,12 @@ class _Tokens:
             return np.zeros(0)
         wt = run_idx[~numeric]
         if len(wt):
-            buf = np.frombuffer(bytearray(numbuf), dtype=np.uint8)
+            buf = np.frombuffer(numbuf, dtype=np.uint8)
             ws = starts[wt]
             wl = ends[wt] - ws
             buf[np.repeat(ws - (np.cumsum(wl) - wl), wl) + np.arange(int(wl.sum()))] = 32
-            text = buf.tobytes()
-        else:
-            text = bytes(numbuf)
         try:
-            vals = np.fromstring(text, dtype=np.float64, sep=" ")
+            vals = np.fromstring(bytes(numbuf), dtype=np.float64, sep=" ")
         except ValueError:
             return None
         return vals if len(vals) == int(np.count_nonzero(numeric)) else None
@@ -252,9 +290,6 @@ def _word_keys(tk: _Tokens, toks: np.ndarray) -> np.ndarray:
     """
     if not len(toks):
         return np.zeros(0, dtype=np.uint64)
-    if tk.u64 is None:
-        padded = tk.data + bytes(8)
-        tk.u64 = np.ndarray(shape=(len(tk.data),), dtype="<u8", buffer=padded, strides=(1,))
     s = tk.starts[toks]
     ln = tk.ends[toks] - s
     key = tk.u64[s] & _LEN_MASK[np.minimum(ln, 8)] & _FOLD
@@ -292,6 +327,7 @@ class _Parser:
         self.warnings = warnings
         self.cur = 0  # token being parsed, for messages about Python-level failures
         self.polys: list[_PolyStub] = []
+        self.obj_attrs = False  # whether some attribute holds an object (stubs may hide there)
 
     def err(self, t: int, what: str) -> IritError:
         t = min(max(t, 0), len(self.tk.starts) - 1)
@@ -322,7 +358,7 @@ class _Parser:
             batch, self.polys = self.polys, []
             done.update(self.build_polys(batch))
         if done:
-            out = [_replace_stubs(v, done) for v in out]
+            out = [_replace_stubs(v, done, self.obj_attrs) for v in out]
         return out
 
     def describe(self, t: int) -> str:
@@ -408,6 +444,7 @@ class _Parser:
             if tk.word(t + 1) != "OBJECT" or int(tk.match[t]) + 1 != end:
                 raise self.err(a, f"unknown object type '{name}' (or a bad attribute value)")
             v = self.parse_object(t)
+            self.obj_attrs = True
             return None if v is _SKIP else (name, v)
         ks = tk.kinds[t:end]
         if np.any((ks == OPEN) | (ks == CLOSE)):
@@ -617,8 +654,127 @@ class _Parser:
         return stub
 
     def build_polys(self, stubs: list["_PolyStub"]) -> dict[int, PolyObj]:
-        """Decode polygonal bodies at once (vectorized over every record and vertex of
-        the file, so many small objects cost little more than one big one)."""
+        """Decode polygonal bodies: big plain ones alone (plain_poly), the others at once
+        (vectorized over every record and vertex of the batch, so many small objects
+        cost little more than one big one)."""
+        out: dict[int, PolyObj] = {}
+        rest = []
+        for stub in stubs:
+            obj = self.plain_poly(stub) if stub.end - stub.t >= _PLAIN_MIN else None
+            if obj is None:
+                rest.append(stub)
+            else:
+                out[id(stub)] = obj
+        if rest:
+            out.update(self.batch_polys(rest))
+        return out
+
+    def plain_poly(self, stub: "_PolyStub") -> PolyObj | None:
+        """The body when most records have the plain shape '[KW n [x y z] ...]', else None
+        (the general decoder takes it all).
+
+        A record is plain when its tokens sit exactly where that shape puts them (a
+        few gathers over the body, no per-record Python); the other records (with
+        attributes) go through the general decoder one record each and are merged in.
+        """
+        tk = self.tk
+        t0, t1 = stub.t, stub.end
+        if not len(tk.nums):
+            return None
+        k = tk.kinds[t0:t1]
+        n = len(k)
+        d = tk.depth[t0:t1]
+        rec = np.flatnonzero((k == OPEN) & (d == d[0]))
+        R = len(rec)
+        if R == 0 or rec[0] != 0:
+            return None
+        span = np.diff(np.append(rec, n))
+        at = np.minimum(rec + 2, n - 1)
+        cand = (k[np.minimum(rec + 1, n - 1)] == WORD) & (k[at] == NUM) & (span >= 4)
+        cnt_f = np.where(cand, tk.nums[tk.numidx[at + t0]], 0.0)
+        counts = np.clip(cnt_f, 0, 2 ** 40).astype(np.int64)
+        plain = cand & (counts == cnt_f) & (span == 4 + 5 * counts)
+        counts = np.where(plain, counts, 0)
+        first = np.cumsum(counts) - counts
+        Kp = int(counts.sum())
+        vrec = np.repeat(np.arange(R), counts)
+        vo = np.repeat(rec + 3 - 5 * first, counts) + 5 * np.arange(Kp)
+        bad_v = ((k[vo] != OPEN) | (k[vo + 1] != NUM) | (k[vo + 2] != NUM) | (k[vo + 3] != NUM)
+                 | (k[vo + 4] != CLOSE))
+        bad = np.bincount(vrec[bad_v], minlength=R) > 0
+        bad |= k[np.minimum(rec + 3 + 5 * counts, n - 1)] != CLOSE
+        kw_ok = (_word_keys(tk, rec + 1 + t0) == _key(stub.kw)) & \
+            (tk.ends[rec + 1 + t0] - tk.starts[rec + 1 + t0] == len(stub.kw))
+        plain &= ~bad & kw_ok
+        odd = np.flatnonzero(~plain)
+        if len(odd) * 4 > R:
+            return None
+        subs = {}
+        if len(odd):
+            stubs = [_PolyStub(int(rec[r]) + t0, int(rec[r] + span[r]) + t0, stub.kw)
+                     for r in odd.tolist()]
+            done = self.batch_polys(stubs)
+            for r, st_ in zip(odd.tolist(), stubs):
+                q = done[id(st_)]
+                if q.planes is not None or q.normals is not None or q.internal is not None:
+                    return None
+                subs[r] = q
+        cnt = np.where(plain, counts, 0)
+        for r, q in subs.items():
+            cnt[r] = len(q.verts)
+        offsets = np.zeros(R + 1, dtype=np.int64)
+        np.cumsum(cnt, out=offsets[1:])
+        K = int(offsets[-1])
+        verts = np.empty((K, 3))
+        keep_v = plain[vrec]
+        vn = tk.numidx[vo[keep_v] + 1 + t0]
+        dest = offsets[vrec[keep_v]] + (np.arange(Kp) - first[vrec])[keep_v]
+        verts[dest] = tk.nums[vn[:, None] + np.arange(3)]
+        rec_attrs: dict[int, dict] = {}
+        corner_attrs: dict[int, dict] = {}
+        for r, q in subs.items():
+            o = int(offsets[r])
+            verts[o:o + len(q.verts)] = q.verts
+            if q.rec_attrs and 0 in q.rec_attrs:
+                rec_attrs[r] = q.rec_attrs[0]
+            for c, ad in (q.corner_attrs or {}).items():
+                corner_attrs[o + c] = ad
+        obj = PolyObj(_REC_KINDS[stub.kw], verts, offsets, np.arange(K, dtype=np.int64),
+                      rec_attrs=rec_attrs or None, corner_attrs=corner_attrs or None)
+        obj.name = stub.name
+        obj.attrs = stub.attrs
+        return obj
+
+    def simple_attrs(self, br: np.ndarray) -> list[tuple[str, float] | None]:
+        """(name, value) of each '[name number]' attribute at brackets br whose name has
+        at most 16 bytes, None for the others (parse_attr reads those): the names are
+        decoded once per distinct spelling, so many attributes cost no Python parsing."""
+        tk = self.tk
+        out: list[tuple[str, float] | None] = [None] * len(br)
+        if not len(br):
+            return out
+        nt = np.minimum(br + 3, len(tk.kinds) - 1)
+        ln = tk.ends[br + 1] - tk.starts[br + 1]
+        ok = ((tk.match[br] == br + 3) & (tk.kinds[br + 1] == WORD) & (tk.kinds[br + 2] == NUM)
+              & (ln <= 16) & (nt == br + 3))
+        idx = np.flatnonzero(ok)
+        if not len(idx):
+            return out
+        w = br[idx] + 1
+        lw = ln[idx]
+        ws = tk.starts[w]
+        # the exact bytes of the name (case kept) as two words
+        key = np.stack([tk.u64[ws] & _LEN_MASK[np.minimum(lw, 8)],
+                        tk.u64[ws + 8] & _LEN_MASK[np.clip(lw - 8, 0, 8)]], axis=1)
+        _, first, inv = np.unique(key, axis=0, return_index=True, return_inverse=True)
+        names = [tk.text(int(w[i])) for i in first.tolist()]
+        vals = tk.nums[tk.numidx[w + 1]].tolist()
+        for i, j, v in zip(idx.tolist(), inv.reshape(-1).tolist(), vals):
+            out[i] = (names[j], v)
+        return out
+
+    def batch_polys(self, stubs: list["_PolyStub"]) -> dict[int, PolyObj]:
+        """Decode polygonal bodies at once (vectorized over every record and vertex)."""
         tk = self.tk
         if not stubs:
             return {}
@@ -788,10 +944,11 @@ class _Parser:
 
         rec_attrs: dict[int, dict] = {}
         corner_attrs: dict[int, dict] = {}
-        for b in np.flatnonzero(gen1).tolist():
-            a = self.parse_attr(int(c1[b]))
+        g1 = np.flatnonzero(gen1)
+        simple = self.simple_attrs(c1[g1])
+        for b, r, sa in zip(g1.tolist(), rank_rec[c1_pos[g1]].tolist(), simple):
+            a = sa if sa is not None else self.parse_attr(int(c1[b]))
             if a is not None:
-                r = int(rank_rec[c1_pos[b]])
                 rec_attrs.setdefault(r, {})[a[0].lower()] = a
         for b in np.flatnonzero(gen2).tolist():
             a = self.parse_attr(int(c2[b]))
@@ -853,19 +1010,22 @@ class _PolyStub(IObj):
         self.t, self.end, self.kw = t, end, kw
 
 
-def _replace_stubs(v: Any, done: dict[int, PolyObj]) -> Any:
-    """The value with every _PolyStub swapped for its decoded object (lists, attributes)."""
+def _replace_stubs(v: Any, done: dict[int, PolyObj], in_attrs: bool = True) -> Any:
+    """The value with every _PolyStub swapped for its decoded object (lists, and, when
+    ``in_attrs`` says some attribute of the file holds an object, attributes)."""
     if isinstance(v, _PolyStub):
         v = done[id(v)]
     if isinstance(v, IritList):
-        v.items = [_replace_stubs(x, done) for x in v.items]
+        v.items = [_replace_stubs(x, done, in_attrs) for x in v.items]
+    if not in_attrs:
+        return v
     tables = [v.attrs] if isinstance(v, IObj) else []
     if isinstance(v, PolyObj):
         tables += list((v.rec_attrs or {}).values()) + list((v.corner_attrs or {}).values())
     for table in tables:
         for key, (an, av) in list(table.items()):
             if isinstance(av, IObj):
-                table[key] = (an, _replace_stubs(av, done))
+                table[key] = (an, _replace_stubs(av, done, in_attrs))
     return v
 
 
@@ -949,10 +1109,12 @@ _TWO53 = float(2 ** 53)
 
 
 _CHUNK = 1 << 17
+_SEP_MAX = 40  # longer texts between numbers are spliced in, not put in the matrix
 
 
 def _num_matrix(a: np.ndarray, digits: int | None = None) -> np.ndarray:
-    """Each number of ``a`` as right-aligned ASCII in a (N, W) uint8 matrix (0 = padding).
+    """Each number of ``a`` as ASCII in a (N, W) uint8 matrix (0 bytes are padding, to be
+    dropped; they may sit inside a row).
 
     Works in chunks that stay in the processor cache (several times faster on
     big arrays than whole-array passes).
@@ -971,7 +1133,7 @@ def _num_matrix(a: np.ndarray, digits: int | None = None) -> np.ndarray:
 
 
 def _num_matrix_chunk(a: np.ndarray, digits: int | None = None) -> np.ndarray:
-    """Each number of ``a`` as right-aligned ASCII in a (N, W) uint8 matrix (0 = padding).
+    """Each number of ``a`` as ASCII in a (N, W) uint8 matrix (0 bytes are padding).
 
     Exact mode (digits None) picks the fewest decimals d (0..22) for which the
     integer m = round(|x| 10^d) satisfies m / 10^d == |x| with m < 2^53: both
@@ -1014,6 +1176,10 @@ def _num_matrix_chunk(a: np.ndarray, digits: int | None = None) -> np.ndarray:
     m = mm
     fall = np.flatnonzero(dec < 0)  # no exact fixed-point form: repr() below
     mi = m.astype(np.int64)
+    if not len(fall):
+        rows = fixed_rows(neg, mi, dec)  # the common case: eight digits per operation
+        if rows is not None:
+            return rows
     ndig = np.maximum(np.searchsorted(_I10, mi, side="right"), 1)
     nd = np.maximum(ndig, dec + 1)
     haspt = dec > 0
@@ -1083,24 +1249,6 @@ def _fmt_scalar(x: float, digits: int | None = None) -> str:
     return repr(x)
 
 
-def _interleave(blocks: list[tuple[np.ndarray, np.ndarray]], order_block: np.ndarray,
-                order_row: np.ndarray) -> np.ndarray:
-    """Concatenate variable-length rows taken from several blocks, in the given order.
-
-    A block is (data, row lengths); row i of block b is data[start_i : start_i + len_i].
-    """
-    data = np.concatenate([b for b, _ in blocks])
-    lens_all = np.concatenate([ln for _, ln in blocks]).astype(np.int64)
-    base = np.cumsum([0] + [len(ln) for _, ln in blocks])[:-1]
-    src_off = np.cumsum(lens_all) - lens_all
-    g = base[order_block] + order_row
-    lens = lens_all[g]
-    total = int(lens.sum())
-    dst = np.cumsum(lens) - lens
-    gather = np.repeat(src_off[g] - dst, lens) + np.arange(total)
-    return data[gather]
-
-
 # ---------------------------------------------------------------------------
 # writer
 # ---------------------------------------------------------------------------
@@ -1127,38 +1275,108 @@ def _is_number(v: Any) -> bool:
 
 
 class _Writer:
-    """Builds one template string, where every '%s' stands for the next number, and
-    the list of those numbers; all numbers are formatted in one vectorized call."""
+    """Collects the numbers of the output and, for each, the text that follows it (as an
+    id into a small table of distinct texts); finish() formats all numbers in one
+    vectorized call and lays numbers and texts out as rows of one byte matrix."""
 
     def __init__(self, digits: int | None) -> None:
         self.digits = digits
-        self.tpl: list[str] = []
+        self.table: dict[str, int] = {}
         self.nums: list[np.ndarray] = []
+        self.ids: list[np.ndarray] = []  # per number: the id of the text after it
+        self.lead = ""  # the text before the first number
+        self.pending: list[str] = []  # the text after the last number so far
+
+    def sid(self, text: str) -> int:
+        """The table id of a separator text."""
+        i = self.table.get(text)
+        if i is None:
+            i = self.table[text] = len(self.table)
+        return i
+
+    def lit(self, text: str) -> None:
+        """Literal text (no number places)."""
+        self.pending.append(text)
 
     def put(self, text: str, nums: Any = None) -> None:
-        self.tpl.append(text)
-        if nums is not None:
-            self.nums.append(np.asarray(nums, dtype=np.float64).reshape(-1))
+        """A template where every '%s' stands for the next of ``nums``."""
+        if nums is None:
+            self.pending.append(text)
+            return
+        pieces = text.split("%s")
+        nums = np.asarray(nums, dtype=np.float64).reshape(-1)
+        if len(nums) != len(pieces) - 1:  # pragma: no cover - a writer bug
+            raise AssertionError("template and numbers disagree")
+        if not len(nums):
+            self.pending.append(text)
+            return
+        ids = np.array([self.sid(p) for p in pieces[1:-1]] + [0], dtype=np.int32)
+        self.block(pieces[0], nums, ids, pieces[-1])
+
+    def block(self, before: str, nums: np.ndarray, ids: np.ndarray, after: str) -> None:
+        """Numbers with the ids of the texts after each (the last one's is ``after``)."""
+        self.pending.append(before)
+        text = "".join(self.pending)
+        if self.ids:
+            self.ids[-1][-1] = self.sid(text)
+        else:
+            self.lead = text
+        self.nums.append(nums)
+        self.ids.append(ids)
+        self.pending = [after]
 
     def finish(self) -> str:
-        allnums = np.concatenate(self.nums) if self.nums else np.zeros(0)
-        return "".join(self.tpl) % tuple(format_numbers(allnums, self.digits))
+        tail = "".join(self.pending)
+        if not self.nums:
+            return self.lead + tail
+        self.ids[-1][-1] = self.sid(tail)
+        nums = np.concatenate(self.nums)
+        ids = np.concatenate(self.ids)
+        texts = [t.encode("utf-8") for t in self.table]
+        # long texts (and any with a NUL byte, which the matrix uses as padding) are
+        # spliced in afterwards instead of widening every row
+        long_ = np.array([len(t) > _SEP_MAX or b"\0" in t for t in texts])
+        S = max([len(t) for t, lg in zip(texts, long_) if not lg] + [1])
+        tab = np.zeros((len(texts), S), dtype=np.uint8)
+        for i, t in enumerate(texts):
+            if not long_[i]:
+                tab[i, :len(t)] = np.frombuffer(t, dtype=np.uint8)
+        out: list[bytes] = [self.lead.encode("utf-8")]
+        for c0 in range(0, len(nums), _CHUNK):
+            mat = _num_matrix(nums[c0:c0 + _CHUNK], self.digits)
+            cid = ids[c0:c0 + _CHUNK]
+            W = mat.shape[1]
+            full = np.empty((len(mat), W + S), dtype=np.uint8)
+            full[:, :W] = mat
+            full[:, W:] = tab[cid]
+            nz = full != 0
+            flat = full[nz].tobytes()
+            lr = np.flatnonzero(long_[cid])
+            if not len(lr):
+                out.append(flat)
+                continue
+            ends = np.cumsum(np.count_nonzero(nz, axis=1))[lr].tolist()
+            a = 0
+            for e, r in zip(ends, lr.tolist()):
+                out.append(flat[a:e])
+                out.append(texts[int(cid[r])])
+                a = e
+            out.append(flat[a:])
+        return b"".join(out).decode("utf-8")
 
     # attributes -------------------------------------------------------------
     def attr_literal(self, name: str, v: Any, ind: int) -> str | None:
-        """'[name value]' as finished text with '%' escaped (None: value not writable)."""
+        """'[name value]' as finished text (None: value not writable)."""
         n = _safe_name(name)
         if _is_number(v):
-            text = f"[{n} {_fmt_scalar(float(v), self.digits)}]"
-        elif isinstance(v, str):
-            text = f"[{n}]" if v == "" else f"[{n} {_quote(v)}]"
-        elif isinstance(v, IObj):
+            return f"[{n} {_fmt_scalar(float(v), self.digits)}]"
+        if isinstance(v, str):
+            return f"[{n}]" if v == "" else f"[{n} {_quote(v)}]"
+        if isinstance(v, IObj):
             sub = _Writer(self.digits)
             sub.obj(v, ind + 1)
-            text = f"[{n}\n" + sub.finish() + " " * (4 * ind) + "]"
-        else:
-            return None
-        return text.replace("%", "%%")
+            return f"[{n}\n" + sub.finish() + " " * (4 * ind) + "]"
+        return None
 
     def attrs_literal(self, items: Any, ind: int) -> str:
         parts = [self.attr_literal(n, v, ind) for n, v in items]
@@ -1169,16 +1387,16 @@ class _Writer:
         pre = " " * (4 * ind)
         name = v.name if isinstance(v, IObj) else None
         attrs = self.attrs_literal(v.attr_items(), ind) if isinstance(v, IObj) else ""
-        self.put(f"{pre}[OBJECT {attrs + ' ' if attrs else ''}{_safe_name(name)}\n")
+        self.lit(f"{pre}[OBJECT {attrs + ' ' if attrs else ''}{_safe_name(name)}\n")
         self.body(v, ind + 1)
-        self.put(f"{pre}]\n")
+        self.lit(f"{pre}]\n")
 
     def body(self, v: Any, ind: int) -> None:
         pre = " " * (4 * ind)
         if _is_number(v):
             self.put(f"{pre}[NUMBER %s]\n", [float(v)])
         elif isinstance(v, str):
-            self.put(f"{pre}[STRING {_quote(v)}]\n".replace("%", "%%"))
+            self.lit(f"{pre}[STRING {_quote(v)}]\n")
         elif isinstance(v, (Point, Vector, Plane)):
             kw = {Point: "POINT", Vector: "VECTOR", Plane: "PLANE"}[type(v)]
             self.put(f"{pre}[{kw} " + " ".join(["%s"] * len(v.xyz)) + "]\n", v.xyz)
@@ -1204,7 +1422,12 @@ class _Writer:
         """Control points, one '[c1 c2 ...]' per line."""
         a = np.asarray(a, dtype=np.float64)
         a = a.reshape(len(a), -1)
-        self.put((f"{pre}[" + " ".join(["%s"] * a.shape[1]) + "]\n") * len(a), a)
+        n, w = a.shape
+        if n == 0 or w == 0:
+            return
+        ids = np.full((n, w), self.sid(" "), dtype=np.int32)
+        ids[:, -1] = self.sid(f"]\n{pre}[")
+        self.block(f"{pre}[", a.reshape(-1), ids.reshape(-1), "]\n")
 
     def knots(self, kv: np.ndarray, periodic: bool, pre: str) -> None:
         self.put(f"{pre}[{'KVP' if periodic else 'KV'}" + " %s" * len(kv) + "]\n", kv)
@@ -1212,108 +1435,120 @@ class _Writer:
     def curve(self, c: Curve, ind: int) -> None:
         pre = " " * (4 * ind)
         if c.knots is None:
-            self.put(f"{pre}[CURVE BEZIER {c.n} {c.ptype}\n")
+            self.lit(f"{pre}[CURVE BEZIER {c.n} {c.ptype}\n")
         else:
-            self.put(f"{pre}[CURVE BSPLINE {c.n} {c.order} {c.ptype}\n")
+            self.lit(f"{pre}[CURVE BSPLINE {c.n} {c.order} {c.ptype}\n")
             self.knots(c.knots, c.periodic, pre + "    ")
         self.rows(c.ctlpts, pre + "    ")
-        self.put(f"{pre}]\n")
+        self.lit(f"{pre}]\n")
 
     def surface(self, s: Surface, ind: int) -> None:
         pre = " " * (4 * ind)
         nu, nv = s.size
         if s.knots_u is None and s.knots_v is None:
-            self.put(f"{pre}[SURFACE BEZIER {nu} {nv} {s.ptype}\n")
+            self.lit(f"{pre}[SURFACE BEZIER {nu} {nv} {s.ptype}\n")
         else:
             if s.knots_u is None or s.knots_v is None:
                 raise IritError("cannot write a surface with a knot vector in one direction only")
-            self.put(f"{pre}[SURFACE BSPLINE {nu} {nv} {s.orders[0]} {s.orders[1]} {s.ptype}\n")
+            self.lit(f"{pre}[SURFACE BSPLINE {nu} {nv} {s.orders[0]} {s.orders[1]} {s.ptype}\n")
             self.knots(s.knots_u, s.periodic_u, pre + "    ")
             self.knots(s.knots_v, s.periodic_v, pre + "    ")
         self.rows(s.ctlpts.reshape(-1, s.ctlpts.shape[2]), pre + "    ")
-        self.put(f"{pre}]\n")
+        self.lit(f"{pre}]\n")
 
     def poly(self, p: PolyObj, ind: int) -> None:
-        """Records and their vertices: templates and numbers interleaved with array indexing."""
+        """Records and their vertices: the numbers in file order and the id of the text
+        after each, built with array indexing (Python work only for attributes)."""
         pre = " " * (4 * ind)
         vpre = pre + "    "
         kw = {POLYGONS: "POLYGON", POLYLINES: "POLYLINE", POINTS: "POINTLIST"}[p.kind]
         M = p.n_records
-        counts = p.counts()
+        if M == 0:
+            return
+        counts = p.counts().astype(np.int64)
         K = int(counts.sum())
         corner_v = p.verts[p.index[p.offsets[0]:p.offsets[-1]]] if K else np.zeros((0, 3))
         planes = p.planes if (p.kind == POLYGONS and p.planes is not None
                               and len(p.planes) == M) else None
         normals = p.normals if p.normals is not None and len(p.normals) == K else None
         internal = p.internal if p.internal is not None and len(p.internal) == K else None
-        if planes is not None:
-            htpl = f"{pre}[{kw} [PLANE %s %s %s %s] %s\n"
-            hnum = np.hstack([planes, counts[:, None].astype(np.float64)])
-        else:
-            htpl = f"{pre}[{kw} %s\n"
-            hnum = counts[:, None].astype(np.float64)
-        vbody = ("[NORMAL %s %s %s] " if normals is not None else "") + "%s %s %s]\n"
-        vnum = np.hstack([normals, corner_v]) if normals is not None else corner_v
-        if M == 0:
-            return
-        nums_blocks = [(hnum.reshape(-1), np.full(M, hnum.shape[1])),
-                       (vnum.reshape(-1), np.full(K, vnum.shape[1])),
-                       (np.zeros(0), np.zeros(M, dtype=np.int64))]
-        plain = (not p.rec_attrs and not p.corner_attrs
-                 and (internal is None or not internal.any()))
-        if plain:
-            # every record looks alike but for its vertex count: no per-corner pieces
-            vtpl = f"{vpre}[" + vbody
-            ctpl = f"{pre}]\n"
-            if np.all(counts == counts[0]):
-                self.tpl.append((htpl + vtpl * int(counts[0]) + ctpl) * M)
-            else:
-                self.tpl.append("".join([htpl + vtpl * c + ctpl for c in counts.tolist()]))
-            if counts.min() > 0 and np.all(counts == counts[0]):
-                c0 = int(counts[0])
-                self.nums.append(np.hstack([hnum, vnum.reshape(M, c0 * vnum.shape[1])]).reshape(-1))
-            else:
-                ob, orow = self._row_order(p.offsets, counts, M, K)
-                self.nums.append(_interleave(nums_blocks, ob, orow))
-            return
-        heads = [htpl] * M
+        # the texts that open a record and a vertex: a default, and the few with attributes
+        plane_open = "[PLANE " if planes is not None else ""
+        head_def = f"{pre}[{kw} {plane_open}"
+        heads: dict[int, str] = {}
         for ri, ad in sorted((p.rec_attrs or {}).items()):
             if 0 <= ri < M and ad:
                 extra = self.attrs_literal(ad.values(), ind + 1)
                 if extra:
-                    heads[ri] = htpl.replace(f"[{kw}", f"[{kw} {extra}", 1)
-        vt = np.full(K, f"{vpre}[" + vbody, dtype=object)
+                    heads[ri] = f"{pre}[{kw} {extra} {plane_open}"
+        norm_open = "[NORMAL " if normals is not None else ""
+        lead_def = f"{vpre}[{norm_open}"
+        leads: dict[int, str] = {}
         if internal is not None and internal.any():
-            vt[internal] = f"{vpre}[[INTERNAL] " + vbody
+            for ci in np.flatnonzero(internal).tolist():
+                leads[ci] = f"{vpre}[[INTERNAL] {norm_open}"
         for ci, ad in sorted((p.corner_attrs or {}).items()):
             if 0 <= ci < K and ad:
                 extra = self.attrs_literal(ad.values(), ind + 2)
                 if extra:
-                    vt[ci] = vt[ci].replace(f"{vpre}[", f"{vpre}[{extra} ", 1)
-        ob, orow = self._row_order(p.offsets, counts, M, K)
-        pieces = np.concatenate([np.array(heads, dtype=object), vt,
-                                 np.full(M, f"{pre}]\n", dtype=object)])
-        base = np.array([0, M, M + K])
-        self.tpl.append("".join(pieces[base[ob] + orow].tolist()))
-        self.nums.append(_interleave(nums_blocks, ob, orow))
+                    leads[ci] = leads.get(ci, lead_def).replace(f"{vpre}[", f"{vpre}[{extra} ", 1)
+        close = f"{pre}]\n"
+        # numbers per record: [4 plane] count, then per vertex [3 normal] 3 coordinates
+        hw = 5 if planes is not None else 1
+        vw = 6 if normals is not None else 3
+        n_tot = M * hw + K * vw
+        nums = np.empty(n_tot)
+        ids = np.full(n_tot, self.sid(" "), dtype=np.int32)
+        rec_start = np.arange(M) * hw + (np.cumsum(counts) - counts) * vw  # first number of r
+        hcols = np.hstack([planes, counts[:, None].astype(np.float64)]) if planes is not None \
+            else counts[:, None].astype(np.float64)
+        hpos = rec_start[:, None] + np.arange(hw)
+        nums[hpos] = hcols
+        rec_of_corner = np.repeat(np.arange(M), counts)
+        first_corner = np.cumsum(counts) - counts
+        vstart = rec_start[rec_of_corner] + hw + (np.arange(K) - first_corner[rec_of_corner]) * vw
+        vcols = np.hstack([normals, corner_v]) if normals is not None else corner_v
+        nums[vstart[:, None] + np.arange(vw)] = vcols
+        if planes is not None:
+            ids[rec_start + 3] = self.sid("] ")
+        if normals is not None:
+            ids[vstart + 2] = self.sid("] ")
+        # after a record's last number comes the next record's head (or nothing)
+        def nxt_head(r: int) -> str:
+            return heads.get(r, head_def) if r < M else ""
 
-    @staticmethod
-    def _row_order(offsets: np.ndarray, counts: np.ndarray, M: int,
-                   K: int) -> tuple[np.ndarray, np.ndarray]:
-        """Row order (block, row) of header r, the vertices of r, the closing bracket of r."""
-        total = 2 * M + K
-        ob = np.empty(total, dtype=np.int64)
-        orow = np.empty(total, dtype=np.int64)
-        r = np.arange(M)
-        off = offsets - offsets[0]
-        hpos = off[:-1] + 2 * r
-        cpos = off[1:] + 2 * r + 1
-        ob[hpos], orow[hpos] = 0, r
-        ob[cpos], orow[cpos] = 2, r
-        j = np.arange(K)
-        vpos = j + 2 * np.repeat(r, counts) + 1
-        ob[vpos], orow[vpos] = 1, j
-        return ob, orow
+        # text after the count: a vertex lead (or, with no vertices, the close)
+        cnt_pos = rec_start + hw - 1
+        dflt_after_cnt = self.sid("\n" + lead_def)
+        ids[cnt_pos] = dflt_after_cnt
+        last_corner = first_corner + counts - 1
+        # text after a vertex: the next vertex's lead, or the close and the next head
+        if K:
+            zpos = vstart + vw - 1
+            ids[zpos] = self.sid("]\n" + lead_def)
+            has = counts > 0
+            lastz = zpos[last_corner[has]]
+            ids[lastz] = self.sid("]\n" + close + head_def)
+        # the exceptions: records and corners with attributes, empty records, the end
+        fix_recs = set(heads) | {r - 1 for r in heads if r > 0} | {M - 1}
+        fix_recs |= set(np.flatnonzero(counts == 0).tolist())
+        for r in sorted(fix_recs):
+            if counts[r] == 0:
+                ids[cnt_pos[r]] = self.sid("\n" + close + nxt_head(r + 1))
+            else:
+                fc = int(first_corner[r])
+                ids[cnt_pos[r]] = self.sid("\n" + leads.get(fc, lead_def))
+                ids[zpos[int(last_corner[r])]] = self.sid("]\n" + close + nxt_head(r + 1))
+        for c in sorted(leads):
+            r = int(rec_of_corner[c])
+            if c == first_corner[r]:
+                ids[cnt_pos[r]] = self.sid("\n" + leads[c])
+            else:
+                ids[zpos[c - 1]] = self.sid("]\n" + leads[c])
+        # the last number's text is the block's tail: fix it through block()
+        tail_id = int(ids[-1])
+        tail = list(self.table)[tail_id] if tail_id >= 0 else ""
+        self.block(heads.get(0, head_def), nums, ids, tail)
 
 
 def dumps_itd(obj: Any, digits: int | None = None) -> str:

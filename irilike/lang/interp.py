@@ -66,6 +66,12 @@ def _internal(e: BaseException, span: Span | None) -> IritError:
     return err
 
 
+def _overflow(a: float, op: str, b: float, span: Span) -> IritError:
+    """Numbers stay finite: an overflowing operation is an error, so infinity and
+    NaN never reach geometry or a file."""
+    return IritError(f"number overflow: {a:g} {op} {b:g} is not a finite number", span)
+
+
 def _stopped(e: BaseException, span: Span) -> IritError:
     """Ctrl-C or a --timeout, located at the loop or call it stopped."""
     why = e.why if isinstance(e, Interrupt) else "interrupted"
@@ -75,13 +81,16 @@ def _stopped(e: BaseException, span: Span) -> IritError:
 def _guarded(fn: Callable[..., Any], span: Span, *args: Any) -> Any:
     """Run an overload-table row; errors leave it located at ``span``."""
     try:
-        return fn(*args)
+        r = fn(*args)
     except IritError as e:
         raise _located(e, span)
     except (ExitRequest, Interrupt, RecursionError):
         raise
     except Exception as e:
         raise _internal(e, span)
+    if type(r) is float and r - r != 0.0:
+        raise IritError("number overflow: the result is not a finite number", span)
+    return r
 
 
 def _located(e: IritError, span: Span | None) -> IritError:
@@ -184,19 +193,28 @@ class Compiler:
             def code(f: list) -> Any:
                 a = left(f); b = right(f)
                 if type(a) is float and type(b) is float:
-                    return a + b
+                    r = a + b
+                    if r - r == 0.0:  # finite (inf - inf and nan - nan are nan)
+                        return r
+                    raise _overflow(a, "+", b, span)
                 return generic(a, b)
         elif op == "-":
             def code(f: list) -> Any:
                 a = left(f); b = right(f)
                 if type(a) is float and type(b) is float:
-                    return a - b
+                    r = a - b
+                    if r - r == 0.0:  # finite (inf - inf and nan - nan are nan)
+                        return r
+                    raise _overflow(a, "-", b, span)
                 return generic(a, b)
         elif op == "*":
             def code(f: list) -> Any:
                 a = left(f); b = right(f)
                 if type(a) is float and type(b) is float:
-                    return a * b
+                    r = a * b
+                    if r - r == 0.0:  # finite (inf - inf and nan - nan are nan)
+                        return r
+                    raise _overflow(a, "*", b, span)
                 return generic(a, b)
         elif op == "/":
             def code(f: list) -> Any:
@@ -204,7 +222,10 @@ class Compiler:
                 if type(a) is float and type(b) is float:
                     if b == 0.0:
                         raise IritError("division by zero", span)
-                    return a / b
+                    r = a / b
+                    if r - r == 0.0:
+                        return r
+                    raise _overflow(a, "/", b, span)
                 return generic(a, b)
         elif op == "^":
             def code(f: list) -> Any:
@@ -275,7 +296,9 @@ class Compiler:
                     acc += vals[k]
                     k += 1
                 if k == len(vals):
-                    return acc
+                    if acc - acc == 0.0:
+                        return acc
+                    raise IritError("number overflow: the sum is not a finite number", first_span)
                 if k > 1:  # numbers then something else: continue pairwise
                     vals = [acc] + vals[k:]
                     sp = spans[k - 1:]
@@ -371,7 +394,11 @@ class Compiler:
             except Exception as e:
                 raise _internal(e, span)
             t = type(r)
-            if t is float or t is str:
+            if t is float:
+                if r - r == 0.0:
+                    return r
+                raise IritError(f"{name}: the result is not a finite number", span)
+            if t is str:
                 return r
             if r is None:
                 return _UNDEF_REF[0]
@@ -589,9 +616,14 @@ class Interpreter:
     # running ------------------------------------------------------------------
     def compile_program(self, text: str, name: str) -> list[tuple[ast.Node, Code]]:
         src = Source(name, text)
-        stmts = parse(src)
-        comp = Compiler(self)
-        return [(s, comp.compile(s)) for s in stmts]
+        try:
+            stmts = parse(src)
+            comp = Compiler(self)
+            return [(s, comp.compile(s)) for s in stmts]
+        except RecursionError:
+            # The parser and compiler recurse once per nesting level of the source.
+            raise IritError("the source is nested too deeply (too many parentheses, operators "
+                            "or calls inside each other)", Span(src, 1, 1)) from None
 
     def run_text(self, text: str, name: str = "<string>", echo: bool | None = None) -> Any:
         """Parse and run ``text``; raises IritError on the first error."""

@@ -64,7 +64,10 @@ def tokenize(src: Source) -> list[Token]:
             continue
         span = Span(src, line, pos - line_start + 1)
         if kind == "num":
-            toks.append(Token(NUM, float(m.group()), span))
+            value = float(m.group())
+            if value - value != 0.0:  # 1e999 would smuggle infinity into the session
+                raise IritError(f"number {m.group()} is too large", span, kind="syntax error")
+            toks.append(Token(NUM, value, span))
             pos = m.end()
         elif kind == "ident":
             word = m.group()

@@ -11,6 +11,7 @@ import sys
 from typing import Any, Callable, TextIO
 
 from .errors import IritError
+from .limits import check_resolution
 
 
 class Cell:
@@ -86,7 +87,7 @@ class State:
         r = self.get("resolution", 20.0)
         if not isinstance(r, float):
             raise IritError("the variable 'resolution' must be a number")
-        return max(4, int(r))
+        return check_resolution(r)
 
     def warn(self, msg: str, once: bool = False) -> None:
         if once:

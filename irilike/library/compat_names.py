@@ -30,6 +30,24 @@ def is_irit_function(name: str) -> bool:
     return name.lower() in IRIT_FUNCTIONS
 
 
+def startup_helpers() -> set[str]:
+    """Lower-case names of the functions stdlib/init.irs defines (start-up helpers)."""
+    import os
+
+    from ..lang import ast
+    from ..lang.errors import IritError, Source
+    from ..lang.parser import parse
+    from .setup import stdlib_dir
+
+    path = os.path.join(stdlib_dir(), "init.irs")
+    try:
+        with open(path, encoding="utf-8") as f:
+            stmts = parse(Source(path, f.read()))
+    except (OSError, IritError):
+        return set()
+    return {s.name.lower() for s in stmts if isinstance(s, ast.Assign) and isinstance(s.value, ast.FuncDef)}
+
+
 def compat_report(text: str, name: str) -> tuple[str, int]:
     """What a script calls: built-ins we have, its own functions, IRIT's we lack.
 
@@ -69,6 +87,7 @@ def compat_report(text: str, name: str) -> tuple[str, int]:
 
     for s in stmts:
         visit(s)
+    helpers = startup_helpers()
     control = {"for", "if", "while", "free"}
     have, own, missing, unknown = [], [], [], []
     for low, (spelled, line) in sorted(calls.items()):
@@ -76,7 +95,7 @@ def compat_report(text: str, name: str) -> tuple[str, int]:
             continue
         if low in defined:
             own.append(spelled)
-        elif low in REGISTRY:
+        elif low in REGISTRY or low in helpers:
             have.append(spelled)
         elif low in IRIT_FUNCTIONS:
             missing.append(f"{spelled} (first at line {line})")

@@ -9,6 +9,8 @@ from __future__ import annotations
 import os
 from typing import Any
 
+import numpy as np
+
 from ..lang.builtins import ANY, STR, P, builtin
 from ..lang.errors import IritError
 from ..model.values import IritList, Matrix, copy_value, walk
@@ -60,6 +62,32 @@ def load_path(name: str, script_dir: str | None = None) -> str:
     raise IritError(f"load: no such file '{cands[0]}'", arg=0)
 
 
+_ARRAYS = ("xyz", "coords", "m", "verts", "planes", "normals", "ctlpts", "knots", "knots_u",
+           "knots_v")
+
+
+def nonfinite_leaf(value: Any) -> str | None:
+    """The type name of the first leaf holding infinity or NaN, or None when all is finite."""
+    for leaf, _ in walk(value):
+        if isinstance(leaf, float):
+            if leaf - leaf != 0.0:
+                return "number"
+            continue
+        for attr in _ARRAYS:
+            a = getattr(leaf, attr, None)
+            if isinstance(a, np.ndarray) and a.dtype.kind == "f" and not np.isfinite(a).all():
+                return getattr(leaf, "TYPE_NAME", type(leaf).__name__)
+    return None
+
+
+def check_finite(value: Any, what: str, arg: int | None = None) -> None:
+    """Refuse a value with infinite or NaN coordinates before it reaches a file."""
+    bad = nonfinite_leaf(value)
+    if bad is not None:
+        raise IritError(f"{what}: a {bad} has coordinates that are not finite numbers "
+                        "(an overflow upstream); nothing was written", arg=arg)
+
+
 def _set_view(st: Any, value: Any) -> None:
     """A loaded VIEW_MAT / PRSP_MAT sets the session's view matrices."""
     for leaf, _ in walk(value):
@@ -75,6 +103,7 @@ def _set_view(st: Any, value: Any) -> None:
          of a polygonal object). The file is replaced atomically: readers never see half of it.""")
 def _save(st: Any, name: str, obj: Any) -> None:
     path = save_path(name)
+    check_finite(obj, "save", arg=1)  # IRIT data files have no spelling for inf or NaN
     if _kind(path) == "mesh":
         from ..io.mesh import save_mesh
 

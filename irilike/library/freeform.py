@@ -606,14 +606,23 @@ def _coerce(st: Any, obj: Any, code: float) -> Any:
     raise IritError(f"coerce: cannot convert a {getattr(obj, 'TYPE_NAME', 'number')}", arg=0)
 
 
-@builtin("offset", P("freeform", FF), P("distance", NUM), P("tolerance", NUM, 0.01),
+@builtin("offset", P("freeform", (Curve, Surface, PolyObj)), P("distance", NUM), P("tolerance", NUM, 0.01),
          P("bisect", NUM, 0.0), group="freeform",
          help="offset(ff, d, tol, bisect): an approximation, within about tol, of the freeform "
               "moved by distance d along its normal: for curves the normal in the XY plane (to the "
               "right of the direction of travel), for surfaces dS/du x dS/dv. Corners of curves are "
-              "bridged by straight segments; bisect is accepted and ignored.")
+              "bridged by straight segments; bisect is accepted and ignored. A polygon or polyline "
+              "is offset in its own plane, each edge moved by d (outward for a counter-clockwise "
+              "polygon) with mitred corners.")
 @_wrap("offset")
 def _offset(st: Any, o: Any, d: float, tol: float, bisect: float) -> Any:
+    if isinstance(o, PolyObj):
+        from ..geom import polyoffset, polyops
+
+        try:
+            return polyoffset.offset_polys(o, d)
+        except polyops.GeometryError as e:
+            raise IritError(f"offset: {e}", arg=0) from None
     out = ff.offset_curve(o, d, tol) if isinstance(o, Curve) else ff.offset_surface(o, d, tol)
     return _keep(o, out)
 

@@ -7,6 +7,7 @@ import time as _time
 from ..lang import operators as ops
 from ..lang.builtins import NUM, P, builtin
 from ..lang.errors import IritError
+from ..lang.limits import check_string
 from .printing import format_number
 
 
@@ -84,8 +85,13 @@ def _int_text(x: float) -> str:
     return str(int(x)) if math.isfinite(x) else repr(x)
 
 
-ops.binary("+", str, str, lambda a, b: a + b)
-ops.binary("+", str, float, lambda a, b: a + _int_text(b))
-ops.binary("^", str, str, lambda a, b: a + b)
-ops.binary("^", str, float, lambda a, b: a + f"{b:g}")
+def _cat(a: str, b: str) -> str:
+    check_string(len(a) + len(b))  # repeated doubling must stop before memory runs out
+    return a + b
+
+
+ops.binary("+", str, str, _cat)
+ops.binary("+", str, float, lambda a, b: _cat(a, _int_text(b)))
+ops.binary("^", str, str, _cat)
+ops.binary("^", str, float, lambda a, b: _cat(a, f"{b:g}"))
 ops.unary("-", str, lambda a: a[::-1])

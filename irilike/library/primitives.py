@@ -278,13 +278,26 @@ def _resolution(st: Any) -> int:
     return st.resolution if st is not None else boo.DEFAULT_RESOLUTION
 
 
+def _inter_crv(st: Any) -> bool:
+    """iritstate("InterCrv", on): Booleans give the intersection curves instead of a solid."""
+    v = st.states.get("intercrv") if st is not None else None
+    return type(v) is float and v != 0.0
+
+
 def _bool_op(op: str) -> Callable[[Any, Any, Any], PolyObj]:
     def fn(a: Any, b: Any, st: Any = None) -> PolyObj:
+        if _inter_crv(st):
+            return _geom(boo.intersection_curves, a, b, op, _resolution(st))
         return _geom(boo.boolean, a, b, op, _resolution(st))
     return fn
 
 
 def _union_chain(objs: list, st: Any) -> PolyObj:
+    if _inter_crv(st):
+        # IRIT folds a chain pairwise; the curves are those of the first operand
+        # against the union of the others.
+        rest = objs[1] if len(objs) == 2 else _geom(boo.union_all, objs[1:], _resolution(st))
+        return _geom(boo.intersection_curves, objs[0], rest, boo.UNION, _resolution(st))
     # a + b + c + ...: one manifold3d batch union instead of a fold of pairs.
     return _geom(boo.union_all, objs, _resolution(st))
 
@@ -303,7 +316,7 @@ ops.binary("-", PolyObj, PolyObj, _bool_op(boo.DIFFERENCE), state=True)
 ops.nary("+", (PolyObj, Surface), _union_chain)
 ops.binary("^", PolyObj, PolyObj, _merge_op)
 ops.unary("-", PolyObj, _inside_out)
-for _l, _r in ((PolyObj, Surface), (Surface, PolyObj)):
+for _l, _r in ((PolyObj, Surface), (Surface, PolyObj), (Surface, Surface)):
     ops.binary("+", _l, _r, _bool_op(boo.UNION), state=True)
     ops.binary("*", _l, _r, _bool_op(boo.INTERSECTION), state=True)
     ops.binary("-", _l, _r, _bool_op(boo.DIFFERENCE), state=True)

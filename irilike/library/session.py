@@ -63,6 +63,22 @@ def _help(st, name: str) -> None:
     out.write(b.help + "\n")
 
 
+# IRIT states irilike keeps (iritstate returns them) without acting on them, and why.
+# RandomInit, EchoSource, ViewFile and InterCrv are modelled; DumpLevel and PolySort
+# only concern IRIT's own display and dumps, so they are kept silently.
+_NOT_MODELLED = {
+    "primtype": "primitives stay polygonal",
+    "primratsrfs": "primitives stay polygonal",
+    "boolfreeform": "freeform Boolean operands are faceted at the resolution",
+    "coplanar": "coplanar faces are always handled exactly",
+    "bspprodmethod": "products of B-splines are not supported",
+    "triangulate": "polygons keep their shape",
+    "gmeps": "geometric tolerances are fixed",
+    "cmpobjeps": "objects compare exactly",
+    "floatfrmt": "printf formats numbers",
+}
+
+
 @builtin("iritstate", P("name", STR), P("value", ANY, None), group="misc",
          help="iritstate(\"name\", value): set an interpreter state and return its old value. "
               "Known states: RandomInit (seed of random), EchoSource, ViewFile (the preview file "
@@ -75,6 +91,8 @@ def _iritstate(st, name: str, value: Any) -> Any:
              "floatfrmt", "triangulate", "gmeps"}
     if key not in known:
         st.warn(f"iritstate: unknown state '{name}' (accepted, ignored)", once=True)
+    elif key in _NOT_MODELLED and value is not None:
+        st.warn(f"iritstate: '{name}' is accepted but not modelled: {_NOT_MODELLED[key]}", once=True)
     old = st.states.get(key, UNDEF)
     if value is not None:
         st.states[key] = value

@@ -9,9 +9,11 @@ import numpy as np
 from ..lang import operators as ops
 from ..lang.builtins import ANY, NUM, P, also_accept, builtin, type_name
 from ..lang.errors import IritError
+from ..lang.limits import check_list
 from ..model import transform as tf
+from .files import nonfinite_leaf
 from ..model.geom import Curve, PolyObj, Surface
-from ..model.values import CtlPt, IObj, IritList, Matrix, Plane, Point, Vector, copy_value
+from ..model.values import CtlPt, IObj, IritList, Matrix, Plane, Point, Vector, copy_value, walk
 
 # IRIT takes points and vectors for one another in built-in arguments.
 also_accept(Point, Vector)
@@ -178,6 +180,7 @@ def _nref(st, lst: IritList, i: float) -> Any:
 @builtin("snoc", P("item", ANY), P("list", IritList), group="lists",
          help="snoc(item, list): append item at the end of list, changing the list in place.")
 def _snoc(st, item: Any, lst: IritList) -> None:
+    check_list(len(lst.items) + 1)
     lst.items.append(copy_value(item))
 
 
@@ -243,6 +246,8 @@ def _coord(st, v: Any, i: float) -> Any:
 
 
 def _vec(cls, a: np.ndarray) -> Any:
+    if not np.isfinite(a).all():  # keep infinity and NaN out of the session
+        raise IritError("number overflow: a coordinate is not a finite number")
     out = cls.__new__(cls)
     IObj.__init__(out)
     out.xyz = a
@@ -275,6 +280,8 @@ def _div_vec(a: Any, b: float) -> Any:
 
 
 def _mat(m: np.ndarray) -> Matrix:
+    if not np.isfinite(m).all():
+        raise IritError("number overflow: a matrix entry is not a finite number")
     return Matrix(m)
 
 
@@ -297,10 +304,25 @@ def _mat_power(a: Matrix, n: float) -> Matrix:
 ops.binary("^", Matrix, float, _mat_power)
 
 
+_MOVABLE = (Point, Vector, Plane, CtlPt, Matrix, PolyObj, Curve, Surface)
+
+
 def _transform(a: Any, m: Matrix) -> Any:
     if isinstance(a, Matrix):
         return _mat(a.m @ m.m)
-    return tf.transform(a, m)
+    if isinstance(a, IritList):
+        bad = next((type_name(v) for v, _ in walk(a) if not isinstance(v, _MOVABLE)), None)
+        if bad is not None:
+            raise IritError(f"a list times a matrix transforms geometry; this list holds a {bad}")
+    try:
+        out = tf.transform(a, m)
+    except np.linalg.LinAlgError:
+        # Planes and normals transform by the inverse: a flattening matrix has none.
+        raise IritError("the matrix is singular (it flattens space); objects with planes or "
+                        "normals cannot be transformed by it yet") from None
+    if nonfinite_leaf(out) is not None:
+        raise IritError("number overflow: the transformed coordinates are not finite numbers")
+    return out
 
 
 # X * matrix transforms X (matrix * matrix is the product, M1 applied first).
@@ -310,6 +332,7 @@ ops.unary("-", CtlPt, lambda a: CtlPt(a.ptype, -a.coords))
 
 
 def _concat(a: IritList, b: IritList) -> IritList:
+    check_list(len(a.items) + len(b.items))
     out = IritList([copy_value(v) for v in a.items] + [copy_value(v) for v in b.items])
     out.attrs = dict(a.attrs)
     return out

@@ -160,3 +160,23 @@ def test_perspective_matrix_divides_by_w():
     # w = 1 - 0.35 z: the near point (z = 1) grows, the far one (z = -1) shrinks
     assert np.allclose(p[0, :2], 0.5 / 0.65) and np.allclose(p[1, :2], 0.5 / 1.35)
     assert p[0, 2] > p[1, 2]
+
+
+def test_vertex_points_follow_the_manual_polygons_and_lines_only():
+    """IRIT's manual: -p 'dumps vertices of polygons/lines as points' (input vertices):
+    a polyline's vertices give points, sampled curves and surface isocurves give none,
+    and the pieces -l makes add none."""
+    from irilike.illustrate.pipeline import illustrt_stage
+    line = PolyObj("polylines", np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0.5]], float),
+                   [0, 4], np.arange(4))
+    crv = Curve(3, "E3", [[0, 0, 0], [1, 1, 0], [2, 0, 0]])
+    opts = IllustrtOptions(vertex_points=True, samples=20)
+    for obj, n in ((line, 4), (crv, 0), (box([0, 0, 0], 1, 1, 1), 8)):
+        sc = build_scene(obj, opts, I4)
+        assert int(np.sum((sc.main.flags & FLAG_POINT) != 0)) == n
+    opts = IllustrtOptions(vertex_points=True, split=True, max_len=0.05, sort=True, trim=0.0,
+                           unit_matrix=True)
+    ps = illustrt_stage(IritList([line]), opts).ps
+    pts = ps.points[ps.offsets[:-1][(ps.flags & FLAG_POINT) != 0]]
+    assert ps.n_segments() > 40 and len(pts) == 4
+    assert np.allclose(np.sort(pts[:, 0]), [0, 0, 1, 1])

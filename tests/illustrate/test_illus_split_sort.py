@@ -61,9 +61,13 @@ def test_sort_joins_consecutive_pieces_of_one_polyline():
     out = sort_by_depth(ps)
     assert out.n_records == 1 and np.allclose(out.record(0), line)
     assert out.flags[0] == FLAG_TRIM_START | FLAG_TRIM_END
-    # falling in z: ten separate pieces, trim flags only on the original ends
+    assert out.ends is None
+    # falling in z: ten separate pieces; each keeps the trim flags, and its end offsets
+    # say how far along the polyline the trimmed ends are
     out = sort_by_depth(PolylineSet.from_records([line[::-1]], flags=FLAG_TRIM_START | FLAG_TRIM_END))
     assert out.n_records == 10
-    # drawn farthest first: the old last piece (with the end flag) comes first
-    assert out.flags[0] == FLAG_TRIM_END and out.flags[-1] == FLAG_TRIM_START
-    assert np.all(out.flags[1:-1] == 0)
+    assert np.all(out.flags == FLAG_TRIM_START | FLAG_TRIM_END)
+    # drawn farthest first: the old last piece comes first, 0.9 after the start
+    e = out.end_offsets()
+    assert np.allclose(e[0], [0.9, 0.0]) and np.allclose(e[-1], [0.0, 0.9])
+    assert np.allclose(e.sum(axis=1), 0.9)       # each piece is 0.1 of a 1.0 polyline

@@ -1,0 +1,20 @@
+"""IRIT's states: modelled ones act, the others are kept with a one-line warning."""
+from __future__ import annotations
+
+from tests.compat.compat_helpers import run_vars
+
+
+def test_unmodelled_state_warns_once_and_returns_old_value():
+    out, v = run_vars('a = iritstate("PrimType", 1); b = iritstate("PrimType", 0);'
+                      'c = iritstate("Coplanar", true); d = iritstate("BspProdMethod", 0);', "a", "b")
+    lines = [l for l in out.splitlines() if l.startswith("warning:")]
+    assert len(lines) == 3
+    assert "'PrimType' is accepted but not modelled: primitives stay polygonal" in lines[0]
+    assert v["b"] == 1.0
+
+
+def test_modelled_and_display_states_are_silent():
+    out, v = run_vars('a = iritstate("RandomInit", 5); b = iritstate("InterCrv", 0);'
+                      'c = iritstate("DumpLevel", 2); d = iritstate("PolySort", 0);'
+                      'e = iritstate("EchoSource", 0);', "c")
+    assert "warning" not in out

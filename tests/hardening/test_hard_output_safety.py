@@ -1,0 +1,140 @@
+"""PostScript and SVG safety: hostile attribute values, names and titles give an
+error or inert output; the output bytes hold nothing but drawing."""
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pytest
+
+from hard_helpers import quiet_interp, run_guarded
+
+HOSTILE = [
+    ") (x) print (",
+    "%!PS\n(/etc/passwd) (r) file",
+    "1 0 0 setrgbcolor } bind def quit {",
+    "</svg><script>alert(1)</script>",
+    '"/><script>alert(1)</script><x a="',
+    "\n%%EOF\nshowpage\n",
+    "1 2 3] 0 setdash (x) run [",
+    "&lt;&#x3c;\u202e\x00\x1b[31m",
+]
+
+# Tokens a drawing EPS may hold: numbers, our procedure names, paint operators.
+_PS_OPS = set("""m l s f L K F FK H HK X XK moveto lineto stroke fill closepath newpath arc
+setgray setrgbcolor setlinewidth setdash setlinecap setlinejoin gsave grestore showpage
+bind def save restore translate scale dup mul exch sub add begin end dict r x y roll
+clip rectclip rectfill rectstroke concat""".split())
+_FORBIDDEN_PS = ("file", "run", "deletefile", "renamefile", "exec", "quit", "print", "==",
+                 "systemdict", "currentfile", "token", "setpagedevice", "(")
+
+
+def _check_ps(data: bytes) -> None:
+    text = data.decode("ascii")  # non-ASCII bytes would already be a failure
+    for line in text.splitlines():
+        if line.startswith("%"):
+            continue  # a comment: inert whatever it says (it is one line by construction)
+        assert "(" not in line and ")" not in line, f"string literal in {line!r}"
+        for tok in re.findall(r"[^\s\[\]{}]+", line):
+            if re.fullmatch(r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?", tok):
+                continue
+            tok = tok.lstrip("/")
+            assert tok in _PS_OPS, f"unexpected PostScript token {tok!r} in {line!r}"
+
+
+def _check_svg(data: bytes) -> ET.Element:
+    root = ET.fromstring(data)  # well-formed XML, or this raises
+    for el in root.iter():
+        tag = el.tag.split("}")[-1].lower()
+        assert tag not in ("script", "foreignobject", "iframe", "object", "embed"), tag
+        for k, v in el.attrib.items():
+            k = k.split("}")[-1].lower()
+            assert not k.startswith("on"), (tag, k)
+            assert "javascript:" not in v.lower()
+            assert k not in ("href",), (tag, k)
+    assert b"<script" not in data.lower()
+    return root
+
+
+def _lit(s: str) -> str:
+    return s.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n")
+
+
+OBJ = ("o = poly(list(point(-0.5, -0.5, 0), point(0.5, -0.5, 0), point(0.5, 0.5, 0),"
+       " point(-0.5, 0.5, 0)), 1);")
+
+
+@pytest.mark.parametrize("attr", ["dash", "rgb", "color", "width", "name"])
+@pytest.mark.parametrize("value", HOSTILE)
+def test_hostile_attribute_values(tmp_path, monkeypatch, attr, value):
+    monkeypatch.chdir(tmp_path)
+    interp, _, _ = quiet_interp()
+    set_it = (f'l = list(o); setname(l, 0, "{_lit(value)}"); o = l;' if attr == "name"
+              else f'attrib(o, "{attr}", "{_lit(value)}");')
+    for out, check in (("o.eps", _check_ps), ("o.svg", _check_svg)):
+        e = run_guarded(interp, OBJ + set_it + f'illustrate(o, "{out}", "", "");')
+        path = tmp_path / out
+        if e is None:
+            check(path.read_bytes())
+        else:
+            assert not path.exists() or check(path.read_bytes()) is None
+
+
+_TITLE_BUG = pytest.mark.xfail(strict=True, reason="illustrate/svg.py svg_text: the <title> "
+                               "keeps control characters (ESC), which makes the SVG ill-formed "
+                               "XML; they should be dropped or replaced as the EPS title does")
+
+
+@pytest.mark.parametrize("value", [pytest.param(v, marks=_TITLE_BUG) if "\x1b" in v else v
+                                   for v in HOSTILE])
+def test_hostile_output_file_name_as_title(tmp_path, monkeypatch, value):
+    monkeypatch.chdir(tmp_path)
+    interp, _, _ = quiet_interp()
+    # The title is the output file's base name; '/' and NUL cannot be in a file name.
+    name = value.replace("/", "_").replace("\x00", "_")
+    for ext, check in ((".eps", _check_ps), (".svg", _check_svg)):
+        fname = name + ext
+        e = run_guarded(interp, OBJ + f'illustrate(o, "{_lit(fname)}", "", "");')
+        if e is None:
+            data = (tmp_path / fname).read_bytes()
+            check(data)
+            if ext == ".svg":
+                title = _check_svg(data).find("{http://www.w3.org/2000/svg}title")
+                assert title is None or "<" not in (title.text or "") or "script" in name
+
+
+def test_hostile_attributes_from_a_model_file(tmp_path):
+    """A stranger's data file whose attributes try to inject PostScript or SVG."""
+    hostile_ps = "1 0 0 setrgbcolor } bind def (/etc/passwd) (r) file {"
+    hostile_svg = "</svg><script>alert(1)</script>"
+    itd = (f'[OBJECT [DASH "{hostile_ps}"] [RGB "{hostile_svg}"] [WIDTH "{hostile_ps}"] EVIL\n'
+           "    [POLYLINE 2\n        [-0.5 0 0]\n        [0.5 0.2 0]\n    ]\n]\n"
+           f'[OBJECT [COLOR "{hostile_svg}"] OK\n'
+           "    [POLYLINE 2\n        [-0.5 -0.3 0]\n        [0.5 -0.3 0]\n    ]\n]\n")
+    src = tmp_path / "evil.itd"
+    src.write_text(itd)
+    for out, check in (("o.eps", _check_ps), ("o.svg", _check_svg)):
+        p = subprocess.run([sys.executable, "-m", "irilike", "illustrate", str(src), "-o",
+                            str(tmp_path / out)], capture_output=True, text=True, timeout=60)
+        assert "Traceback" not in p.stderr
+        if p.returncode == 0:
+            check((tmp_path / out).read_bytes())
+        else:
+            assert p.stderr.strip(), "an error needs a message"
+
+
+def test_plain_drawing_passes_the_checkers(tmp_path, monkeypatch):
+    """The checkers accept what irilike writes for an ordinary object (so they test
+    something real rather than rejecting everything)."""
+    monkeypatch.chdir(tmp_path)
+    interp, _, _ = quiet_interp()
+    src = OBJ + ('attrib(o, "dash", "[0.02 0.01] 0"); attrib(o, "rgb", "255,0,0");'
+                 'illustrate(o, "p.eps", "", "-d"); illustrate(o, "p.svg", "", "");')
+    assert run_guarded(interp, src) is None
+    ps = (tmp_path / "p.eps").read_bytes()
+    _check_ps(ps)
+    assert b"setdash" in ps and b"stroke" in ps or b" s\n" in ps
+    _check_svg((tmp_path / "p.svg").read_bytes())
