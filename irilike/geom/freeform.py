@@ -214,16 +214,21 @@ def arc(start: Any, center: Any, end: Any) -> Curve:
         raise FreeformError("the start point coincides with the center", 0)
     if rb == 0:
         raise FreeformError("the end point coincides with the center", 2)
+    if not (math.isfinite(r * rb) and r * rb > 0):
+        raise FreeformError("the points are too far apart (or too close) to make an arc", 2)
     ex = a / r
     nrm = np.cross(a, b)
     if np.linalg.norm(nrm) < 1e-12 * r * rb:
         if np.dot(a, b) > 0:
             raise FreeformError("start and end give a zero-length arc", 2)
-        nrm = np.array([0, 0, 1.0]) if abs(ex[2]) < 0.9 else np.array([1.0, 0, 0])
-        nrm = nrm - np.dot(nrm, ex) * ex
+        # A half circle: start, center and end on one line leave the plane undefined.
+        raise FreeformError("start, center and end are collinear, so the arc's plane is "
+                            "undefined; use arc360 for a half circle in the XY plane", 2)
     nrm = nrm / np.linalg.norm(nrm)
     ey = np.cross(nrm, ex)
     sweep = math.atan2(float(np.dot(b, ey)), float(np.dot(b, ex)))
+    if not math.isfinite(sweep):
+        raise FreeformError("the arc's angle is not a finite number", 2)
     if sweep <= 0:
         sweep += 2 * math.pi
     return _arc_pieces(c, r, 0.0, sweep, ex, ey)
@@ -533,7 +538,11 @@ def _frames(axis: Curve, t: np.ndarray, frame: Any) -> tuple[np.ndarray, np.ndar
         f0, f1 = nb.curve_domain(frame)
         ref = nb.pad3(nb.curve_eval(frame, f0 + (t - t0) * (f1 - f0) / (t1 - t0)))
     elif frame is not None:
-        ref = np.broadcast_to(np.asarray(frame, dtype=np.float64), T.shape)
+        frame = getattr(frame, "xyz", frame)  # a vector or a point gives the direction
+        try:
+            ref = np.broadcast_to(np.asarray(frame, dtype=np.float64).reshape(-1)[:3], T.shape)
+        except (TypeError, ValueError):
+            raise FreeformError("the frame must be a vector or a curve", 2) from None
     else:
         ref = None
     if ref is not None:

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from typing import Any, Sequence
 
+import math
+
 import numpy as np
 
 from ..model.geom import POINTS, POLYGONS, POLYLINES, PolyObj
@@ -108,10 +110,23 @@ def polygon_centroids(obj: PolyObj) -> np.ndarray:
 
 def compute_planes(obj: PolyObj) -> np.ndarray:
     """Per polygon (a, b, c, d) with a unit normal; degenerate polygons get (0, 0, 0, 0)."""
-    nv = newell_vectors(obj)
+    # Scale by a power of two (exact) so huge or tiny coordinates neither overflow
+    # nor underflow in the cross products; only the normals' directions are used.
+    big = float(np.max(np.abs(obj.verts))) if obj.verts.size else 1.0
+    if big > 0 and math.isfinite(big) and not 1e-100 < big < 1e100:
+        exp = math.frexp(big)[1]
+        scaled = obj.copy()
+        scaled.verts = obj.verts * 2.0 ** -exp
+        nv = newell_vectors(scaled)
+        centroids = np.ldexp(polygon_centroids(scaled), exp)
+    else:
+        nv = newell_vectors(obj)
+        centroids = polygon_centroids(obj)
+    mx = np.max(np.abs(nv), axis=1, keepdims=True)
+    nv = np.divide(nv, mx, out=np.zeros_like(nv), where=mx > 0)
     ln = np.linalg.norm(nv, axis=1, keepdims=True)
     n = np.divide(nv, ln, out=np.zeros_like(nv), where=ln > 0)
-    d = -np.einsum("ij,ij->i", n, polygon_centroids(obj))
+    d = -np.einsum("ij,ij->i", n, centroids)
     return np.concatenate([n, d[:, None]], axis=1)
 
 

@@ -63,6 +63,8 @@ def _csr_polys(verts: np.ndarray, groups: list[np.ndarray],
     Corners then carry normals as IRIT keeps them: the smooth surface normal,
     or the polygon's own normal on flat faces and where the smooth one is undefined.
     """
+    if not np.all(np.isfinite(verts)):
+        raise GeometryError("the primitive is too large: its coordinates are not finite numbers")
     keep = [i for i, g in enumerate(groups) if g.size]
     counts = np.concatenate([np.full(len(groups[i]), groups[i].shape[1], dtype=np.int64) for i in keep])
     offsets = np.concatenate([[0], np.cumsum(counts)])
@@ -97,9 +99,17 @@ _CUBE_BITS = np.array([[(i >> 0) & 1, (i >> 1) & 1, (i >> 2) & 1] for i in range
 def gbox(corner: ArrayLike, v1: ArrayLike, v2: ArrayLike, v3: ArrayLike) -> PolyObj:
     """A parallelepiped: ``corner`` plus any combination of the three edge vectors."""
     e = np.stack([_vec(v1), _vec(v2), _vec(v3)])
-    det = float(np.linalg.det(e))
-    scale = float(np.prod(np.linalg.norm(e, axis=1)))
-    if not abs(det) > 1e-14 * scale or scale == 0.0:
+    big = np.max(np.abs(e), axis=1)
+    if not np.all(np.isfinite(big)):
+        raise GeometryError("the box is too large: its coordinates are not finite numbers")
+    if np.any(big == 0.0):
+        raise GeometryError("an edge vector is zero: the box would be flat")
+    # Coplanarity on unit edge vectors (scaled first so 1e300 or 1e-300 sides neither
+    # overflow nor underflow): huge or tiny boxes are judged by their shape alone.
+    u = e / big[:, None]
+    u = u / np.linalg.norm(u, axis=1)[:, None]
+    det = float(np.linalg.det(u))
+    if not abs(det) > 1e-14:
         raise GeometryError("the three edge vectors are coplanar: the box would be flat")
     verts = _vec(corner) + _CUBE_BITS @ e
     faces = _CUBE_FACES if det > 0 else _CUBE_FACES[:, ::-1]

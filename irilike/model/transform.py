@@ -132,10 +132,16 @@ def transform(obj: Any, mat: Matrix | np.ndarray) -> Any:
     if isinstance(obj, PolyObj):
         out = obj.copy()
         out.verts = apply_points(m, obj.verts)
-        if obj.normals is not None:
-            out.normals = apply_normals(m, obj.normals)
-        if obj.planes is not None:
-            out.planes = apply_planes(m, obj.planes)
+        if abs(np.linalg.det(m[:3, :3])) < 1e-300:
+            # A flattening matrix (IRIT allows it): normals and planes are undefined
+            # through it, so they are dropped and recomputed from the flat polygons.
+            out.normals = None
+            out.planes = None
+        else:
+            if obj.normals is not None:
+                out.normals = apply_normals(m, obj.normals)
+            if obj.planes is not None:
+                out.planes = apply_planes(m, obj.planes)
         if np.linalg.det(m[:3, :3]) < 0 and obj.kind == "polygons":
             out.index, out.normals, out.internal = _reverse_records(out)
         return out

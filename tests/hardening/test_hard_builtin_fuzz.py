@@ -64,7 +64,7 @@ def fuzz_env(tmp_path_factory):
 
 # Built-ins with a known internal error on some inputs (each reproduced by a strict
 # xfail test below); the random tests accept an internal error from these only.
-KNOWN_BUGS = {"arc", "sweepsrf", "illustrate"}
+KNOWN_BUGS: set[str] = set()
 
 
 def _check_call(interp, name: str, args: list[str], out, err) -> None:
@@ -120,21 +120,18 @@ def _bug(src: str) -> None:
     run_guarded(interp, src)
 
 
-@pytest.mark.xfail(strict=True, reason="geom/freeform.py _arc_pieces: int(NaN) for a point at "
-                   "1e308 (the sweep angle is NaN); should raise IritError")
 def test_bug_arc_with_huge_point():
     _bug("arc(point(0,0,0), point(1,2,3), point(1e308,0,0));")
 
 
-@pytest.mark.xfail(strict=True, reason="geom/freeform.py _frames: sweepsrf's third argument as a "
-                   "point gives TypeError float(Point); should be IritError (or accept it)")
 def test_bug_sweepsrf_point_frame():
     _bug("c = cbezier(list(ctlpt(E3, 0, 0, 0), ctlpt(E3, 1, 1, 0), ctlpt(E3, 2, 0, 0)));"
          "s = sweepsrf(c, c, point(1, 0, 0));")
 
 
-@pytest.mark.xfail(strict=True, reason="illustrate/postscript.py postscript_text: floor(inf) "
-                   "OverflowError for a point at 1e308; should raise IritError")
-def test_bug_illustrate_huge_point(tmp_path, monkeypatch):
+def test_illustrate_huge_point_is_refused(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    _bug("illustrate(point(1e308, 0, 0));")
+    interp, _, _ = quiet_interp()
+    e = run_guarded(interp, "illustrate(point(1e308, 0, 0));")
+    assert e is not None and "too large to draw" in e.message
+    assert list(tmp_path.iterdir()) == []

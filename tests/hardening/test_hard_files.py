@@ -61,11 +61,15 @@ def test_save_failure_keeps_the_old_file(tmp_path, monkeypatch):
     e = run_guarded(interp, 'f = function(x): return = x; save("keep", f);')
     assert e is not None
     assert (tmp_path / "keep.itd").read_bytes() == before
-    # Infinity never reaches a file: the old file stays.
-    e = run_guarded(interp, 'save("keep", sphere(point(0, 0, 0), 1e308));')
+    # Infinity never reaches a file: the old file stays.  (No built-in makes one any
+    # more, so the object is built directly.)
+    from irilike.model.geom import PolyObj
+    inf_obj = PolyObj.from_triangles([[0, 0, 0], [1, 0, 0], [float("inf"), 1, 0]], [[0, 1, 2]])
+    interp.state.set("bad", inf_obj)
+    e = run_guarded(interp, 'save("keep", bad);')
     assert e is not None and "not finite" in e.message
     assert (tmp_path / "keep.itd").read_bytes() == before
-    e = run_guarded(interp, 'save("keep.stl", sphere(point(0, 0, 0), 1e308));')
+    e = run_guarded(interp, 'save("keep.stl", bad);')
     assert e is not None and not (tmp_path / "keep.stl").exists()
     assert sorted(f.name for f in tmp_path.iterdir()) == ["keep.itd"]
 

@@ -45,7 +45,7 @@ def test_recursion_depth_in_the_command():
     "x = " + "-" * 30000 + "1;",
     "x = " + "list(" * 30000 + ")" * 30000 + ";",
     "x = 2" + "^1" * 30000 + ";",
-])
+], ids=["parentheses", "unary-minus", "calls", "power"])
 def test_deeply_nested_source_is_an_error(interp, src):
     e = run_guarded(interp, src)
     assert e is not None and "nested too deeply" in e.message
@@ -160,3 +160,15 @@ def test_timeout_inside_a_builtin_heavy_loop():
                         "l = list(); while (1, b = box(point(0,0,0), 1, 1, 1));"],
                        capture_output=True, text=True, timeout=30)
     assert p.returncode == 1 and "timeout" in p.stderr and "Traceback" not in p.stderr
+
+
+@pytest.mark.parametrize("fmt", ["%1000000000d", "%.1000000000f", "%99999999999999999999s",
+                                 "%1001pf"])
+def test_printf_huge_field_widths_are_refused(interp, fmt):
+    t = time.perf_counter()
+    e = run_guarded(interp, f's = sprintf("{fmt}", list(point(1, 2, 3)));')
+    assert e is not None and "at most" in e.message
+    assert time.perf_counter() - t < 2
+    assert run_guarded(interp, 's = sprintf("%1000d", list(1));') is None
+    assert len(interp.state.get("s")) == 1000
+    _alive(interp)

@@ -106,9 +106,6 @@ def test_degenerate_geometry_is_handled_or_refused(interp, src):
         assert interp.state.get("a") == pytest.approx(0.0, abs=1e-12)
 
 
-@pytest.mark.xfail(strict=True, reason="geom/freeform.py arc: collinear start/center/end "
-                   "(a half circle in no definite plane) is accepted silently; it should be "
-                   "refused with a message")
 def test_collinear_arc_points_are_refused(interp):
     e = run_guarded(interp, "c = arc(point(0,0,0), point(1,0,0), point(2,0,0));")
     assert e is not None and ("collinear" in e.message or "plane" in e.message)
