@@ -37,8 +37,12 @@ def drawing_to_objects(d: Drawing) -> list[Any]:
     if m == 0:
         return out
     kind = np.where(ps.flags & FLAG_POINT, 1, np.where(ps.flags & FLAG_FILL, 2, 0))
+    # Z sorting interleaves the objects: consecutive records of objects that draw alike
+    # (the same written attributes) share one output object, or a sorted scene of many
+    # surfaces would become one data object per piece
+    sig = _style_groups(d.styles.styles)
     brk = np.ones(m, dtype=bool)
-    brk[1:] = (ps.obj[1:] != ps.obj[:-1]) | (kind[1:] != kind[:-1])
+    brk[1:] = (sig[ps.obj[1:]] != sig[ps.obj[:-1]]) | (kind[1:] != kind[:-1])
     starts = np.flatnonzero(brk)
     ends = np.append(starts[1:], m)
     for r0, r1 in zip(starts.tolist(), ends.tolist()):  # one step per output object
@@ -75,6 +79,17 @@ def drawing_to_objects(d: Drawing) -> list[Any]:
             if style.rgb is not None:
                 obj.set_attr("rgb", "%d,%d,%d" % style.rgb)
         out.append(obj)
+    return out
+
+
+def _style_groups(styles: list) -> np.ndarray:
+    """Per style: a group id, equal for styles whose output attributes are the same."""
+    ids: dict[tuple, int] = {}
+    out = np.empty(max(len(styles), 1), dtype=np.int64)
+    for i, st in enumerate(styles):                 # one step per object style (few)
+        key = (tuple(sorted((k, repr(v)) for k, (_, v) in st.attrs.items() if k not in _CONSUMED)),
+               st.hidden, st.hidden_width, st.gray, st.rgb)
+        out[i] = ids.setdefault(key, len(ids))
     return out
 
 

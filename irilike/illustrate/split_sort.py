@@ -14,6 +14,11 @@ from .polylines import (FLAG_FILL, FLAG_POINT, FLAG_TRIM_END, FLAG_TRIM_START, P
                         arc_lengths_2d)
 
 
+# How far (projected arc length, view units: the page is 2 wide) a sorted piece keeps
+# the mark of the trimmed end it belongs to: -w ramps longer than this are cut here.
+TRIM_CARRY = 0.2
+
+
 def split_long(ps: PolylineSet, tau: float) -> PolylineSet:
     """Every segment longer than tau becomes ceil(len / tau) equal pieces."""
     if ps.n_points == 0 or tau <= 0:
@@ -102,6 +107,13 @@ def sort_by_depth(ps: PolylineSet) -> PolylineSet:
         # round as the drawing's points are (pipeline.OUTPUT_DECIMALS): the pipe then
         # carries the same numbers as the one-process path
         ends = np.round(ends, 7)
+        # a run farther than TRIM_CARRY from a trimmed end drops that end's flag: no
+        # usable -w ramp reaches it, and every flagged record costs attributes in the
+        # data file illustrt writes
+        far_s = (ends[:, 0] > TRIM_CARRY) & ((flags & FLAG_TRIM_START) != 0)
+        far_e = (ends[:, 1] > TRIM_CARRY) & ((flags & FLAG_TRIM_END) != 0)
+        flags = np.where(far_s, flags & ~np.uint8(FLAG_TRIM_START), flags).astype(np.uint8)
+        flags = np.where(far_e, flags & ~np.uint8(FLAG_TRIM_END), flags).astype(np.uint8)
     out = PolylineSet(pts, off, obj, flags, ends if ends is not None and np.any(ends) else None)
     if len(frec):
         from .polylines import concat

@@ -25,6 +25,7 @@ one byte matrix.
 """
 from __future__ import annotations
 
+import functools
 import gzip
 import math
 import re
@@ -1240,12 +1241,12 @@ def format_numbers(a: Any, digits: int | None = None) -> list[str]:
 
 def _fmt_scalar(x: float, digits: int | None = None) -> str:
     """One number, exact, without numpy's per-call cost (attributes are many and small)."""
-    if x != x or x in (float("inf"), float("-inf")):
+    if not math.isfinite(x):
         return format_numbers([x], digits)[0]  # raises the writer's error
     if digits is not None and x != 0:
         x = round(x, max(0, min(22, digits - 1 - math.floor(math.log10(abs(x))))))
-    if x == int(x) and abs(x) < 1e15:
-        return "-0" if (x == 0 and str(x)[0] == "-") else str(int(x))
+    if x.is_integer() and abs(x) < 1e15:
+        return "-0" if (x == 0 and math.copysign(1.0, x) < 0) else str(int(x))
     return repr(x)
 
 
@@ -1255,6 +1256,7 @@ def _fmt_scalar(x: float, digits: int | None = None) -> str:
 _NAME_BAD = re.compile(r"[^A-Za-z0-9_.\-]")
 
 
+@functools.lru_cache(maxsize=4096)  # names repeat over many records
 def _safe_name(name: str | None) -> str:
     """An object or attribute name as one bare word of the file."""
     if not name:
@@ -1368,7 +1370,7 @@ class _Writer:
     def attr_literal(self, name: str, v: Any, ind: int) -> str | None:
         """'[name value]' as finished text (None: value not writable)."""
         n = _safe_name(name)
-        if _is_number(v):
+        if type(v) is float or _is_number(v):
             return f"[{n} {_fmt_scalar(float(v), self.digits)}]"
         if isinstance(v, str):
             return f"[{n}]" if v == "" else f"[{n} {_quote(v)}]"
@@ -1532,13 +1534,12 @@ class _Writer:
         # the exceptions: records and corners with attributes, empty records, the end
         fix_recs = set(heads) | {r - 1 for r in heads if r > 0} | {M - 1}
         fix_recs |= set(np.flatnonzero(counts == 0).tolist())
-        for r in sorted(fix_recs):
-            if counts[r] == 0:
-                ids[cnt_pos[r]] = self.sid("\n" + close + nxt_head(r + 1))
-            else:
-                fc = int(first_corner[r])
-                ids[cnt_pos[r]] = self.sid("\n" + leads.get(fc, lead_def))
-                ids[zpos[int(last_corner[r])]] = self.sid("]\n" + close + nxt_head(r + 1))
+        fr = np.array(sorted(fix_recs), dtype=np.int64)
+        cf = counts[fr]
+        after = [self.sid(("]\n" if c else "\n") + close + nxt_head(r + 1))
+                 for r, c in zip(fr.tolist(), cf.tolist())]
+        zl = zpos[np.maximum(last_corner[fr], 0)] if K else np.zeros(len(fr), dtype=np.int64)
+        ids[np.where(cf > 0, zl, cnt_pos[fr])] = after
         for c in sorted(leads):
             r = int(rec_of_corner[c])
             if c == first_corner[r]:

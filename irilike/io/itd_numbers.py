@@ -55,7 +55,7 @@ def fast_decimals(data: bytes, starts: np.ndarray, lens: np.ndarray,
     """Values of the number tokens data[starts[i] : starts[i] + lens[i]].
 
     Returns (values, ok): ``ok[i]`` tells that token i had the short decimal
-    shape and ``values[i]`` is then its exact value (elsewhere 0).
+    shape and ``values[i]`` is then its exact value (elsewhere meaningless).
     ``words`` may pass a ready ``words_view(data)`` view.
     """
     n = len(starts)

@@ -7,6 +7,7 @@ from typing import Any
 from ..lang import ast
 from ..lang.builtins import STR, P, builtin, type_name
 from ..lang.errors import IritError
+from ..lang.limits import check_string
 from ..model.values import CtlPt, IritList, Plane, Point, Vector
 
 _SPEC = re.compile(r"%(?P<flags>[-+ #0]*)(?P<width>\d+)?(?:\.(?P<prec>\d+))?"
@@ -63,6 +64,9 @@ def expand_escapes(s: str) -> str:
     return _ESC.sub(lambda m: _ESC_MAP.get(m.group(1), m.group(1)), s)
 
 
+MAX_FIELD = 1000  # widest printf field and longest precision
+
+
 def _c_int(x: float, unsigned: bool) -> int:
     i = int(x)
     return i & 0xFFFFFFFF if unsigned and i < 0 else i
@@ -71,6 +75,11 @@ def _c_int(x: float, unsigned: bool) -> int:
 def _one(spec: re.Match, v: Any, pos: int) -> str:
     flags, width, prec = spec["flags"], spec["width"] or "", spec["prec"]
     conv = spec["conv"]
+    # A width of 10^9 would build a gigabyte of padding before anything could check it.
+    if len(width) > 4 or int(width or 0) > MAX_FIELD or (prec is not None and
+                                                        (len(prec) > 4 or int(prec) > MAX_FIELD)):
+        raise IritError(f"printf: the width and precision of %{conv} (item {pos}) must be at "
+                        f"most {MAX_FIELD}")
     pfx = "%" + flags + width + ("." + prec if prec is not None else "")
     if len(conv) == 2 and conv[0] in "pvP":
         want = {"p": Point, "v": Vector, "P": Plane}[conv[0]]
@@ -115,6 +124,7 @@ def sprintf(fmt: str, items: list[Any]) -> str:
         out.append(_one(m, items[k], k + 1))
         k += 1
     out.append(fmt[last:])
+    check_string(sum(map(len, out)), "the printf result")
     return "".join(out)
 
 

@@ -30,7 +30,7 @@ def _include(st, name: str) -> None:
 @builtin("error", P("message", STR), group="misc",
          help="error(message): stop with an error carrying the message.")
 def _error(st, msg: str) -> None:
-    raise IritError(msg)
+    raise IritError(msg if msg.strip() else "error() was called (with no message)")
 
 
 @builtin("help", P("name", STR, ""), group="misc",

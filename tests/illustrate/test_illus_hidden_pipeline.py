@@ -170,7 +170,10 @@ def test_square_behind_cube_is_cut_at_the_cube_outline():
 
 # --------------------------------------------------------------------------- silhouettes
 def _sphere_srf(r: float):
-    return ff.surfrev(ff.arc(np.array([0, 0, -r]), np.zeros(3), np.array([0, 0, r])))
+    # the half circle from (0, 0, -r) through (r, 0, 0) to (0, 0, r) (arc() refuses the
+    # collinear start / center / end): the XY arc360 turned into the XZ plane
+    from irilike.model.transform import rot_axis, transform
+    return ff.surfrev(transform(ff.arc360(np.zeros(3), r, -90.0, 90.0), rot_axis(0, 90.0)))
 
 
 def test_sphere_surface_silhouette_is_a_visible_circle():

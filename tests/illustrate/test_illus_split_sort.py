@@ -66,8 +66,14 @@ def test_sort_joins_consecutive_pieces_of_one_polyline():
     # say how far along the polyline the trimmed ends are
     out = sort_by_depth(PolylineSet.from_records([line[::-1]], flags=FLAG_TRIM_START | FLAG_TRIM_END))
     assert out.n_records == 10
-    assert np.all(out.flags == FLAG_TRIM_START | FLAG_TRIM_END)
     # drawn farthest first: the old last piece comes first, 0.9 after the start
     e = out.end_offsets()
     assert np.allclose(e[0], [0.9, 0.0]) and np.allclose(e[-1], [0.0, 0.9])
     assert np.allclose(e.sum(axis=1), 0.9)       # each piece is 0.1 of a 1.0 polyline
+    # a piece keeps an end's mark only within TRIM_CARRY of that end
+    from irilike.illustrate.split_sort import TRIM_CARRY
+    want = (np.where(e[:, 0] <= TRIM_CARRY + 1e-9, FLAG_TRIM_START, 0)
+            | np.where(e[:, 1] <= TRIM_CARRY + 1e-9, FLAG_TRIM_END, 0))
+    assert np.array_equal(out.flags, want)
+    assert out.flags[0] == FLAG_TRIM_END and out.flags[-1] == FLAG_TRIM_START
+    assert np.sum(out.flags != 0) == 6           # 3 pieces of 0.1 from each end

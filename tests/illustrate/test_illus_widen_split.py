@@ -10,7 +10,7 @@ from irilike.illustrate.itdio import drawing_to_objects, dumps_objects
 from irilike.illustrate.options import parse_illustrt, parse_irit2ps
 from irilike.illustrate.pipeline import illustrt_stage, irit2ps_scene
 from irilike.illustrate.polylines import FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet
-from irilike.illustrate.split_sort import sort_by_depth, split_long
+from irilike.illustrate.split_sort import TRIM_CARRY, sort_by_depth, split_long
 from irilike.illustrate.style import style_drawing
 from irilike.io.itd import read_bytes_itd
 from irilike.model.geom import PolyObj
@@ -114,4 +114,10 @@ def test_split_and_sort_keep_each_piece_s_place_on_its_polyline(zs, tau, flag):
         if flag:
             assert e[i, 0] + own + e[i, 1] == pytest.approx(total, abs=1e-6)
             assert e[i, 0] == pytest.approx(r[0, 0], abs=1e-6)   # x is the arc length here
-        assert out.flags[i] == flag
+        # an end's mark stays on the pieces within TRIM_CARRY of that end
+        want = flag
+        if e[i, 0] > TRIM_CARRY:
+            want &= ~FLAG_TRIM_START
+        if e[i, 1] > TRIM_CARRY:
+            want &= ~FLAG_TRIM_END
+        assert out.flags[i] == want

@@ -71,7 +71,10 @@ def test_sphere_polygon_silhouette_perspective():
 
 
 def _freeform_sphere(r: float):
-    half = ff.arc(np.array([0, 0, -r]), np.zeros(3), np.array([0, 0, r]))
+    # the half circle from (0, 0, -r) through (r, 0, 0) to (0, 0, r): arc() refuses the
+    # collinear start / center / end, so the XY arc360 turned into the XZ plane
+    from irilike.model.transform import rot_axis, transform
+    half = transform(ff.arc360(np.zeros(3), r, -90.0, 90.0), rot_axis(0, 90.0))
     return ff.surfrev(half)
 
 

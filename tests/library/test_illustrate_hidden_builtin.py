@@ -74,7 +74,7 @@ def test_hidden_attribute_per_object(interp, tmp_path):
 def test_S_adds_a_wide_sphere_silhouette(interp, tmp_path):
     it, _ = interp
     it.run_text('view_mat = rotz(27) * rotx(-62) * scale(vector(0.5, 0.5, 0.5));\n'
-                's = surfrev(arc(point(0, 0, -0.8), point(0, 0, 0), point(0, 0, 0.8)));\n'
+                's = surfrev(arc360(point(0, 0, 0), 0.8, -90, 90) * rotx(90));\n'
                 'illustrate(list(view_mat, s), "s.ps", "-t 0 -H -S", "-W 0.005");\n'
                 'illustrate(list(view_mat, s), "n.ps", "-t 0 -H", "-W 0.005");', "<t>")
     with_s = _strokes((tmp_path / "s.ps").read_text())
