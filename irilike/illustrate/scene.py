@@ -164,6 +164,18 @@ def _relative(attrs: dict, key: str) -> float | None:
     return v
 
 
+# Points one curve or surface may be sampled into (about 0.5 GB of coordinates); the
+# request is checked before anything is allocated.
+MAX_SAMPLED_POINTS = 20_000_000
+
+
+def _check_samples(n_points: float, what: str) -> None:
+    if n_points > MAX_SAMPLED_POINTS:
+        raise IritError(f"{what} would sample {n_points:.3g} points, more than the limit of "
+                        f"{MAX_SAMPLED_POINTS:.3g}: lower the illustrt -I (isolines) or -f "
+                        "(samples per curve) values")
+
+
 def curve_polylines(crv: Curve, opts: Any, attrs: dict) -> tuple[np.ndarray, np.ndarray]:
     """A curve sampled (uniform n samples, or adaptive to a tolerance), control polygon on -M."""
     recs = []
@@ -171,6 +183,7 @@ def curve_polylines(crv: Curve, opts: Any, attrs: dict) -> tuple[np.ndarray, np.
     if opts.draw_surface:
         t = _tess()
         if opts.poly_opti == 0:
+            _check_samples(opts.samples * res, f"-f {opts.samples:g} on a curve")
             recs.append(np.asarray(t.sample_curve(crv, max(2, int(opts.samples * res))), float))
         else:
             recs.append(np.asarray(t.curve_polyline_adaptive(crv, opts.samples / res), float))
@@ -188,6 +201,8 @@ def surface_polylines(srf: Surface, opts: Any, attrs: dict) -> tuple[np.ndarray,
         nu = max(2, int(opts.isolines[0] * rel))
         nv = max(2, int(opts.isolines[1] * rel))
         ns = max(2, int(opts.samples * res)) if opts.poly_opti == 0 else 32
+        _check_samples(float(nu + nv) * ns, f"-I {opts.isolines[0]:g}:{opts.isolines[1]:g} with "
+                       f"-f {ns} samples on a surface")
         pts, off = _tess().surface_isocurves(srf, nu, nv, ns)
         pts_list.append(np.asarray(pts, float).reshape(-1, 3))
         off_list.append(np.asarray(off, np.int64))

@@ -35,7 +35,10 @@ def svg_text(st: Styled, title: str = "irilike") -> str:
     x0, y0, x1, y1 = ext
     w, h = max(x1 - x0, 1e-6), max(y1 - y0, 1e-6)
     inch = opts.size / 2.0
-    safe_title = (title.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;"))
+    # Control and format characters (ESC, NUL, bidi overrides) would make the XML
+    # ill-formed or the title misleading: they become '?', then XML escapes apply.
+    printable = "".join(ch if ch.isprintable() else "?" for ch in title)[:200]
+    safe_title = (printable.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;"))
     head = [
         '<?xml version="1.0" encoding="UTF-8"?>',
         f'<svg xmlns="http://www.w3.org/2000/svg" width="{w * inch:.4f}in" height="{h * inch:.4f}in" '

@@ -116,9 +116,6 @@ SURF = ("s = sbezier(list(list(ctlpt(E3, 0, 0, 0), ctlpt(E3, 1, 0, 0)),"
         " list(ctlpt(E3, 0, 1, 0), ctlpt(E3, 1, 1, 1))));")
 
 
-@pytest.mark.xfail(strict=True, reason="library/illustrate.py / illustrate pipeline: illustrt "
-                   "'-I 1000000000' allocates until the OS kills the process (24 GB seen); it "
-                   "should be refused before allocating, naming -I")
 def test_illustrt_isolines_over_budget(tmp_path, monkeypatch, interp):
     monkeypatch.chdir(tmp_path)
     with memory_cap(2 << 30):
@@ -126,8 +123,6 @@ def test_illustrt_isolines_over_budget(tmp_path, monkeypatch, interp):
     assert e is not None and "-I" in e.message and "out of memory" not in e.message
 
 
-@pytest.mark.xfail(strict=True, reason="illustrate pipeline: illustrt '-f 0 1e9' (samples per "
-                   "curve) allocates until the OS kills the process; should be refused naming -f")
 def test_illustrt_samples_over_budget(tmp_path, monkeypatch, interp):
     monkeypatch.chdir(tmp_path)
     with memory_cap(2 << 30):

@@ -83,13 +83,7 @@ def test_hostile_attribute_values(tmp_path, monkeypatch, attr, value):
             assert not path.exists() or check(path.read_bytes()) is None
 
 
-_TITLE_BUG = pytest.mark.xfail(strict=True, reason="illustrate/svg.py svg_text: the <title> "
-                               "keeps control characters (ESC), which makes the SVG ill-formed "
-                               "XML; they should be dropped or replaced as the EPS title does")
-
-
-@pytest.mark.parametrize("value", [pytest.param(v, marks=_TITLE_BUG) if "\x1b" in v else v
-                                   for v in HOSTILE])
+@pytest.mark.parametrize("value", HOSTILE)
 def test_hostile_output_file_name_as_title(tmp_path, monkeypatch, value):
     monkeypatch.chdir(tmp_path)
     interp, _, _ = quiet_interp()
