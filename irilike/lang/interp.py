@@ -189,6 +189,8 @@ class Compiler:
         def generic(a: Any, b: Any) -> Any:
             return _guarded(ops.apply_binary, span, op, a, b, st)
 
+        # One closure per operator on purpose: the float fast path must not pay for a
+        # dispatch on the operator (it is the interpreter's hottest code).
         if op == "+":
             def code(f: list) -> Any:
                 a = left(f); b = right(f)
