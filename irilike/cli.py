@@ -128,6 +128,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 1
     interp.irit_echo = args.irit_echo
     interp.echo = not args.no_echo
+    if not args.scripts and not args.exprs and not args.interactive and not sys.stdin.isatty():
+        args.scripts = ["-"]  # `irilike < script.irs` runs the script (use -i for the shell)
     try:
         for code in args.exprs:
             status = run_source(interp, code, "<-e>", args.debug, args.timeout)
@@ -192,7 +194,20 @@ def _subcommand(name: str, argv: list[str]) -> int:
     if fn is None:
         print(f"irilike {name}: not supported yet in this build", file=sys.stderr)
         return 2
-    return int(fn(argv) or 0)
+    from .lang.errors import IritError
+    try:
+        return int(fn(argv) or 0)
+    except IritError as e:
+        print(f"irilike {name}: {e.format(caret=False)}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print(f"irilike {name}: interrupted", file=sys.stderr)
+        return 1
+    except Exception as e:  # an internal failure: one line, no traceback unless IRILIKE_DEBUG
+        print(f"irilike {name}: internal error: {type(e).__name__}: {e}", file=sys.stderr)
+        if os.environ.get("IRILIKE_DEBUG"):
+            traceback.print_exc()
+        return 1
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -10,6 +10,7 @@ both in one process on model objects (the `illustrate` built-in and the
 """
 from __future__ import annotations
 
+import os
 import sys
 import time
 from dataclasses import dataclass, field
@@ -17,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from ..lang.errors import IritError
 from .halo import HaloStats, halo
 from .options import IllustrtOptions, Irit2psOptions, occluder_resolution
 from .polylines import FLAG_POINT, PolylineSet, concat
@@ -181,11 +183,24 @@ def check_drawable(ps: PolylineSet) -> None:
                         % (worst[0], worst[1], worst[2], MAX_DRAW_XY))
 
 
+_NOT_WRITTEN = (".pdf", ".png", ".jpg", ".jpeg", ".gif", ".tif", ".tiff", ".bmp", ".webp")
+
+
+def check_output_name(out: str | None) -> None:
+    """Refuse a file name promising a format we do not write (rather than EPS inside it)."""
+    if out is not None and out.lower().endswith(_NOT_WRITTEN):
+        ext = os.path.splitext(out)[1]
+        raise IritError(f"cannot write {ext} files: the output is PostScript (.ps, .eps) or SVG "
+                        f"(.svg); convert with Ghostscript, e.g. gs -dSAFER -dEPSCrop "
+                        f"-sDEVICE=png16m -o out.png out.ps")
+
+
 def irit2ps_stage(d: Drawing, opts: Irit2psOptions, out: str | None, title: str,
                   report: Report | None = None) -> int:
     """Style and write a draw list; the file type follows the name (.svg or PostScript)."""
     rep = report if report is not None else Report()
     t = time.perf_counter()
+    check_output_name(out)
     check_drawable(d.ps)
     st = style_drawing(d.ps, d.styles, opts)
     t = rep.stage("style", t)

@@ -136,6 +136,9 @@ def _load(st: Any, name: str) -> Any:
     objs = load_itd(path, warnings)  # raises before anything reaches the session
     for w in warnings:
         st.warn(w)
+    if not objs and not warnings:
+        raise IritError(f"load: {path} holds no IRIT data objects (a script is run with "
+                        "include, not load)", arg=0)
     value: Any = objs[0] if len(objs) == 1 else IritList(objs)
     _set_view(st, value)
     return value

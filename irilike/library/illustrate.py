@@ -117,6 +117,9 @@ def write_preview(st) -> str | None:
 
 
 def _show(st, obj: Any, clear: bool) -> None:
+    if type(obj) is float or type(obj) is str:
+        raise IritError(f"view shows geometry; got a {'number' if type(obj) is float else 'string'}",
+                        arg=0)
     if clear:
         st.display.clear()
     if obj is not None:

@@ -48,3 +48,10 @@ def test_timeout_stops_a_runaway_script():
     assert r.returncode == 1
     assert "timeout" in r.stderr
     assert "<-e>:1:" in r.stderr
+
+
+def test_redirected_stdin_runs_as_a_script(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "irilike"], input='printf("hi\\n", nil()); x = nope;',
+                       capture_output=True, text=True, cwd=tmp_path, timeout=60)
+    assert r.stdout == "hi\n"
+    assert r.returncode == 1 and "undefined variable 'nope'" in r.stderr

@@ -56,7 +56,7 @@ def test_completion_words_case_insensitive_sources():
 
 
 def test_ctrl_c_interrupts_a_long_loop_and_returns_to_prompt():
-    p = subprocess.Popen([sys.executable, "-m", "irilike"], stdin=subprocess.PIPE,
+    p = subprocess.Popen([sys.executable, "-m", "irilike", "-i"], stdin=subprocess.PIPE,
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         p.stdin.write("k = 7;\nwhile (1, k = k);\n")
