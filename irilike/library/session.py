@@ -57,10 +57,34 @@ def _help(st, name: str) -> None:
     if b is None:
         fn = st.get(name)
         if fn is not None and type_name(fn) == "function":
-            out.write(f"{name}: a function defined in the language ({fn.summary()})\n")
+            doc = _stdlib_comment(st, name)
+            out.write(f"{name}: {fn.summary()}, defined in the language"
+                      + (f"{doc}\n" if doc else "\n"))
             return
         raise IritError(f"help: no built-in named '{name}'", arg=0)
     out.write(b.help + "\n")
+
+
+def _stdlib_comment(st, name: str) -> str:
+    """The comment lines just above ``name = function`` in a stdlib file, if any."""
+    import re
+    pat = re.compile(r"((?:^[ \t]*#[^\n]*\n)+)[ \t]*" + re.escape(name)
+                     + r"[ \t]*=[ \t]*(?:function|procedure)\b", re.I | re.M)
+    for d in st.include_dirs:
+        try:
+            names = sorted(f for f in os.listdir(d) if f.endswith(".irs"))
+        except OSError:
+            continue
+        for f in names:
+            try:
+                with open(os.path.join(d, f), encoding="utf-8", errors="replace") as fh:
+                    m = pat.search(fh.read())
+            except OSError:
+                continue
+            if m:
+                lines = [ln.strip().lstrip("#").strip() for ln in m.group(1).splitlines()]
+                return f" in stdlib/{f}:\n  " + "\n  ".join(ln for ln in lines if ln)
+    return ""
 
 
 # IRIT states irilike keeps (iritstate returns them) without acting on them, and why.

@@ -92,3 +92,9 @@ def test_vector_accepted_where_a_point_is_asked_and_back():
     out = run('c = circle(vector(0, 0, 0), 1); printf("%5.3pf\\n", list(ceval(c, 0.5)));'
               'p = point(1, 2, 3) * trans(point(1, 1, 1)); printf("%pf\\n", list(p));')
     assert out == "0.707, 0.707, 0.000\n2.000000, 3.000000, 4.000000\n"
+
+
+def test_help_of_a_stdlib_function_shows_its_comment():
+    out = run('help("spheresrf");')
+    assert out.startswith("spheresrf: function spheresrf (1 parameter), defined in the language")
+    assert "stdlib/init.irs" in out and "sphere" in out.lower()
