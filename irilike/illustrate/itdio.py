@@ -99,26 +99,30 @@ def _record_attrs(bits: np.ndarray, hidden: np.ndarray, sil: np.ndarray,
     / ``trimend`` (arc length from a piece of a trimmed polyline to its start / end),
     ``hidden`` (a hidden piece) and ``silhouette`` (a silhouette piece), on the records
     that have them."""
-    marked = np.flatnonzero((bits != 0) | hidden | sil)
-    out: dict[int, dict] = {}
-    e = ends.tolist() if ends is not None else None
-    for i in marked.tolist():          # one step per marked record, to build the attribute dicts
-        d = {}
-        if bits[i]:
-            d["widenend"] = ("widenend", float(bits[i]))
-            # both offsets, whichever end is trimmed: together they give the length
-            # of the whole trimmed polyline, which shortens the ramp of a short one
-            if e is not None:
-                if e[i][0] > 0:
-                    d["trimstart"] = ("trimstart", e[i][0])
-                if e[i][1] > 0:
-                    d["trimend"] = ("trimend", e[i][1])
-        if hidden[i]:
-            d["hidden"] = ("hidden", 1.0)
-        if sil[i]:
-            d["silhouette"] = ("silhouette", 1.0)
-        out[i] = d
-    return out or None
+    n = len(bits)
+    e = np.asarray(ends, dtype=np.float64) if ends is not None else np.zeros((n, 2))
+    # which attributes each record carries, in the order they are written; both end
+    # offsets go with a trimmed end, whichever it is: together they give the length
+    # of the whole trimmed polyline, which shortens the ramp of a short one
+    has = np.stack([bits != 0, (bits != 0) & (e[:, 0] > 0), (bits != 0) & (e[:, 1] > 0),
+                    np.asarray(hidden, bool), np.asarray(sil, bool)], axis=1)
+    vals = np.stack([bits.astype(np.float64), e[:, 0], e[:, 1], np.ones(n), np.ones(n)], axis=1)
+    code = has.astype(np.int64) @ (1 << np.arange(5))
+    marked = np.flatnonzero(code)
+    if not len(marked):
+        return None
+    out: dict[int, dict] = dict.fromkeys(marked.tolist())  # in record order
+    for c in np.unique(code[marked]).tolist():   # one step per combination (few)
+        cols = [i for i in range(5) if c >> i & 1]
+        keys = [_REC_NAMES[i] for i in cols]
+        recs = np.flatnonzero(code == c)
+        rows = vals[np.ix_(recs, cols)].tolist()
+        for r, row in zip(recs.tolist(), rows):   # one dict per marked record
+            out[r] = dict(zip(keys, zip(keys, row)))
+    return out
+
+
+_REC_NAMES = ("widenend", "trimstart", "trimend", "hidden", "silhouette")
 
 
 def dumps_objects(objs: list[Any]) -> str:

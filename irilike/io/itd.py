@@ -54,6 +54,7 @@ _UNSUPPORTED_KW = {"TRIMSRF", "TRIVAR", "MODEL", "MDLTSRF", "MULTIVAR", "TRIANGS
                    "INSTANCE", "VMODEL", "TRISRF", "MULTIVARIATE", "TRIMCRV"}
 _BODY_KW = _BULK_KW | _SIMPLE_KW | _UNSUPPORTED_KW
 _REC_KINDS = {"POLYGON": POLYGONS, "POLYLINE": POLYLINES, "POINTLIST": POINTS}
+_HEAD_ATTRS_MAX = 6  # '[name number]' attributes a record head may have in the plain path
 _PLAIN_MIN = 64  # bodies of at least this many tokens try the plain fast path
 
 # byte classes: 0 space, 1 '[', 2 ']', 3 string start, 4 string body (set later),
@@ -690,20 +691,23 @@ class _Parser:
         if R == 0 or rec[0] != 0:
             return None
         span = np.diff(np.append(rec, n))
-        at = np.minimum(rec + 2, n - 1)
-        cand = (k[np.minimum(rec + 1, n - 1)] == WORD) & (k[at] == NUM) & (span >= 4)
+        kw_word = k[np.minimum(rec + 1, n - 1)] == WORD
+        na = self.head_attr_counts(t0, k, rec, kw_word)
+        hrec = rec + 4 * na  # the record as if its head attributes were not there
+        at = np.minimum(hrec + 2, n - 1)
+        cand = kw_word & (k[at] == NUM) & (span >= 4 + 4 * na)
         cnt_f = np.where(cand, tk.nums[tk.numidx[at + t0]], 0.0)
         counts = np.clip(cnt_f, 0, 2 ** 40).astype(np.int64)
-        plain = cand & (counts == cnt_f) & (span == 4 + 5 * counts)
+        plain = cand & (counts == cnt_f) & (span == 4 + 4 * na + 5 * counts)
         counts = np.where(plain, counts, 0)
         first = np.cumsum(counts) - counts
         Kp = int(counts.sum())
         vrec = np.repeat(np.arange(R), counts)
-        vo = np.repeat(rec + 3 - 5 * first, counts) + 5 * np.arange(Kp)
+        vo = np.repeat(hrec + 3 - 5 * first, counts) + 5 * np.arange(Kp)
         bad_v = ((k[vo] != OPEN) | (k[vo + 1] != NUM) | (k[vo + 2] != NUM) | (k[vo + 3] != NUM)
                  | (k[vo + 4] != CLOSE))
         bad = np.bincount(vrec[bad_v], minlength=R) > 0
-        bad |= k[np.minimum(rec + 3 + 5 * counts, n - 1)] != CLOSE
+        bad |= k[np.minimum(hrec + 3 + 5 * counts, n - 1)] != CLOSE
         kw_ok = (_word_keys(tk, rec + 1 + t0) == _key(stub.kw)) & \
             (tk.ends[rec + 1 + t0] - tk.starts[rec + 1 + t0] == len(stub.kw))
         plain &= ~bad & kw_ok
@@ -731,7 +735,7 @@ class _Parser:
         vn = tk.numidx[vo[keep_v] + 1 + t0]
         dest = offsets[vrec[keep_v]] + (np.arange(Kp) - first[vrec])[keep_v]
         verts[dest] = tk.nums[vn[:, None] + np.arange(3)]
-        rec_attrs: dict[int, dict] = {}
+        rec_attrs = self.head_attrs(t0, rec, np.where(plain, na, 0))
         corner_attrs: dict[int, dict] = {}
         for r, q in subs.items():
             o = int(offsets[r])
@@ -745,6 +749,74 @@ class _Parser:
         obj.name = stub.name
         obj.attrs = stub.attrs
         return obj
+
+    def head_attr_counts(self, t0: int, k: np.ndarray, rec: np.ndarray,
+                         live: np.ndarray) -> np.ndarray:
+        """Per record (token offsets rec into a body starting at token t0, kinds k): how
+        many '[name number]' attributes open its head, names of at most 16 bytes other
+        than PLANE (up to _HEAD_ATTRS_MAX; a record with more goes the general way)."""
+        tk = self.tk
+        n = len(k)
+        na = np.zeros(len(rec), dtype=np.int64)
+        live = live.copy()
+        for _ in range(_HEAD_ATTRS_MAX):
+            p0 = np.minimum(rec + 2 + 4 * na, n - 4)
+            ok = live & (rec + 5 + 4 * na < n)
+            ok &= (k[p0] == OPEN) & (k[p0 + 1] == WORD) & (k[p0 + 2] == NUM) & (k[p0 + 3] == CLOSE)
+            if not ok.any():
+                break
+            w = p0[ok] + 1 + t0
+            ok[ok] = (tk.ends[w] - tk.starts[w] <= 16) & (_word_keys(tk, w) != _K_PLANE)
+            na += ok
+            live &= ok
+        return na
+
+    def head_attrs(self, t0: int, rec: np.ndarray, na: np.ndarray) -> dict[int, dict]:
+        """rec_attrs of records whose heads open with na[r] '[name number]' attributes
+        (see head_attr_counts): names decoded once per distinct spelling, values in
+        one gather, one dict per record built from a few zips."""
+        tk = self.tk
+        A = int(na.sum())
+        if not A:
+            return {}
+        ar = np.repeat(np.arange(len(rec)), na)
+        j = np.arange(A) - np.repeat(np.cumsum(na) - na, na)
+        w = rec[ar] + 3 + 4 * j + t0  # the name tokens; the values follow them
+        lw = tk.ends[w] - tk.starts[w]
+        ws = tk.starts[w]
+        key = np.stack([tk.u64[ws] & _LEN_MASK[np.minimum(lw, 8)],
+                        tk.u64[ws + 8] & _LEN_MASK[np.clip(lw - 8, 0, 8)]], axis=1)
+        # one integer per spelling: unique 1-D sorts are far cheaper than row sorts
+        _, i0 = np.unique(key[:, 0], return_inverse=True)
+        _, i1 = np.unique(key[:, 1], return_inverse=True)
+        _, first, inv = np.unique(i0.reshape(-1) * (int(i1.max()) + 1) + i1.reshape(-1),
+                                  return_index=True, return_inverse=True)
+        inv = inv.reshape(-1)
+        names = [tk.text(int(w[i])) for i in first.tolist()]
+        vals = tk.nums[tk.numidx[w + 1]]
+        # records alike (the same names in the same order) share their keys
+        has = np.flatnonzero(na)
+        width = int(na.max())
+        sig = np.full((len(rec), width), -1, dtype=np.int64)
+        sig[ar, j] = inv
+        vmat = np.zeros((len(rec), width))
+        vmat[ar, j] = vals
+        base = len(names) + 1
+        if base ** width < 2 ** 62:  # a list of names as one integer
+            code = (sig[has] + 1) @ (base ** np.arange(width, dtype=np.int64))
+            _, gfirst, ginv = np.unique(code, return_index=True, return_inverse=True)
+            usig = sig[has][gfirst]
+        else:
+            usig, ginv = np.unique(sig[has], axis=0, return_inverse=True)
+        ginv = ginv.reshape(-1)
+        out: dict[int, dict] = {}
+        for g, row in enumerate(usig.tolist()):  # one step per distinct list of names
+            nm = [names[i] for i in row if i >= 0]
+            lk = [x.lower() for x in nm]
+            rs = has[ginv == g]
+            for r, vs in zip(rs.tolist(), vmat[rs, :len(nm)].tolist()):
+                out[r] = dict(zip(lk, zip(nm, vs)))
+        return out
 
     def simple_attrs(self, br: np.ndarray) -> list[tuple[str, float] | None]:
         """(name, value) of each '[name number]' attribute at brackets br whose name has
@@ -1272,6 +1344,10 @@ def _quote(s: str) -> str:
     return '"' + s.replace('"', "'") + '"'
 
 
+_FLOAT_ONLY = {float}
+_LITERAL = object()  # marks a head group written as literal text
+
+
 def _is_number(v: Any) -> bool:
     return isinstance(v, (bool, int, float, np.floating, np.integer))
 
@@ -1474,15 +1550,9 @@ class _Writer:
                               and len(p.planes) == M) else None
         normals = p.normals if p.normals is not None and len(p.normals) == K else None
         internal = p.internal if p.internal is not None and len(p.internal) == K else None
-        # the texts that open a record and a vertex: a default, and the few with attributes
+        # the texts that open a record: one per head group (record_heads)
         plane_open = "[PLANE " if planes is not None else ""
-        head_def = f"{pre}[{kw} {plane_open}"
-        heads: dict[int, str] = {}
-        for ri, ad in sorted((p.rec_attrs or {}).items()):
-            if 0 <= ri < M and ad:
-                extra = self.attrs_literal(ad.values(), ind + 1)
-                if extra:
-                    heads[ri] = f"{pre}[{kw} {extra} {plane_open}"
+        prefixes, rec_grp, anums = self.record_heads(p, M, ind, f"{pre}[{kw} ", plane_open)
         norm_open = "[NORMAL " if normals is not None else ""
         lead_def = f"{vpre}[{norm_open}"
         leads: dict[int, str] = {}
@@ -1498,16 +1568,27 @@ class _Writer:
         # numbers per record: [4 plane] count, then per vertex [3 normal] 3 coordinates
         hw = 5 if planes is not None else 1
         vw = 6 if normals is not None else 3
-        n_tot = M * hw + K * vw
+        na = np.zeros(M, dtype=np.int64)  # numeric head attributes of each record
+        for recs, vals, _ in anums:
+            na[recs] = vals.shape[1]
+        rec_len = na + hw + counts * vw
+        n_tot = int(rec_len.sum())
         nums = np.empty(n_tot)
         ids = np.full(n_tot, self.sid(" "), dtype=np.int32)
-        rec_start = np.arange(M) * hw + (np.cumsum(counts) - counts) * vw  # first number of r
+        # first number of record r (its attributes), then its plane and count
+        rec_start = np.cumsum(rec_len) - rec_len
+        for recs, vals, seps in anums:
+            pos = rec_start[recs][:, None] + np.arange(vals.shape[1])
+            nums[pos] = vals
+            ids[pos] = np.array([self.sid(t) for t in seps], dtype=np.int32)
+        rec_start = rec_start + na
         hcols = np.hstack([planes, counts[:, None].astype(np.float64)]) if planes is not None \
             else counts[:, None].astype(np.float64)
         hpos = rec_start[:, None] + np.arange(hw)
         nums[hpos] = hcols
         rec_of_corner = np.repeat(np.arange(M), counts)
         first_corner = np.cumsum(counts) - counts
+        last_corner = first_corner + counts - 1
         vstart = rec_start[rec_of_corner] + hw + (np.arange(K) - first_corner[rec_of_corner]) * vw
         vcols = np.hstack([normals, corner_v]) if normals is not None else corner_v
         nums[vstart[:, None] + np.arange(vw)] = vcols
@@ -1515,31 +1596,19 @@ class _Writer:
             ids[rec_start + 3] = self.sid("] ")
         if normals is not None:
             ids[vstart + 2] = self.sid("] ")
-        # after a record's last number comes the next record's head (or nothing)
-        def nxt_head(r: int) -> str:
-            return heads.get(r, head_def) if r < M else ""
-
         # text after the count: a vertex lead (or, with no vertices, the close)
         cnt_pos = rec_start + hw - 1
-        dflt_after_cnt = self.sid("\n" + lead_def)
-        ids[cnt_pos] = dflt_after_cnt
-        last_corner = first_corner + counts - 1
-        # text after a vertex: the next vertex's lead, or the close and the next head
+        ids[cnt_pos] = self.sid("\n" + lead_def)
+        zpos = vstart + vw - 1
         if K:
-            zpos = vstart + vw - 1
-            ids[zpos] = self.sid("]\n" + lead_def)
-            has = counts > 0
-            lastz = zpos[last_corner[has]]
-            ids[lastz] = self.sid("]\n" + close + head_def)
-        # the exceptions: records and corners with attributes, empty records, the end
-        fix_recs = set(heads) | {r - 1 for r in heads if r > 0} | {M - 1}
-        fix_recs |= set(np.flatnonzero(counts == 0).tolist())
-        fr = np.array(sorted(fix_recs), dtype=np.int64)
-        cf = counts[fr]
-        after = [self.sid(("]\n" if c else "\n") + close + nxt_head(r + 1))
-                 for r, c in zip(fr.tolist(), cf.tolist())]
-        zl = zpos[np.maximum(last_corner[fr], 0)] if K else np.zeros(len(fr), dtype=np.int64)
-        ids[np.where(cf > 0, zl, cnt_pos[fr])] = after
+            ids[zpos] = self.sid("]\n" + lead_def)  # the next vertex's lead
+        # after a record's last number: its close and the next record's head (or nothing)
+        nxt = np.append(rec_grp[1:], len(prefixes))
+        shut = np.array([self.sid("]\n" + close + h) for h in prefixes + [""]], dtype=np.int32)
+        shut0 = np.array([self.sid("\n" + close + h) for h in prefixes + [""]], dtype=np.int32)
+        has = counts > 0
+        zl = zpos[np.maximum(last_corner, 0)] if K else np.zeros(M, dtype=np.int64)
+        ids[np.where(has, zl, cnt_pos)] = np.where(has, shut[nxt], shut0[nxt])
         for c in sorted(leads):
             r = int(rec_of_corner[c])
             if c == first_corner[r]:
@@ -1549,7 +1618,61 @@ class _Writer:
         # the last number's text is the block's tail: fix it through block()
         tail_id = int(ids[-1])
         tail = list(self.table)[tail_id] if tail_id >= 0 else ""
-        self.block(heads.get(0, head_def), nums, ids, tail)
+        self.block(prefixes[int(rec_grp[0])], nums, ids, tail)
+
+    def record_heads(self, p: PolyObj, M: int, ind: int, open_: str,
+                     plane_open: str) -> tuple[list[str], np.ndarray, list]:
+        """How each record head is written: (prefixes, rec_grp, anums).
+
+        Records whose attributes are all numbers are grouped by their attribute names;
+        the values go into the number stream (formatted in bulk with the vertices), so a
+        group needs only its texts: prefixes[g] is the text before the first number of
+        a record of group g, and anums holds per group (records, values (n, a), the
+        texts after each value).  Records with other attributes get their whole head
+        as a literal prefix.  Group 0 is the plain head.
+        """
+        prefixes = [open_ + plane_open]
+        groups: dict[Any, int] = {(): 0}
+        rec_grp = np.zeros(M, dtype=np.int64)
+        members: list[list[int]] = [[]]
+        values: list[list[list[float]]] = [[]]
+        for ri, ad in (p.rec_attrs or {}).items():  # one step per record with attributes
+            if not ad or not 0 <= ri < M:
+                continue
+            names, vals = zip(*ad.values())
+            tps = set(map(type, vals))
+            if tps == _FLOAT_ONLY or all(_is_number(v) and not isinstance(v, bool)
+                                         for v in vals):
+                g = groups.get(names)
+                if g is None:
+                    g = groups[names] = len(prefixes)
+                    prefixes.append(f"{open_}[{_safe_name(names[0])} ")
+                    members.append([])
+                    values.append([])
+                members[g].append(ri)
+                values[g].append(vals)
+            else:
+                extra = self.attrs_literal(ad.values(), ind + 1)
+                if not extra:
+                    continue
+                key = (_LITERAL, extra)
+                g = groups.get(key)
+                if g is None:
+                    g = groups[key] = len(prefixes)
+                    prefixes.append(f"{open_}{extra} {plane_open}")
+                    members.append([])
+                    values.append([])
+                members[g].append(ri)
+            rec_grp[ri] = g
+        anums = []
+        for key, g in groups.items():
+            if g == 0 or key[0] is _LITERAL:
+                continue
+            seps = [f"] [{_safe_name(n)} " for n in key[1:]] + ["] " + plane_open]
+            anums.append((np.array(members[g], dtype=np.int64),
+                          np.array(values[g], dtype=np.float64).reshape(len(members[g]), -1),
+                          seps))
+        return prefixes, rec_grp, anums
 
 
 def dumps_itd(obj: Any, digits: int | None = None) -> str:
