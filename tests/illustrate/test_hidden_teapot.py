@@ -9,13 +9,13 @@ from irilike.illustrate.hidden import classify_visibility, default_tolerance, fa
 from irilike.model.geom import Surface
 from irilike.model.transform import rot_axis
 from irilike.model.values import walk
-from tests.conftest import run  # noqa: F401  (the interpreter loads the stdlib teapot)
 
 
 def _teapot_patches() -> list[Surface]:
+    import io
+
     from irilike.lang.state import State
     from irilike.library.setup import new_interpreter
-    import io
     interp = new_interpreter(State(out=io.StringIO()))
     interp.run_text('include("teapot.irs");', "<t>")
     return [leaf for leaf, _ in walk(interp.state.get("teapot")) if isinstance(leaf, Surface)]
