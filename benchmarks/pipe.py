@@ -33,7 +33,10 @@ def _median(cmd: str, repeat: int) -> float:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--data", default="/work/shared/data/il_wiggl.itd")
+    # IRIT's sample data lives in the shared/ folder beside the checkout
+    default = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "shared",
+                           "data", "il_wiggl.itd")
+    ap.add_argument("--data", default=os.path.normpath(default))
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--cmd", default="irilike", help="how to start irilike")
     a = ap.parse_args()
