@@ -538,7 +538,6 @@ def _frames(axis: Curve, t: np.ndarray, frame: Any) -> tuple[np.ndarray, np.ndar
         f0, f1 = nb.curve_domain(frame)
         ref = nb.pad3(nb.curve_eval(frame, f0 + (t - t0) * (f1 - f0) / (t1 - t0)))
     elif frame is not None:
-        frame = getattr(frame, "xyz", frame)  # a vector or a point gives the direction
         try:
             ref = np.broadcast_to(np.asarray(frame, dtype=np.float64).reshape(-1)[:3], T.shape)
         except (TypeError, ValueError):

@@ -106,6 +106,19 @@ def _nlist(vals: Any) -> IritList:
     return IritList(float(x) for x in vals)
 
 
+def sweep_frame(frame: Any, name: str, arg: int) -> Any:
+    """A sweep's frame argument: OFF (None: rotation-minimizing), a direction, or a curve."""
+    if isinstance(frame, float):
+        if frame != 0.0:
+            raise IritError(f"{name}: argument {arg + 1} must be OFF, a vector or a curve", arg=arg)
+        return None
+    if isinstance(frame, (Vector, Point)):
+        return frame.xyz
+    if isinstance(frame, Curve):
+        return frame
+    raise IritError(f"{name}: argument {arg + 1} must be OFF, a vector or a curve", arg=arg)
+
+
 def _keep(src: Any, out: Any) -> Any:
     """Results of operations keep the attributes of their source."""
     if hasattr(out, "attrs") and hasattr(src, "attrs"):
@@ -264,13 +277,7 @@ def _surfprev(st: Any, c: Curve) -> Surface:
               "per axis parameter.")
 @_wrap("sweepsrf")
 def _sweepsrf(st: Any, cross: Curve, axis: Curve, frame: Any) -> Surface:
-    if isinstance(frame, float):
-        if frame != 0.0:
-            raise IritError("sweepsrf: argument 3 must be OFF, a vector or a curve", arg=2)
-        frame = None
-    elif isinstance(frame, Vector):
-        frame = frame.xyz
-    return _keep(cross, ff.sweepsrf(cross, axis, frame))
+    return _keep(cross, ff.sweepsrf(cross, axis, sweep_frame(frame, "sweepsrf", 2)))
 
 
 @builtin("sfromcrvs", P("curves", IritList), P("order", NUM), P("kv", NUM, 1201.0), group="freeform",

@@ -14,6 +14,7 @@ from ..lang.builtins import ANY, NUM, P, builtin, type_name
 from ..lang.errors import IritError
 from ..model.geom import POLYGONS, POLYLINES, Curve, PolyObj, Surface
 from ..model.values import IritList, Plane, Vector
+from .freeform import sweep_frame
 
 
 @builtin("planeclip", P("object", PolyObj), P("plane", Plane), group="polygons",
@@ -117,12 +118,7 @@ def _silhouette(st: Any, obj: Any, view: Vector, eps: float) -> Any:
               "the axis (a scalar curve gives the scale, an E2 curve its Y coordinate). frame is OFF, a vector or a curve as in sweepsrf; refine adds "
               "that many knots to the axis first so a varying scale is followed closely.")
 def _swpsclsrf(st: Any, cross: Curve, axis: Curve, scale: Any, frame: Any, refine: float) -> Surface:
-    if isinstance(frame, float):
-        if frame != 0.0:
-            raise IritError("swpsclsrf: argument 4 must be OFF, a vector or a curve", arg=3)
-        frame = None
-    elif isinstance(frame, Vector):
-        frame = frame.xyz
+    frame = sweep_frame(frame, "swpsclsrf", 3)
     if not (0 <= refine <= 1000) or refine != int(refine):
         raise IritError("swpsclsrf: refine must be a whole number from 0 to 1000", arg=4)
     try:
