@@ -49,7 +49,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     out = Path(args.out).resolve()
     out.mkdir(parents=True, exist_ok=True)
-    scripts = sorted(HERE.glob("fig*.irs"))
+    scripts = sorted(HERE.glob("fig*.irs")) + sorted(HERE.glob("beyond*.irs"))
     if args.only:
         scripts = [s for s in scripts if any(s.name.startswith(p) for p in args.only)]
     env = dict(os.environ, IRILIKE_OUT=str(out))
@@ -64,7 +64,7 @@ def main(argv: list[str] | None = None) -> int:
         if r.returncode:
             failed += 1
             sys.stderr.write(r.stderr)
-    for ps in sorted(out.glob("fig*.ps")):
+    for ps in sorted(out.glob("fig*.ps")) + sorted(out.glob("beyond*.ps")):
         render_png(ps, ps.with_suffix(".png"), args.width)
         print(f"rendered {ps.with_suffix('.png').name}")
     return 1 if failed else 0

@@ -8,9 +8,12 @@ computation per curve or surface, no loop per point.
 """
 from __future__ import annotations
 
+from typing import Callable
+
 import numpy as np
 
 from ..model.geom import Curve, PolyObj, Surface
+from ..model.values import ptype_rational
 from . import nurbs as nb
 
 _REL_TOL = 1e-9
@@ -79,52 +82,84 @@ def _boundary_closed(srf: Surface) -> tuple[bool, bool]:
     return cu, cv
 
 
+def _isocurve_values(srf: Surface, n_u: int, n_v: int, n_samples: int
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The constant u values, constant v values and the sample values along each."""
+    u0, u1, v0, v1 = nb.surface_domain(srf)
+    cu, cv = _boundary_closed(srf)
+    ns = max(int(n_samples), 2)
+    uu = (np.linspace(u0, u1, n_u + 1)[:-1] if cu else np.linspace(u0, u1, n_u)) if n_u > 0 \
+        else np.zeros(0)
+    vv = (np.linspace(v0, v1, n_v + 1)[:-1] if cv else np.linspace(v0, v1, n_v)) if n_v > 0 \
+        else np.zeros(0)
+    return uu, vv, np.linspace(u0, u1, ns), np.linspace(v0, v1, ns)
+
+
 def surface_isocurves(srf: Surface, n_u: int, n_v: int, n_samples: int
                       ) -> tuple[np.ndarray, np.ndarray]:
     """n_u curves of constant u and n_v of constant v, each of n_samples points.
 
     Returns (points (P, 3), offsets (M+1,) int64).  Isocurves are spread evenly
     over the domain including both ends, but a closed direction does not
-    repeat its seam curve.
+    repeat its seam curve.  ``isocurve_params`` gives the (u, v) of every point.
     """
-    u0, u1, v0, v1 = nb.surface_domain(srf)
-    cu, cv = _boundary_closed(srf)
-    ns = max(int(n_samples), 2)
+    uu, vv, su, sv = _isocurve_values(srf, n_u, n_v, n_samples)
+    ns = len(su)
     chunks = []
-    if n_u > 0:
-        uu = np.linspace(u0, u1, n_u + 1)[:-1] if cu else np.linspace(u0, u1, n_u)
-        g = nb.pad3(nb.surface_grid(srf, uu, np.linspace(v0, v1, ns)))   # (ns, n_u, 3)
+    if len(uu):
+        g = nb.pad3(nb.surface_grid(srf, uu, sv))   # (ns, n_u, 3)
         chunks.append(np.swapaxes(g, 0, 1).reshape(-1, 3))
-    if n_v > 0:
-        vv = np.linspace(v0, v1, n_v + 1)[:-1] if cv else np.linspace(v0, v1, n_v)
-        g = nb.pad3(nb.surface_grid(srf, np.linspace(u0, u1, ns), vv))   # (n_v, ns, 3)
+    if len(vv):
+        g = nb.pad3(nb.surface_grid(srf, su, vv))   # (n_v, ns, 3)
         chunks.append(g.reshape(-1, 3))
     pts = np.concatenate(chunks) if chunks else np.zeros((0, 3))
     m = pts.shape[0] // ns
     return pts, np.arange(0, (m + 1) * ns, ns, dtype=np.int64)
 
 
-def _grid_params(srf: Surface, resolution: int) -> tuple[np.ndarray, np.ndarray]:
-    """Sample parameters per direction: every knot, resolution/2 steps per span, but
-    about 2 * resolution steps in all when there are many spans."""
-    (ku, kv), tu, tv, p = nb.surface_arrays(srf)
+def isocurve_params(srf: Surface, n_u: int, n_v: int, n_samples: int) -> np.ndarray:
+    """(P, 2) parameters (u, v) of the points ``surface_isocurves`` gives, in its order."""
+    uu, vv, su, sv = _isocurve_values(srf, n_u, n_v, n_samples)
+    a = np.stack([np.repeat(uu, len(sv)), np.tile(sv, len(uu))], axis=1)
+    b = np.stack([np.tile(su, len(vv)), np.repeat(vv, len(su))], axis=1)
+    return np.concatenate([a, b]).reshape(-1, 2)
 
-    def params(kn: np.ndarray, k: int, n: int) -> np.ndarray:
+
+def _grid_params(srf: Surface, resolution: int, flatness: float | None = None
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """Sample parameters per direction: every knot, resolution/2 steps per span, but
+    about 2 * resolution steps in all when there are many spans.  With ``flatness``,
+    more steps where the control net bends, so that the facets stray about that far
+    from the surface at most (up to 4 times the plain count)."""
+    (ku, kv), tu, tv, p = nb.surface_arrays(srf)
+    bend = _bending(nb.pad3(nb.euclidean_ctlpts(srf.ptype, p))) if flatness else (0.0, 0.0)
+
+    def params(kn: np.ndarray, k: int, n: int, d2: float) -> np.ndarray:
         t0, t1 = nb.domain(kn, k, n)
         spans = max(1, np.unique(kn[(kn >= t0) & (kn <= t1)]).shape[0] - 1)
         per = max(1, min(max(2, resolution // 2), -(-2 * resolution // spans)))
+        if flatness and d2 > 0 and k > 2:
+            # a span's chord error with m steps is about (k-1)(k-2) |second difference| / (8 m^2)
+            need = int(np.ceil(np.sqrt((k - 1) * (k - 2) * d2 / (8.0 * flatness))))
+            per = max(per, min(need, 4 * per))
         return _span_params(kn, k, n, per)
 
-    return params(tu, ku, p.shape[1]), params(tv, kv, p.shape[0])
+    return params(tu, ku, p.shape[1], bend[0]), params(tv, kv, p.shape[0], bend[1])
 
 
-def surface_triangles(srf: Surface, resolution: int, normals: bool = False) -> PolyObj:
-    """Triangles of a surface, welded along closed seams and at poles.
+def _bending(e: np.ndarray) -> tuple[float, float]:
+    """The largest second difference of a control net (nv, nu, 3) along u and along v."""
+    du = np.linalg.norm(e[:, 2:] - 2 * e[:, 1:-1] + e[:, :-2], axis=-1)
+    dv = np.linalg.norm(e[2:] - 2 * e[1:-1] + e[:-2], axis=-1)
+    return float(du.max(initial=0.0)), float(dv.max(initial=0.0))
 
-    Orientation follows dS/du x dS/dv; a closed (watertight) result is turned
-    outward (positive volume) so it is usable as a Boolean operand.
-    """
-    u, v = _grid_params(srf, resolution)
+
+def _surface_mesh(srf: Surface, resolution: int, flatness: float | None = None
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool, tuple]:
+    """(verts, faces, (u, v) per vertex, whether the faces were turned outward, the
+    faces' centres in the parameter grid as two grids and the faces kept:
+    (u1, v1, u2, v2, kept))."""
+    u, v = _grid_params(srf, resolution, flatness)
     P = nb.pad3(nb.surface_grid(srf, u, v))               # (nv, nu, 3)
     nv, nu = P.shape[:2]
     cu, cv = _boundary_closed(srf)
@@ -146,17 +181,30 @@ def surface_triangles(srf: Surface, resolution: int, normals: bool = False) -> P
                           np.stack([a, c, d], -1).reshape(-1, 3)])
     ok = (tri[:, 0] != tri[:, 1]) & (tri[:, 1] != tri[:, 2]) & (tri[:, 0] != tri[:, 2])
     tri = tri[ok]
+    # face centres from the grid itself (welded seam vertices carry the other seam's u):
+    # the (a, b, c) faces' centres form one grid, the (a, c, d) faces' another
+    centre = ((u[:-1] + 2 * u[1:]) / 3, (2 * v[:-1] + v[1:]) / 3,
+              (2 * u[:-1] + u[1:]) / 3, (v[:-1] + 2 * v[1:]) / 3, ok)
     flat = P.reshape(-1, 3)
     used, inv = np.unique(tri.reshape(-1), return_inverse=True)
     faces = inv.reshape(-1, 3)
     verts = flat[used]
     uu, vv = np.meshgrid(u, v)
     params = np.stack([uu.reshape(-1)[used], vv.reshape(-1)[used]], axis=1)
-    if _is_closed_mesh(faces) and _signed_volume(verts, faces) < 0:
+    flip = bool(_is_closed_mesh(faces) and _signed_volume(verts, faces) < 0)
+    if flip:
         faces = faces[:, ::-1]
-        flip = True
-    else:
-        flip = False
+    return verts, faces, params, flip, centre
+
+
+def surface_triangles(srf: Surface, resolution: int, normals: bool = False) -> PolyObj:
+    """Triangles of a surface, welded along closed seams and at poles.
+
+    Orientation follows dS/du x dS/dv; a closed (watertight) result is turned
+    outward (positive volume) so it is usable as a Boolean operand
+    (``surface_orientation`` tells which).
+    """
+    verts, faces, params, flip, _ = _surface_mesh(srf, resolution)
     out_normals = None
     if normals:
         vn = _param_normals(srf, params)
@@ -164,6 +212,73 @@ def surface_triangles(srf: Surface, resolution: int, normals: bool = False) -> P
             vn = -vn
         out_normals = vn[faces.reshape(-1)]
     return PolyObj.from_triangles(verts, faces, normals=out_normals)
+
+
+def surface_orientation(srf: Surface) -> tuple[bool, int]:
+    """(whether the surface tessellates to a closed solid, -1 when ``surface_triangles``
+    turns its faces against dS/du x dS/dv because they point inward, else +1)."""
+    _, faces, _, flip, _ = _surface_mesh(srf, 8)
+    return flip or _is_closed_mesh(faces), -1 if flip else 1
+
+
+def surface_facets(srf: Surface, resolution: int, flatness: float | None = None,
+                   facing: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None,
+                   refine: int = 4) -> tuple[np.ndarray, np.ndarray, bool]:
+    """The triangles of ``surface_triangles`` (finer where the surface bends, with a
+    ``flatness`` distance) as corners (T, 3, 3), the surface point at each one's
+    centre in the parameter grid (T, 3: how far the facet strays from the surface),
+    and whether they close a solid.
+
+    With ``facing`` (points, outward normals) -> signed values, the grid cells where
+    it changes sign (those holding a contour of that view) are tessellated again
+    ``refine`` times finer and added, so that the facets' outline follows the true
+    one closely (the coarse cells stay: no cracks open)."""
+    verts, faces, _, flip, centre = _surface_mesh(srf, resolution, flatness)
+    u1, v1, u2, v2, kept = centre
+    mids = np.concatenate([nb.pad3(nb.surface_grid(srf, u1, v1)).reshape(-1, 3),
+                           nb.pad3(nb.surface_grid(srf, u2, v2)).reshape(-1, 3)])[kept]
+    tris = verts[faces]
+    closed = flip or _is_closed_mesh(faces)
+    if facing is not None and refine > 1:
+        extra, extra_mids = _contour_cells(srf, *_grid_params(srf, resolution, flatness),
+                                           facing, flip, int(refine))
+        if len(extra):
+            tris = np.concatenate([tris, extra])
+            mids = np.concatenate([mids, extra_mids])
+    return tris, mids, closed
+
+
+def _contour_cells(srf: Surface, u: np.ndarray, v: np.ndarray,
+                   facing: Callable[[np.ndarray, np.ndarray], np.ndarray], flip: bool, k: int
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """Triangles (and centre points) of the grid cells a contour crosses, k x k finer."""
+    nv, nu = len(v), len(u)
+    P = nb.pad3(nb.surface_grid(srf, u, v)).reshape(-1, 3)
+    N = surface_grid_normals(srf, u, v).reshape(-1, 3) * (-1.0 if flip else 1.0)
+    f = np.asarray(facing(P, N), dtype=np.float64).reshape(nv, nu)
+    c = np.stack([f[:-1, :-1], f[:-1, 1:], f[1:, 1:], f[1:, :-1]], axis=-1)
+    jj, ii = np.nonzero((c.min(axis=-1) < 0) & (c.max(axis=-1) > 0))
+    if len(jj) == 0:
+        return np.zeros((0, 3, 3)), np.zeros((0, 3))
+    s = np.linspace(0.0, 1.0, k + 1)
+    cu = u[ii, None] + (u[ii + 1] - u[ii])[:, None] * s        # (C, k + 1)
+    cv = v[jj, None] + (v[jj + 1] - v[jj])[:, None] * s
+    pu = np.broadcast_to(cu[:, None, :], (len(ii), k + 1, k + 1))
+    pv = np.broadcast_to(cv[:, :, None], (len(ii), k + 1, k + 1))
+    Q = nb.pad3(nb.surface_eval(srf, pu.reshape(-1), pv.reshape(-1))).reshape(len(ii), k + 1, k + 1, 3)
+    a, b = Q[:, :-1, :-1], Q[:, :-1, 1:]
+    cc, d = Q[:, 1:, 1:], Q[:, 1:, :-1]
+    tri = np.concatenate([np.stack([a, b, cc], axis=-2).reshape(-1, 3, 3),
+                          np.stack([a, cc, d], axis=-2).reshape(-1, 3, 3)])
+    if flip:
+        tri = tri[:, ::-1]
+    # sub-cell centres, in the same order as the triangles
+    mu0, mu1 = pu[:, :-1, :-1], pu[:, :-1, 1:]
+    mv0, mv1 = pv[:, :-1, :-1], pv[:, 1:, :-1]
+    cen = np.concatenate([np.stack([(mu0 + 2 * mu1) / 3, (2 * mv0 + mv1) / 3], -1).reshape(-1, 2),
+                          np.stack([(2 * mu0 + mu1) / 3, (mv0 + 2 * mv1) / 3], -1).reshape(-1, 2)])
+    mids = nb.pad3(nb.surface_eval(srf, cen[:, 0], cen[:, 1])).reshape(-1, 3)
+    return tri, mids
 
 
 def _is_closed_mesh(faces: np.ndarray) -> bool:
@@ -220,6 +335,46 @@ def _param_normals(srf: Surface, params: np.ndarray) -> np.ndarray:
 def _raw_normals(srf: Surface, u: np.ndarray, v: np.ndarray) -> np.ndarray:
     _, su, sv = nb.surface_partials(srf, u, v)
     return np.cross(nb.pad3(su), nb.pad3(sv))
+
+
+def surface_grid_normals(srf: Surface, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Unit normals dS/du x dS/dv on the grid u x v: (len(v), len(u), 3), by two grid
+    evaluations of the partials (points where a partial vanishes, as
+    ``surface_normals`` does them)."""
+    u = np.asarray(u, dtype=np.float64).reshape(-1)
+    v = np.asarray(v, dtype=np.float64).reshape(-1)
+    rat = ptype_rational(srf.ptype)
+    a = nb.surface_grid_raw(srf, u, v)
+    au = nb.surface_grid_raw(srf, u, v, 1, 0)
+    av = nb.surface_grid_raw(srf, u, v, 0, 1)
+    if rat:
+        w = a[..., :1]
+        pt = a[..., 1:] / w
+        su, sv = (au[..., 1:] - au[..., :1] * pt) / w, (av[..., 1:] - av[..., :1] * pt) / w
+    else:
+        su, sv = au, av
+    su, sv = nb.pad3(su.reshape(-1, su.shape[-1])), nb.pad3(sv.reshape(-1, sv.shape[-1]))
+    n = np.cross(su, sv)
+    ln = np.linalg.norm(n, axis=1)
+    scale = max(float(np.linalg.norm(su, axis=1).max(initial=0.0)),
+                float(np.linalg.norm(sv, axis=1).max(initial=0.0)), 1e-300)
+    bad = ln < 1e-10 * scale * scale
+    if np.any(bad):
+        uu, vv = np.meshgrid(u, v)
+        n[bad] = _param_normals(srf, np.stack([uu.reshape(-1)[bad], vv.reshape(-1)[bad]], axis=1))
+        ln = np.linalg.norm(n, axis=1)
+    return (n / np.where(ln > 0, ln, 1.0)[:, None]).reshape(len(v), len(u), 3)
+
+
+def isocurve_normals(srf: Surface, n_u: int, n_v: int, n_samples: int) -> np.ndarray:
+    """(P, 3) unit normals at the points ``surface_isocurves`` gives, in its order."""
+    uu, vv, su, sv = _isocurve_values(srf, n_u, n_v, n_samples)
+    chunks = []
+    if len(uu):
+        chunks.append(np.swapaxes(surface_grid_normals(srf, uu, sv), 0, 1).reshape(-1, 3))
+    if len(vv):
+        chunks.append(surface_grid_normals(srf, su, vv).reshape(-1, 3))
+    return np.concatenate(chunks) if chunks else np.zeros((0, 3))
 
 
 def surface_normals(srf: Surface, u: np.ndarray, v: np.ndarray) -> np.ndarray:

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .intersect import find_crossings
-from .polylines import FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet, arc_lengths_2d, concat
+from .polylines import FLAG_DTYPE, FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet, arc_lengths_2d, concat
 
 _T_EPS = 1e-9      # a crossing this close to a segment end is at a vertex
 _MIN_PIECE = 1e-9  # pieces shorter than this (projected) are dropped
@@ -151,10 +151,10 @@ def apply_trims(ps: PolylineSet, rec: np.ndarray, lo: np.ndarray, hi: np.ndarray
     good = (p_hi - p_lo) > _MIN_PIECE
     p_rec, p_lo, p_hi, p_fs, p_fe = p_rec[good], p_lo[good], p_hi[good], p_fs[good], p_fe[good]
     pieces = _extract(ps, arc, total, closed, p_rec, p_lo, p_hi)
-    pf = ((ps.flags[p_rec] & np.uint8(~(FLAG_TRIM_START | FLAG_TRIM_END) & 0xFF))
-          | np.where(p_fs, FLAG_TRIM_START, 0).astype(np.uint8)
-          | np.where(p_fe, FLAG_TRIM_END, 0).astype(np.uint8))
-    pieces = pieces.with_flags(pf.astype(np.uint8))
+    pf = ((ps.flags[p_rec] & FLAG_DTYPE(~(FLAG_TRIM_START | FLAG_TRIM_END) & 0xFFFF))
+          | np.where(p_fs, FLAG_TRIM_START, 0).astype(FLAG_DTYPE)
+          | np.where(p_fe, FLAG_TRIM_END, 0).astype(FLAG_DTYPE))
+    pieces = pieces.with_flags(pf.astype(FLAG_DTYPE))
     keep = np.ones(ps.n_records, dtype=bool)
     keep[cut] = False
     if stats is not None:

@@ -25,11 +25,18 @@ triangle is in front by more than ``tol`` (scaled by the facet's slope, so it
 is nearly a distance along the facet normal) somewhere over the covered
 interval, so a line on or just under its own facet is never hidden by it;
 and the triangles owning a mesh edge (``edge_owner``) are skipped for that
-edge.  Where the pair does hide, the cut is exact (no offset), so an edge
-hidden up to a silhouette vertex leaves no visible sliver.
+edge.  Isocurves that know which side of their surface they show (cut at the
+contours by ``facing.py``) get sharper rules: facets of the other side hide
+them by the plain gap, the tolerance is the faceting error rather than a share
+of the scene, the piece just past a contour is hidden where the facets stop
+short of the true outline, and the far side of a closed surface is hidden
+outright (see ``classify_visibility``).  Where the pair does hide, the cut is
+exact (no offset), so an edge hidden up to a silhouette vertex leaves no
+visible sliver.
 
 Helpers for the pipeline: ``scene_occluders`` (opaque triangles of a scene in
-view space), ``classify_set`` (the stage on a PolylineSet), ``apply_to_set``,
+view space, surfaces tessellated finer where they bend and along the view's
+contours, with each facet's distance from its surface), ``classify_set`` (the stage on a PolylineSet), ``apply_to_set``,
 ``fan_triangles`` and ``mesh_edge_owner``.
 """
 from __future__ import annotations
@@ -38,7 +45,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .polylines import (FLAG_FILL, FLAG_NOPROCESS, FLAG_TRIM_END, FLAG_TRIM_START,
+from .polylines import (FLAG_DTYPE, FLAG_FILL, FLAG_NOPROCESS, FLAG_TRIM_END, FLAG_TRIM_START,
                         PolylineSet, concat)
 
 #: default depth tolerance as a fraction of the scene's z extent
@@ -50,6 +57,22 @@ _REL_EPS = 1e-12
 _PARAM_EPS = 1e-9
 #: largest slope factor on the depth tolerance (see classify_visibility)
 _SLOPE_CAP = 4.0
+#: the slope factor for a facet facing the other way from the line's own surface
+_OPPOSITE_CAP = 1.0
+_OWN_CAP = np.inf
+#: lines with known sides: tolerance = _FIT_FLOOR * tol + _FIT_FACTOR * (the line's
+#: and the facet's own distance from the true surface)
+_FIT_FLOOR = 0.2
+_FIT_FACTOR = 3.0
+#: turning angles above this (radians) are corners, not curve sampling
+_MAX_TURN = 0.6
+#: occluding surfaces are tessellated finer where they bend, to stray at most about this
+#: share of their size from the true surface
+_FLATNESS = 5e-4
+#: grid cells of occluding surfaces that hold a contour are tessellated this much finer
+_CONTOUR_REFINE = 4
+#: how far past a contour (in typical facet sizes) the occluders may start late
+_FOLD_REACH = 2.0
 
 
 @dataclass(frozen=True, slots=True)
@@ -122,6 +145,7 @@ class _Tris:
     lo: np.ndarray      # (T', 2) xy bounding box
     hi: np.ndarray
     zmax: np.ndarray    # (T',)
+    side: np.ndarray    # (T',) int8: +1 counter-clockwise in view xy as given, -1 clockwise
     edge_cols: tuple    # 3 edges x (a, b, c) arrays (T',): unit inward lines a x + b y + c >= 0
     plane_cols: tuple   # (p0, p1, p2) arrays (T',): the plane z = p0 x + p1 y + p2
 
@@ -160,7 +184,8 @@ def _prepare_tris(tris: np.ndarray, eps_xy: float, closed: np.ndarray | None = N
     # contiguous columns: the pair stage gathers them one by one
     edge_cols = tuple(tuple(np.ascontiguousarray(edges[:, i, j]) for j in range(3)) for i in range(3))
     plane_cols = tuple(np.ascontiguousarray(plane[:, j]) for j in range(3))
-    return _Tris(ids, lo, hi, t[:, :, 2].max(axis=1), edge_cols, plane_cols)
+    side = np.where(flip, -1, 1).astype(np.int8)
+    return _Tris(ids, lo, hi, t[:, :, 2].max(axis=1), side, edge_cols, plane_cols)
 
 
 # --------------------------------------------------------------------------- grid
@@ -254,7 +279,7 @@ def _linear_ge(f0: np.ndarray, f1: np.ndarray, thr: np.ndarray | float
 
 
 def _pair_intervals(sa: np.ndarray, sb: np.ndarray, tr: _Tris, ti: np.ndarray,
-                    tol: float, cap: np.ndarray | float, eps_z: float
+                    tol: np.ndarray | float, cap: np.ndarray | float, eps_z: float
                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Hidden parameter interval of segment (sa -> sb) behind triangle ti: (lo, hi, ok)."""
     x0, y0, z0 = sa[:, 0], sa[:, 1], sa[:, 2]
@@ -287,8 +312,11 @@ def _pair_intervals(sa: np.ndarray, sb: np.ndarray, tr: _Tris, ti: np.ndarray,
 
 
 def _hidden_intervals(pts: np.ndarray, seg_start: np.ndarray, real: np.ndarray,
-                      seg_owner: np.ndarray, tr: _Tris, tol: float, seg_cap: np.ndarray,
-                      eps_xy: float, eps_z: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                      seg_owner: np.ndarray, tr: _Tris, seg_tol: np.ndarray,
+                      seg_cap: np.ndarray, seg_side: np.ndarray | None,
+                      seg_obj: np.ndarray | None, tri_obj: np.ndarray | None,
+                      tri_tol: np.ndarray | None, eps_xy: float, eps_z: float
+                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """All (segment, t_lo, t_hi) hidden intervals, unmerged."""
     # a one-point record's degenerate segment ends where it starts
     sa, sb = pts[seg_start], pts[seg_start + real]
@@ -343,7 +371,18 @@ def _hidden_intervals(pts: np.ndarray, seg_start: np.ndarray, real: np.ndarray,
             s, t = s[m], t[m]
         if len(s) == 0:
             continue
-        ta, tb, ok = _pair_intervals(sa[s], sb[s], tr, t, tol, seg_cap[s], eps_z)
+        cap, tol = seg_cap[s], seg_tol[s]
+        if seg_side is not None:
+            ss = seg_side[s]
+            # a facet on the line's own side of its own surface hides it only when in
+            # front along the facet's normal, however steep; a facet facing the other
+            # way (the near sheet over a line just past a rim) is no facet the line lies
+            # on: the depth gap itself counts
+            mine = (ss != 0) if seg_obj is None else (ss != 0) & (seg_obj[s] == tri_obj[t])
+            cap = np.where(ss * tr.side[t] < 0, _OPPOSITE_CAP, np.where(mine, _OWN_CAP, cap))
+            if tri_tol is not None:
+                tol = tol + np.where(ss != 0, tri_tol[t], 0.0)
+        ta, tb, ok = _pair_intervals(sa[s], sb[s], tr, t, tol, cap, eps_z)
         out_s.append(s[ok])
         out_a.append(ta[ok])
         out_b.append(tb[ok])
@@ -380,6 +419,104 @@ def _merge(seg: np.ndarray, a: np.ndarray, b: np.ndarray, eps_t: np.ndarray
     mb = np.where(mb >= 1.0 - et, 1.0, mb)
     keep = mb - ma > et
     return ms[keep], ma[keep], mb[keep]
+
+
+def _sagitta(pts: np.ndarray, seg_start: np.ndarray, seg_rec: np.ndarray, real: np.ndarray
+             ) -> np.ndarray:
+    """Per segment, how far the curve it samples may bulge from it: length times the
+    larger turning angle at its two ends, over 8 (a circle's sagitta)."""
+    n = len(seg_start)
+    d = pts[seg_start + real] - pts[seg_start]
+    ln = np.linalg.norm(d, axis=1)
+    turn = np.zeros(n + 1)              # turn[i]: the angle between segments i - 1 and i
+    if n > 1:
+        joined = (seg_rec[1:] == seg_rec[:-1]) & real[1:] & real[:-1]
+        cosang = np.einsum("ij,ij->i", d[1:], d[:-1]) / np.maximum(ln[1:] * ln[:-1], 1e-300)
+        turn[1:n] = np.where(joined, np.arccos(np.clip(cosang, -1.0, 1.0)), 0.0)
+    # a polygon's corner is no sampled curve: such turns do not count
+    turn = np.where(turn < _MAX_TURN, turn, 0.0)
+    return ln * np.maximum(turn[:-1], turn[1:]) / 8.0
+
+
+# --------------------------------------------------------------------------- folds
+def _facet_size(tris: np.ndarray) -> float:
+    """A typical occluder size: the median over triangles of the longest edge."""
+    if len(tris) == 0:
+        return 0.0
+    e = np.linalg.norm(tris - np.roll(tris, -1, axis=1), axis=2).max(axis=1)
+    e = e[np.isfinite(e)]
+    return float(np.median(e)) if len(e) else 0.0
+
+
+def _fold_fill(pts: np.ndarray, off: np.ndarray, seg_start: np.ndarray, seg_rec: np.ndarray,
+               real: np.ndarray, fc: np.ndarray, ms: np.ndarray, ma: np.ndarray, mb: np.ndarray,
+               reach: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Hidden intervals to add where an isocurve passes a contour (two records of
+    opposite facing meeting at one point): the piece that goes away from the viewer
+    there lies under the near sheet, but the near sheet's facets stop short of the
+    true contour (by the faceting error), so the occluders cover that piece only from
+    some way on.  That first stretch, up to ``reach`` long, is hidden too (a piece
+    shorter than ``reach`` with no cover at all, wholly)."""
+    counts = np.diff(off)
+    m = len(counts)
+    empty = (np.zeros(0, np.int64), np.zeros(0), np.zeros(0))
+    if m < 2 or reach <= 0:
+        return empty
+    r = np.arange(1, m)
+    ok = (counts[r - 1] >= 2) & (counts[r] >= 2) & (fc[r - 1].astype(np.int16) * fc[r] < 0)
+    r = r[ok]
+    r = r[np.all(pts[off[r] - 1] == pts[off[r]], axis=1)]
+    if len(r) == 0:
+        return empty
+    zc = pts[off[r], 2]
+    d_prev = pts[off[r] - 2, 2] - zc           # the record ending at the contour point
+    d_next = pts[off[r] + 1, 2] - zc           # the record starting there
+    far_next = (d_next < 0) & (d_prev > 0)
+    far_prev = (d_prev < 0) & (d_next > 0)
+    nseg = len(seg_start)
+    seglen = np.where(real, np.linalg.norm(pts[seg_start + real] - pts[seg_start], axis=1), 0.0)
+    c = np.cumsum(seglen)
+    first_seg = np.searchsorted(seg_rec, np.arange(m))
+    last_seg = np.searchsorted(seg_rec, np.arange(m), side="right") - 1
+    at = c - seglen - (c - seglen)[np.minimum(first_seg, nseg - 1)][seg_rec]   # arc at seg start
+    total = np.zeros(m)
+    has = last_seg >= first_seg
+    total[has] = at[last_seg[has]] + seglen[last_seg[has]]
+    parts_s, parts_a, parts_b = [], [], []
+    # far piece starting at the contour: up to its first hidden interval
+    rn = r[far_next]
+    i = np.searchsorted(ms, first_seg[rn])
+    hit = (i < len(ms)) & (ms[np.minimum(i, max(len(ms) - 1, 0))] <= last_seg[rn]) if len(ms) \
+        else np.zeros(len(rn), dtype=bool)
+    i = np.minimum(i, max(len(ms) - 1, 0))
+    stop_seg = np.where(hit, ms[i] if len(ms) else 0, last_seg[rn])
+    stop_t = np.where(hit, ma[i] if len(ms) else 0.0, 1.0)
+    gap = at[stop_seg] + stop_t * seglen[stop_seg]
+    go = hit & (gap > 0) & (gap <= reach)
+    k0, k1, kt = first_seg[rn[go]], stop_seg[go], stop_t[go]
+    n_full = k1 - k0
+    full = np.repeat(k0 - np.cumsum(n_full) + n_full, n_full) + np.arange(int(n_full.sum()))
+    parts_s += [full, k1]
+    parts_a += [np.zeros(len(full)), np.zeros(len(k1))]
+    parts_b += [np.ones(len(full)), kt]
+    # far piece ending at the contour: from its last hidden interval on
+    rp = r[far_prev] - 1
+    i = np.searchsorted(ms, last_seg[rp], side="right") - 1
+    hit = (i >= 0) & (ms[np.maximum(i, 0)] >= first_seg[rp]) if len(ms) \
+        else np.zeros(len(rp), dtype=bool)
+    i = np.maximum(i, 0)
+    from_seg = np.where(hit, ms[i] if len(ms) else 0, first_seg[rp])
+    from_t = np.where(hit, mb[i] if len(ms) else 0.0, 0.0)
+    gap = total[rp] - (at[from_seg] + from_t * seglen[from_seg])
+    go = hit & (gap > 0) & (gap <= reach)
+    k0, k1, kt = from_seg[go], last_seg[rp[go]], from_t[go]
+    n_full = k1 - k0
+    full = np.repeat(k0 + 1 - np.cumsum(n_full) + n_full, n_full) + np.arange(int(n_full.sum()))
+    parts_s += [k0, full]
+    parts_a += [kt, np.zeros(len(full))]
+    parts_b += [np.ones(len(k0)), np.ones(len(full))]
+    return (np.concatenate(parts_s).astype(np.int64), np.concatenate(parts_a),
+            np.concatenate(parts_b))
 
 
 # --------------------------------------------------------------------------- split
@@ -482,7 +619,12 @@ def classify_visibility(points: np.ndarray, offsets: np.ndarray, tris: np.ndarra
                         edge_owner: np.ndarray | None = None,
                         tol: float | None = None,
                         closed: np.ndarray | None = None,
-                        contour: np.ndarray | None = None) -> Visibility:
+                        contour: np.ndarray | None = None,
+                        facing: np.ndarray | None = None,
+                        behind: np.ndarray | None = None,
+                        line_obj: np.ndarray | None = None,
+                        tri_obj: np.ndarray | None = None,
+                        tri_dev: np.ndarray | None = None) -> Visibility:
     """Split polylines where they pass behind triangles; mark each piece hidden or visible.
 
     ``points`` (N, 3) and ``offsets`` (M + 1,) are the polylines (CSR, view space);
@@ -508,6 +650,22 @@ def classify_visibility(points: np.ndarray, offsets: np.ndarray, tris: np.ndarra
     factor is capped at ``_SLOPE_CAP`` so that lines just behind a rim stay
     hidden, except on records marked in ``contour`` (M,) bool: silhouette curves,
     which lie where their surface is seen exactly edge-on.
+
+    Lines on surfaces that know their side (``facing.split_at_contour``) do better:
+    ``facing`` (M,) gives per record +1 (the side the viewer sees), -1 (the far
+    side) or 0 (unknown), in the sense of the triangles' winding in view xy.  A
+    facet of the other side hides such a line by the plain gap (the near sheet over
+    a line just past a rim); a facet of the line's own side and own object
+    (``line_obj`` (M,) against ``tri_obj`` (T,), when given) only by the gap along
+    its normal, however steep; with ``tri_dev`` (T,), how far each facet strays
+    from its true surface, the tolerance for these lines becomes what the line and
+    the facet may stray (``_FIT_FACTOR`` times the line's bulge and the facet's
+    deviation, plus ``_FIT_FLOOR`` of ``tol``) instead of a share of the scene.
+    Where two records of opposite sides meet (an isocurve crossing a contour), the
+    piece going away from the viewer is hidden from the contour point on up to
+    where the occluders begin to hide it, if that is within ``_FOLD_REACH``
+    facets: facets stop short of the true outline.  ``behind`` (M,) bool marks
+    records hidden outright (the far side of a closed surface).
     """
     pts = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 3)
     off = np.asarray(offsets, dtype=np.int64).reshape(-1)
@@ -537,12 +695,50 @@ def classify_visibility(points: np.ndarray, offsets: np.ndarray, tris: np.ndarra
                 if cm.shape != (len(off) - 1,):
                     raise ValueError(f"contour must be ({len(off) - 1},) bool, got {cm.shape}")
                 seg_cap = np.where(cm[seg_rec], np.inf, seg_cap)
-            s, a, b = _hidden_intervals(pts, seg_start, real, seg_owner, tr, tol, seg_cap,
-                                        eps_xy, eps_z)
+            seg_side = fc = None
+            if facing is not None:
+                fc = np.sign(np.asarray(facing).reshape(-1)).astype(np.int8)
+                if fc.shape != (len(off) - 1,):
+                    raise ValueError(f"facing must be ({len(off) - 1},), got {fc.shape}")
+                seg_side = fc[seg_rec]
+            seg_obj = tri_ids = None
+            if line_obj is not None and tri_obj is not None:
+                lo_ = np.asarray(line_obj, dtype=np.int64).reshape(-1)
+                to_ = np.asarray(tri_obj, dtype=np.int64).reshape(-1)
+                if lo_.shape != (len(off) - 1,) or to_.shape != (len(tri),):
+                    raise ValueError("line_obj must be (M,) and tri_obj (T,)")
+                seg_obj, tri_ids = lo_[seg_rec], to_[tr.ids]
+            seg_tol, tri_tol = np.full(len(seg_start), tol), None
+            if seg_side is not None and tri_dev is not None:
+                # lines on surfaces with known sides: the tolerance is what the line and
+                # the facet may stray from the true surface, not a share of the scene
+                dv = np.asarray(tri_dev, dtype=np.float64).reshape(-1)
+                if dv.shape != (len(tri),):
+                    raise ValueError(f"tri_dev must be ({len(tri)},), got {dv.shape}")
+                fit = seg_side != 0
+                sag = _sagitta(pts, seg_start, seg_rec, real)
+                seg_tol = np.where(fit, _FIT_FLOOR * tol + _FIT_FACTOR * sag, tol)
+                tri_tol = _FIT_FACTOR * dv[tr.ids]
+            s, a, b = _hidden_intervals(pts, seg_start, real, seg_owner, tr, seg_tol, seg_cap,
+                                        seg_side, seg_obj, tri_ids, tri_tol, eps_xy, eps_z)
             seglen = np.hypot(*(pts[seg_start + real, :2] - pts[seg_start, :2]).T)
             eps_t = np.minimum(_PARAM_EPS * scale / np.maximum(seglen, 1e-300), 1e-3)
             eps_t = np.where(real, eps_t, 0.0)
             ms, ma, mb = _merge(s, a, b, eps_t)
+            if behind is not None:
+                bh = np.asarray(behind, dtype=bool).reshape(-1)
+                if bh.shape != (len(off) - 1,):
+                    raise ValueError(f"behind must be ({len(off) - 1},) bool, got {bh.shape}")
+                whole = np.flatnonzero(bh[seg_rec] & real)
+                ms, ma, mb = _merge(np.concatenate([ms, whole]),
+                                    np.concatenate([ma, np.zeros(len(whole))]),
+                                    np.concatenate([mb, np.ones(len(whole))]), eps_t)
+            if fc is not None:
+                fs, fa, fb = _fold_fill(pts, off, seg_start, seg_rec, real, fc, ms, ma, mb,
+                                        _FOLD_REACH * _facet_size(tri))
+                if len(fs):
+                    ms, ma, mb = _merge(np.concatenate([ms, fs]), np.concatenate([ma, fa]),
+                                        np.concatenate([mb, fb]), eps_t)
             # a point (degenerate segment) counts as covered when any interval exists
             ms_pt = ~real[ms]
             mb = np.where(ms_pt, 1.0, mb)
@@ -555,8 +751,8 @@ def apply_to_set(ps: PolylineSet, vis: Visibility) -> PolylineSet:
     the records they came from; haloing's trim flags stay only on ends that were
     the record's own ends (cuts made by visibility are not halo trims)."""
     flags = ps.flags[vis.record].copy()
-    flags = np.where(vis.first, flags, flags & ~np.uint8(FLAG_TRIM_START)).astype(np.uint8)
-    flags = np.where(vis.last, flags, flags & ~np.uint8(FLAG_TRIM_END)).astype(np.uint8)
+    flags = np.where(vis.first, flags, flags & ~FLAG_DTYPE(FLAG_TRIM_START)).astype(FLAG_DTYPE)
+    flags = np.where(vis.last, flags, flags & ~FLAG_DTYPE(FLAG_TRIM_END)).astype(FLAG_DTYPE)
     out = PolylineSet(vis.points, vis.offsets, ps.obj[vis.record], flags)
     if ps.ends is not None:
         # a piece keeping one of its record's ends keeps that end's offset
@@ -651,41 +847,81 @@ def _closed_mesh(verts: np.ndarray, offsets: np.ndarray, index: np.ndarray) -> b
     return bool(np.all(cnt == 2))
 
 
-def leaf_triangles(leaf: object, resolution: int) -> tuple[np.ndarray, bool]:
+def leaf_triangles(leaf: object, resolution: int, matrix: np.ndarray | None = None
+                   ) -> tuple[np.ndarray, bool, np.ndarray]:
     """Opaque triangles of one scene leaf in its own space: polygon objects by fans,
-    surfaces tessellated at ``resolution``; curves, polylines and points occlude
-    nothing.  Returns (tris (T, 3, 3), whether they form a closed solid)."""
+    surfaces tessellated at ``resolution`` (finer where they bend and, given the
+    view ``matrix``, along their contours); curves, polylines and points occlude
+    nothing.  Returns (tris (T, 3, 3), whether they form a closed solid, the true
+    surface point at each triangle's centre (T, 3): a polygon's own centroid)."""
     from ..model.geom import POLYGONS, PolyObj, Surface
     if isinstance(leaf, Surface):
-        from ..geom.tessellate import surface_triangles
-        leaf = surface_triangles(leaf, max(int(resolution), 4))
+        from ..geom.nurbs import euclidean_ctlpts, pad3
+        from ..geom.tessellate import surface_facets
+        net = pad3(euclidean_ctlpts(leaf.ptype, leaf.ctlpts)).reshape(-1, 3)
+        size = float(np.linalg.norm(np.ptp(net, axis=0))) if len(net) else 0.0
+        facing = None
+        if matrix is not None:
+            from .facing import view_facing
+            facing = lambda p, n: view_facing(p, n, matrix)  # noqa: E731
+        tris, mids, closed = surface_facets(leaf, max(int(resolution), 4),
+                                            _FLATNESS * size if size > 0 else None, facing,
+                                            _CONTOUR_REFINE)
+        return tris, closed, mids
     if isinstance(leaf, PolyObj) and leaf.kind == POLYGONS and leaf.n_records:
         tris, _ = fan_triangles(leaf.verts, leaf.offsets, leaf.index)
-        return tris, _closed_mesh(leaf.verts, leaf.offsets, leaf.index)
-    return np.zeros((0, 3, 3)), False
+        return tris, _closed_mesh(leaf.verts, leaf.offsets, leaf.index), tris.mean(axis=1)
+    return np.zeros((0, 3, 3)), False, np.zeros((0, 3))
 
 
-def scene_occluders(value: object, matrix: np.ndarray, resolution: int = 20
-                    ) -> tuple[np.ndarray, np.ndarray]:
-    """The opaque triangles of a scene tree in view space, and per triangle whether it
-    belongs to a closed solid (for ``classify_visibility(closed=...)``).  Objects
-    with ``IllustrtNoProcess`` do not occlude.  A mirroring view turns the closed
-    marks off (their back faces would look like front faces)."""
+@dataclass(frozen=True, slots=True)
+class Occluders:
+    """The opaque triangles of a scene in view space (see ``scene_occluders``)."""
+
+    tris: np.ndarray       # (T, 3, 3)
+    closed: np.ndarray     # (T,) bool: part of a closed solid
+    leaf: np.ndarray       # (T,) position of the triangle's leaf in walk order
+    deviation: np.ndarray  # (T,) distance of the true surface from the facet at its centre
+
+    def __len__(self) -> int:
+        return len(self.tris)
+
+
+def facet_deviation(tris: np.ndarray, mids: np.ndarray) -> np.ndarray:
+    """Distance of the points ``mids`` from the planes of ``tris`` (0 for degenerate ones)."""
+    n = np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0])
+    ln = np.linalg.norm(n, axis=1)
+    d = np.abs(np.einsum("ij,ij->i", mids - tris[:, 0], n)) / np.where(ln > 0, ln, 1.0)
+    return np.where(ln > 0, d, 0.0)
+
+
+def scene_occluders(value: object, matrix: np.ndarray, resolution: int = 20) -> Occluders:
+    """The opaque triangles of a scene tree in view space, with per triangle whether it
+    belongs to a closed solid (for ``classify_visibility(closed=...)``), the position
+    of its leaf in ``walk`` order (for ``tri_obj``) and how far the true surface
+    strays from it (``tri_dev``).  Objects with ``IllustrtNoProcess`` do not occlude.
+    A mirroring view turns the closed marks off (their back faces would look like
+    front faces)."""
     from ..model.values import walk
     from .view import to_view
     m = np.asarray(matrix, dtype=np.float64)
     keep_closed = np.linalg.det(m[:3, :3]) > 0
-    tris, closed = [], []
-    for leaf, attrs in walk(value):
+    tris, closed, leaves, dev = [], [], [], []
+    for k, (leaf, attrs) in enumerate(walk(value)):
         if "illustrtnoprocess" in attrs:
             continue
-        t, c = leaf_triangles(leaf, resolution)
+        t, c, mids = leaf_triangles(leaf, resolution, m)
         if len(t):
-            tris.append(to_view(m, t.reshape(-1, 3)).reshape(-1, 3, 3))
+            tv = to_view(m, t.reshape(-1, 3)).reshape(-1, 3, 3)
+            tris.append(tv)
             closed.append(np.full(len(t), c and keep_closed))
+            leaves.append(np.full(len(t), k, dtype=np.int64))
+            dev.append(facet_deviation(tv, to_view(m, mids)))
     if not tris:
-        return np.zeros((0, 3, 3)), np.zeros(0, dtype=bool)
-    return np.concatenate(tris), np.concatenate(closed)
+        return Occluders(np.zeros((0, 3, 3)), np.zeros(0, dtype=bool), np.zeros(0, dtype=np.int64),
+                         np.zeros(0))
+    return Occluders(np.concatenate(tris), np.concatenate(closed), np.concatenate(leaves),
+                     np.concatenate(dev))
 
 
 def classify_set(ps: PolylineSet, tris: np.ndarray, *, closed: np.ndarray | None = None,

@@ -13,7 +13,7 @@ from __future__ import annotations
 import os
 import sys
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -93,6 +93,8 @@ def illustrt_stage(value: Any, opts: IllustrtOptions, default_view: np.ndarray |
     rep = report if report is not None else Report()
     t = time.perf_counter()
     m = scene_matrix(value, default_view, unit=opts.unit_matrix)
+    if hidden is not None:
+        opts = replace(opts, hidden=hidden)
     sc = build_scene(value, opts, m, rng)
     main = sc.main
     # before haloing and splitting, which size grids and piece counts by the extent
@@ -115,7 +117,7 @@ def illustrt_stage(value: Any, opts: IllustrtOptions, default_view: np.ndarray |
     rep.counts["vanished"] = stats.vanished
     t = rep.stage("halo", t)
     # per-object modes: the object's own attribute, else the -H / -h flag (or ``hidden``)
-    mode = hidden if hidden is not None else opts.hidden
+    mode = opts.hidden
     styles = resolve_styles(sc.styles, mode, opts.hidden_width)
     if np.any(mode_array(styles) > 0):
         hs = HiddenStats()

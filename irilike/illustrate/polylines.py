@@ -18,6 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+#: the flags' type (room for more marks than eight)
+FLAG_DTYPE = np.uint16
 FLAG_TRIM_START = 1   # the record's first point is a new end made by haloing
 FLAG_TRIM_END = 2     # the record's last point is a new end made by haloing
 FLAG_POINT = 4        # a single point decoration (vertex point)
@@ -25,6 +27,8 @@ FLAG_FILL = 8         # a closed polygon drawn filled (IllustrtShadeBG)
 FLAG_NOPROCESS = 16   # passes through haloing, splitting and sorting untouched
 FLAG_HIDDEN = 32      # a piece behind an opaque face (kept only to be drawn thin/dashed/grey)
 FLAG_SILHOUETTE = 64  # a silhouette (contour) curve, drawn with its own style
+FLAG_BACKFACE = 128   # an isocurve piece where its surface faces away (see facing.py)
+FLAG_EDGEON = 256     # an isocurve piece along its surface's contour, seen edge-on
 
 _EMPTY3 = np.zeros((0, 3))
 
@@ -36,7 +40,7 @@ class PolylineSet:
     points: np.ndarray   # (N, 3) float64
     offsets: np.ndarray  # (M + 1,) int64
     obj: np.ndarray      # (M,) int32
-    flags: np.ndarray    # (M,) uint8
+    flags: np.ndarray    # (M,) FLAG_DTYPE
     ends: np.ndarray | None = None  # (M, 2) float64 or None (zeros)
 
     def end_offsets(self) -> np.ndarray:
@@ -46,7 +50,7 @@ class PolylineSet:
     @staticmethod
     def empty() -> "PolylineSet":
         return PolylineSet(_EMPTY3, np.zeros(1, np.int64), np.zeros(0, np.int32),
-                           np.zeros(0, np.uint8))
+                           np.zeros(0, FLAG_DTYPE))
 
     @staticmethod
     def from_records(records: list[np.ndarray], obj: int | list[int] = 0,
@@ -58,7 +62,7 @@ class PolylineSet:
         pts = np.concatenate(recs) if recs else _EMPTY3
         m = len(recs)
         o = np.broadcast_to(np.asarray(obj, dtype=np.int32), (m,)).copy()
-        f = np.broadcast_to(np.asarray(flags, dtype=np.uint8), (m,)).copy()
+        f = np.broadcast_to(np.asarray(flags, dtype=FLAG_DTYPE), (m,)).copy()
         return PolylineSet(pts, offsets, o, f)
 
     @staticmethod
@@ -67,7 +71,7 @@ class PolylineSet:
         offsets = np.asarray(offsets, dtype=np.int64)
         m = len(offsets) - 1
         o = np.broadcast_to(np.asarray(obj, dtype=np.int32), (m,)).copy()
-        f = np.broadcast_to(np.asarray(flags, dtype=np.uint8), (m,)).copy()
+        f = np.broadcast_to(np.asarray(flags, dtype=FLAG_DTYPE), (m,)).copy()
         return PolylineSet(np.asarray(points, dtype=np.float64).reshape(-1, 3), offsets, o, f)
 
     # sizes -------------------------------------------------------------------
@@ -125,7 +129,7 @@ class PolylineSet:
         return self.take(np.flatnonzero(mask))
 
     def with_flags(self, flags: np.ndarray) -> "PolylineSet":
-        return PolylineSet(self.points, self.offsets, self.obj, np.asarray(flags, np.uint8),
+        return PolylineSet(self.points, self.offsets, self.obj, np.asarray(flags, FLAG_DTYPE),
                            self.ends)
 
     def with_points(self, points: np.ndarray) -> "PolylineSet":

@@ -19,7 +19,7 @@ from ..model.recattrs import column_or_dicts
 from ..model.values import CtlPt, IritList, Matrix, Point, Vector, ptype_dim, ptype_rational, walk
 from .decorations import object_decorations
 from .options import IllustrtOptions
-from .polylines import (FLAG_FILL, FLAG_HIDDEN, FLAG_NOPROCESS, FLAG_POINT, FLAG_SILHOUETTE,
+from .polylines import (FLAG_DTYPE, FLAG_BACKFACE, FLAG_EDGEON, FLAG_FILL, FLAG_HIDDEN, FLAG_NOPROCESS, FLAG_POINT, FLAG_SILHOUETTE,
                         FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet, concat)
 from .styletable import ObjStyle, StyleTable, style_from_attrs
 from .view import to_view
@@ -193,9 +193,15 @@ def curve_polylines(crv: Curve, opts: Any, attrs: dict) -> tuple[np.ndarray, np.
     return _stack(recs)
 
 
-def surface_polylines(srf: Surface, opts: Any, attrs: dict) -> tuple[np.ndarray, np.ndarray]:
-    """Isocurves in both directions (-I, scaled by num_of_isolines); control mesh on -M."""
-    pts_list, off_list = [], []
+def surface_polylines(srf: Surface, opts: Any, attrs: dict, facing: np.ndarray | None = None
+                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Isocurves in both directions (-I, scaled by num_of_isolines); control mesh on -M.
+
+    With a ``facing`` matrix the isocurves are cut where the surface turns away
+    from that view (``facing.split_at_contour``); the third result gives, per
+    record, the side it shows: +1 near, -1 far, 0 edge-on (all +1 without it).
+    """
+    pts_list, off_list, side_list = [], [], []
     if opts.draw_surface:
         rel = _relative(attrs, "num_of_isolines") or 1.0
         res = _relative(attrs, "crv_resolution") or 1.0
@@ -205,8 +211,13 @@ def surface_polylines(srf: Surface, opts: Any, attrs: dict) -> tuple[np.ndarray,
         _check_samples(float(nu + nv) * ns, f"-I {opts.isolines[0]:g}:{opts.isolines[1]:g} with "
                        f"-f {ns} samples on a surface")
         pts, off = _tess().surface_isocurves(srf, nu, nv, ns)
-        pts_list.append(np.asarray(pts, float).reshape(-1, 3))
+        pts = np.asarray(pts, float).reshape(-1, 3)
+        side = np.ones(len(off) - 1, dtype=np.int8)
+        if facing is not None:
+            pts, off, side = _cut_at_contour(srf, (nu, nv, ns), pts, off, facing)
+        pts_list.append(pts)
         off_list.append(np.asarray(off, np.int64))
+        side_list.append(side)
     if opts.draw_mesh:
         nv_, nu_, _ = srf.ctlpts.shape
         grid = _euclid(srf.ptype, srf.ctlpts).reshape(nv_, nu_, 3)
@@ -214,7 +225,19 @@ def surface_polylines(srf: Surface, opts: Any, attrs: dict) -> tuple[np.ndarray,
         p, o = _stack(rows)
         pts_list.append(p)
         off_list.append(o)
-    return _merge_csr(pts_list, off_list)
+        side_list.append(np.ones(len(o) - 1, dtype=np.int8))
+    pts, off = _merge_csr(pts_list, off_list)
+    return pts, off, np.concatenate(side_list) if side_list else np.zeros(0, dtype=np.int8)
+
+
+def _cut_at_contour(srf: Surface, grid: tuple[int, int, int], pts: np.ndarray, off: np.ndarray,
+                    matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Isocurves cut where the surface turns away from the view, with the side each
+    piece shows, in the sense of the occluders' winding (``leaf_triangles``)."""
+    from .facing import split_at_contour, view_facing
+    t = _tess()
+    normals = t.isocurve_normals(srf, *grid) * t.surface_orientation(srf)[1]
+    return split_at_contour(pts, off, view_facing(pts, normals, matrix))
 
 
 def _stack(recs: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
@@ -234,26 +257,29 @@ def _merge_csr(pts: list[np.ndarray], offs: list[np.ndarray]) -> tuple[np.ndarra
 
 
 # the scene --------------------------------------------------------------------------
-def leaf_polylines(leaf: Any, attrs: dict, opts: Any) -> tuple[np.ndarray, np.ndarray, bool]:
-    """(points, offsets, is_points) of one leaf in object space; None for non-geometry."""
+def leaf_polylines(leaf: Any, attrs: dict, opts: Any, facing: np.ndarray | None = None
+                   ) -> tuple[np.ndarray, np.ndarray, bool, np.ndarray | None]:
+    """(points, offsets, is_points, side per record) of one leaf in object space; None
+    for non-geometry.  Only surfaces given a ``facing`` view give sides (see
+    ``surface_polylines``)."""
     if isinstance(leaf, PolyObj):
         if leaf.kind == POLYGONS:
             p, o = polygon_boundaries(leaf, opts.open_polys, opts.show_internal)
-            return p, o, False
+            return p, o, False, None
         if leaf.kind == POINTS:
             v = leaf.verts[leaf.index]
-            return v, np.arange(len(v) + 1, dtype=np.int64), True
-        return leaf.verts[leaf.index], leaf.offsets.copy(), False
+            return v, np.arange(len(v) + 1, dtype=np.int64), True, None
+        return leaf.verts[leaf.index], leaf.offsets.copy(), False, None
     if isinstance(leaf, Curve):
         p, o = curve_polylines(leaf, opts, attrs)
-        return p, o, False
+        return p, o, False, None
     if isinstance(leaf, Surface):
-        p, o = surface_polylines(leaf, opts, attrs)
-        return p, o, False
+        p, o, side = surface_polylines(leaf, opts, attrs, facing)
+        return p, o, False, side if facing is not None else None
     if isinstance(leaf, (Point, Vector)):
-        return leaf.xyz[None].copy(), np.array([0, 1], np.int64), True
+        return leaf.xyz[None].copy(), np.array([0, 1], np.int64), True, None
     if isinstance(leaf, CtlPt):
-        return _euclid(leaf.ptype, leaf.coords[None]), np.array([0, 1], np.int64), True
+        return _euclid(leaf.ptype, leaf.coords[None]), np.array([0, 1], np.int64), True, None
     return None  # type: ignore[return-value]
 
 
@@ -261,7 +287,7 @@ def _widen_flags(leaf: PolyObj) -> np.ndarray:
     """Record flags of polylines read back from a data file: trimmed ends ("widenend"
     1 start, 2 end), hidden pieces ("hidden" 1), silhouette pieces ("silhouette" 1)."""
     n = leaf.n_records
-    flags = np.zeros(n, dtype=np.uint8)
+    flags = np.zeros(n, dtype=FLAG_DTYPE)
     for key in ("widenend", "hidden", "silhouette"):
         r, v = column_or_dicts(leaf.rec_attrs, key)
         ok = (r >= 0) & (r < n) & np.isfinite(v)
@@ -270,7 +296,7 @@ def _widen_flags(leaf: PolyObj) -> np.ndarray:
             f = (np.where(bits & 1, FLAG_TRIM_START, 0) | np.where(bits & 2, FLAG_TRIM_END, 0))
         else:
             f = np.where(bits != 0, FLAG_HIDDEN if key == "hidden" else FLAG_SILHOUETTE, 0)
-        flags[r] |= f.astype(np.uint8)
+        flags[r] |= f.astype(FLAG_DTYPE)
     return flags
 
 
@@ -304,19 +330,25 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
     styles = StyleTable()
     groups: dict[str, list[PolylineSet]] = {"pre": [], "main": [], "waves": [], "post": []}
     counts = {"objects": 0}
-    for leaf, attrs in walk(value):
+    for leaf_no, (leaf, attrs) in enumerate(walk(value)):
         if isinstance(leaf, (Matrix, float, str)) or leaf is None or isinstance(leaf, IritList):
             continue
-        got = leaf_polylines(leaf, attrs, opts)
-        if got is None:
+        if not isinstance(leaf, (PolyObj, Curve, Surface, Point, Vector, CtlPt)):
             continue
         name = getattr(leaf, "name", None)
         style = style_from_attrs(attrs, name)
         style.polygonal = isinstance(leaf, PolyObj) and leaf.kind == POLYGONS
+        style.leaf = leaf_no
+        act = getattr(opts, "illustrt_attrs", True)
+        # hidden lines ahead: cut isocurves at their contours (see facing.py)
+        style.faced = isinstance(leaf, Surface) and act and "illustrtnoprocess" not in attrs \
+            and (style.hidden or opts.hidden) is not None and "fill" not in attrs
+        pts, off, is_pts, side = leaf_polylines(leaf, attrs, opts,
+                                                matrix if style.faced else None)
+        if style.faced:
+            style.closed_surface = _tess().surface_orientation(leaf)[0]
         oi = styles.add(style)
         counts["objects"] += 1
-        pts, off, is_pts = got
-        act = getattr(opts, "illustrt_attrs", True)
         sil = None
         if act and "illustrtnoprocess" not in attrs and "fill" not in attrs and \
                 _wants_silhouette(leaf, style, opts):
@@ -326,6 +358,9 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
                 pts, off = polygon_boundaries(leaf, opts.open_polys, opts.show_internal,
                                               _chain_segments(*sil))
         flag: Any = FLAG_POINT if is_pts else 0
+        if side is not None:
+            flag = np.where(side < 0, FLAG_BACKFACE, np.where(side == 0, FLAG_EDGEON, 0))
+            flag = flag.astype(FLAG_DTYPE)
         if isinstance(leaf, PolyObj) and leaf.kind == POLYGONS and "fill" in attrs:
             # a filled polygon object (IRIT's IllustrtShadeBG output) stays filled
             pts, off, flag = leaf.verts[leaf.index], leaf.offsets, FLAG_FILL

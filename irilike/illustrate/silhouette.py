@@ -245,7 +245,10 @@ def surface_silhouette(srf: Surface, view_dir: np.ndarray | None = None,
     v = _params(tv, kv, p.shape[0], max(int(samples), 4))
     nu, nv = len(u), len(v)
     uu, vv = np.meshgrid(u, v)                                  # (nv, nu)
-    g = _srf_facing(srf, uu.reshape(-1), vv.reshape(-1), view_dir, eye).reshape(nv, nu)
+    # normals (and points, for an eye) by grid evaluation: far cheaper than paired
+    where = nb.pad3(nb.surface_grid(srf, u, v)).reshape(-1, 3) if eye is not None else None
+    g = _facing(ts.surface_grid_normals(srf, u, v).reshape(-1, 3), where, view_dir,
+                eye).reshape(nv, nu)
     pos = g >= 0
     # grid edges: h edges (j, i)-(j, i+1) ids 0.., v edges (j, i)-(j+1, i) after them
     nh = nv * (nu - 1)

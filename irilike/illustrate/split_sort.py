@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .polylines import (FLAG_FILL, FLAG_POINT, FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet,
+from .polylines import (FLAG_DTYPE, FLAG_FILL, FLAG_POINT, FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet,
                         arc_lengths_2d)
 
 
@@ -85,7 +85,7 @@ def sort_by_depth(ps: PolylineSet) -> PolylineSet:
     pr = np.flatnonzero(~run_is_seg)
     pts[off[pr]] = ps.points[ps.offsets[:-1][prec[order[run_first[pr]] - ns]]]
     obj = np.empty(n_runs, dtype=np.int32)
-    flags = np.empty(n_runs, dtype=np.uint8)
+    flags = np.empty(n_runs, dtype=FLAG_DTYPE)
     so = order[run_first[sr]]
     obj[sr] = ps.obj[srec[so]]
     flags[sr] = sflags[so]
@@ -112,8 +112,8 @@ def sort_by_depth(ps: PolylineSet) -> PolylineSet:
         # data file illustrt writes
         far_s = (ends[:, 0] > TRIM_CARRY) & ((flags & FLAG_TRIM_START) != 0)
         far_e = (ends[:, 1] > TRIM_CARRY) & ((flags & FLAG_TRIM_END) != 0)
-        flags = np.where(far_s, flags & ~np.uint8(FLAG_TRIM_START), flags).astype(np.uint8)
-        flags = np.where(far_e, flags & ~np.uint8(FLAG_TRIM_END), flags).astype(np.uint8)
+        flags = np.where(far_s, flags & ~FLAG_DTYPE(FLAG_TRIM_START), flags).astype(FLAG_DTYPE)
+        flags = np.where(far_e, flags & ~FLAG_DTYPE(FLAG_TRIM_END), flags).astype(FLAG_DTYPE)
     out = PolylineSet(pts, off, obj, flags, ends if ends is not None and np.any(ends) else None)
     if len(frec):
         from .polylines import concat

@@ -105,6 +105,9 @@ class ObjStyle:
     silhouette: bool | None = None       # draw silhouettes of this object (None: as -S says)
     sil_width: float | None = None       # width of silhouette lines (attribute silwidth)
     polygonal: bool = False              # a polygonal solid's boundary (set by the scene)
+    faced: bool = False                  # isocurves cut at contours, FLAG_BACKFACE set (scene)
+    closed_surface: bool = False         # ... of a closed surface: its far side is hidden
+    leaf: int = -1                       # the object's position in walk order (scene)
     attrs: dict = field(default_factory=dict)  # the raw attributes, for data-file output
 
 

@@ -5,7 +5,9 @@ Each object's hidden pieces are treated as its ``hidden`` attribute says
 -h width thin); objects with neither pass through untouched (not even split).
 The lines are classified against the opaque faces of the whole scene
 (``hidden.scene_occluders``, then ``hidden.classify_visibility`` with mesh
-edges matched to their own faces, silhouettes marked as contours); hidden
+edges matched to their own faces, silhouettes and edge-on isocurves marked as
+contours, and the surfaces' isocurves with the side they show, their object
+and, for closed surfaces, the far side hidden outright); hidden
 pieces are dropped ("remove") or kept with ``FLAG_HIDDEN`` for the style
 stage, and the pieces of polygonal solids are cut into single edges (see
 ``split_edges``).  Hidden vertex points are always dropped: a marker for a
@@ -19,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from .hidden import apply_to_set, classify_visibility, mesh_edge_owner, scene_occluders
-from .polylines import (FLAG_FILL, FLAG_HIDDEN, FLAG_NOPROCESS, FLAG_POINT, FLAG_SILHOUETTE,
+from .polylines import (FLAG_DTYPE, FLAG_BACKFACE, FLAG_EDGEON, FLAG_FILL, FLAG_HIDDEN, FLAG_NOPROCESS, FLAG_POINT, FLAG_SILHOUETTE,
                         FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet, arc_lengths_2d,
                         concat)
 from .styletable import HIDDEN_MODES, StyleTable
@@ -66,19 +68,30 @@ def hidden_stage(ps: PolylineSet, value: Any, matrix: np.ndarray, styles: StyleT
     idx = np.flatnonzero(work)
     if len(idx) == 0:
         return ps
-    tris, closed = scene_occluders(value, matrix, resolution)
+    occ = scene_occluders(value, matrix, resolution)
+    tris = occ.tris
     st.triangles = len(tris)
     st.records = len(idx)
     if len(tris) == 0:
         return ps
     sub = ps.take(idx)
-    contour = (sub.flags & FLAG_SILHOUETTE) != 0
+    # silhouettes and isocurves lying along a contour are seen edge-on
+    contour = (sub.flags & (FLAG_SILHOUETTE | FLAG_EDGEON)) != 0
     owner = mesh_edge_owner(sub.points, sub.offsets, tris)
-    vis = classify_visibility(sub.points, sub.offsets, tris, edge_owner=owner, closed=closed,
-                              contour=contour)
+    # isocurves of surfaces cut at their contours know which side of the surface they show
+    faced = np.array([s.faced for s in styles.styles] or [False])[sub.obj] & ~contour
+    back = (sub.flags & FLAG_BACKFACE) != 0
+    facing = np.where(faced, np.where(back, -1, 1), 0)
+    # the far side of a closed surface is behind its near side, whatever the occluders say
+    solid = np.array([s.closed_surface for s in styles.styles] or [False])[sub.obj]
+    vis = classify_visibility(sub.points, sub.offsets, tris, edge_owner=owner, closed=occ.closed,
+                              contour=contour, facing=facing if faced.any() else None,
+                              behind=faced & back & solid,
+                              line_obj=np.array([s.leaf for s in styles.styles] or [-1])[sub.obj],
+                              tri_obj=occ.leaf, tri_dev=occ.deviation)
     pieces = apply_to_set(sub, vis)
-    flags = np.where(vis.hidden, pieces.flags | np.uint8(FLAG_HIDDEN), pieces.flags)
-    pieces = pieces.with_flags(flags.astype(np.uint8))
+    flags = np.where(vis.hidden, pieces.flags | FLAG_DTYPE(FLAG_HIDDEN), pieces.flags)
+    pieces = pieces.with_flags(flags.astype(FLAG_DTYPE))
     # polygonal solids are written edge by edge (as IRIT's poly3d-h does): which runs of
     # edges a boundary polyline holds depends on the face order, not on the drawing
     poly = np.array([s.polygonal for s in styles.styles] or [False])

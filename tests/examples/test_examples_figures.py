@@ -23,7 +23,7 @@ REPO = Path(__file__).resolve().parents[2]
 EXAMPLES = REPO / "examples"
 # the checkout's own stdlib first, whatever copy an installed package points at
 STDLIB = REPO / "stdlib"
-SCRIPTS = sorted(EXAMPLES.glob("fig*.irs"))
+SCRIPTS = sorted(EXAMPLES.glob("fig*.irs")) + sorted(EXAMPLES.glob("beyond*.irs"))
 
 
 class Run:
@@ -105,14 +105,15 @@ def test_every_figure_has_a_script():
         assert f"fig{n:02d}" in have
 
 
-@pytest.mark.skipif(shutil.which("gs") is None, reason="Ghostscript is not installed")
 def test_every_postscript_renders_with_ghostscript(runs):
+    from conftest import need_gs
+    gs = need_gs()
     files = [f for r in runs.values() for f in sorted(r.cwd.glob("*.ps"))]
-    assert len(files) == 27
+    assert len(files) == 29
     for f in files:
         head = f.read_text()[:200]
         assert head.startswith("%!PS-Adobe-3.0 EPSF-3.0")
-        r = subprocess.run(["gs", "-q", "-dSAFER", "-dBATCH", "-dNOPAUSE", "-sDEVICE=nullpage", str(f)],
+        r = subprocess.run([gs, "-q", "-dSAFER", "-dBATCH", "-dNOPAUSE", "-sDEVICE=nullpage", str(f)],
                            capture_output=True, text=True, timeout=60)
         assert r.returncode == 0, (f.name, r.stderr)
         assert "Error" not in r.stdout + r.stderr, f.name
@@ -253,6 +254,22 @@ def test_fig10_hidden_removed_in_a_thin_in_b(runs):
     tb = np.isclose(b.seg[:, 4], thin)
     assert tb.sum() > 100
     assert b.seg_lengths()[~tb].sum() == pytest.approx(a.seg_lengths().sum(), rel=0.02)
+
+
+def test_beyond_surface_hidden_lines_and_silhouettes(runs):
+    r = runs["beyond"]
+    ra, rb = r.calls["beyond_a.ps"][4], r.calls["beyond_b.ps"][4]
+    a, b = r.ps("beyond_a.ps"), r.ps("beyond_b.ps")
+    # the patches occlude each other and themselves: hidden pieces found, (a) drops
+    # them all, (b) keeps them thin; silhouettes asked with -S
+    assert ra.counts["hidden"] > 100 and ra.counts["removed"] == ra.counts["hidden"]
+    assert rb.counts["hidden"] == ra.counts["hidden"] and rb.counts["removed"] == 0
+    assert r.calls["beyond_a.ps"][1].silhouettes
+    # (widths are depth cued: a few visible pieces happen to be as thin)
+    thin = np.isclose(b.seg[:, 4], 0.002)
+    assert thin.sum() > 1000 and np.isclose(a.seg[:, 4], 0.002).sum() < 0.05 * thin.sum()
+    # the visible sets agree
+    assert b.seg_lengths()[~thin].sum() == pytest.approx(a.seg_lengths().sum(), rel=0.02)
 
 
 def test_fig11_visible_molecule_and_thin_trimmed_polyhedron(runs):

@@ -126,3 +126,49 @@ def test_million_points_under_a_second() -> None:
     dt = time.perf_counter() - t
     assert total == 32 * 180 * 180
     assert dt < 1.5   # about 0.1 s measured; generous for slow CI machines
+
+
+def test_isocurve_params_name_every_isocurve_point() -> None:
+    for srf in (torus(), Surface((3, 4), "E3", np.random.default_rng(2).random((4, 3, 3)))):
+        pts, off = ts.surface_isocurves(srf, 4, 3, 9)
+        uv = ts.isocurve_params(srf, 4, 3, 9)
+        assert uv.shape == (len(pts), 2)
+        assert np.abs(nb.pad3(nb.surface_eval(srf, uv[:, 0], uv[:, 1])) - pts).max() < 1e-12
+
+
+def test_orientation_of_closed_and_open_surfaces() -> None:
+    closed, sign = ts.surface_orientation(torus())
+    assert closed
+    # the sign turns du x dv outward: the same as the tessellation does
+    m = ts.surface_triangles(torus(), 12, normals=True)
+    p = np.array([[2.5, 0.0, 0.0]])
+    uv = np.array([[0.0, 0.0]])
+    n = ts.surface_normals(torus(), uv[:, 0], uv[:, 1]) * sign
+    at = nb.pad3(nb.surface_eval(torus(), uv[:, 0], uv[:, 1]))
+    assert np.allclose(at, p, atol=1e-9) and n[0, 0] > 0.99         # outward at the outer rim
+    assert m.normals is not None
+    assert ts.surface_orientation(Surface((4, 4), "E3", np.random.default_rng(0).random((4, 4, 3)))) \
+        == (False, 1)
+
+
+def test_facets_follow_bending_and_contours() -> None:
+    t = torus()
+    plain, mids, closed = ts.surface_facets(t, 8)
+    assert closed and mids.shape == (len(plain), 3)
+    # the centre points lie on the torus; the facets stray from it
+    rho = np.hypot(mids[:, 0], mids[:, 1])
+    assert np.allclose((rho - 2.0) ** 2 + mids[:, 2] ** 2, 0.25, atol=1e-9)
+    n = np.cross(plain[:, 1] - plain[:, 0], plain[:, 2] - plain[:, 0])
+    n /= np.linalg.norm(n, axis=1)[:, None]
+    dev = np.abs(np.einsum("ij,ij->i", mids - plain[:, 0], n))
+    flat, fmids, _ = ts.surface_facets(t, 8, flatness=0.25 * dev.max())
+    fn = np.cross(flat[:, 1] - flat[:, 0], flat[:, 2] - flat[:, 0])
+    fn /= np.linalg.norm(fn, axis=1)[:, None]
+    assert len(flat) > len(plain)
+    assert np.abs(np.einsum("ij,ij->i", fmids - flat[:, 0], fn)).max() < 0.5 * dev.max()
+    # seen along z, the contours are the circles rho = 1.5 and 2.5: only the grid cells
+    # across them are added again, four times finer
+    look = ts.surface_facets(t, 8, facing=lambda p, nn: nn[:, 2], refine=4)[0]
+    extra = look[len(plain):]
+    assert len(extra) > 0 and len(extra) % 32 == 0
+    assert np.all(np.abs(extra[..., 2]).min(axis=1) < 0.2)          # all at the contours

@@ -193,8 +193,11 @@ def test_scene_occluders_from_a_value_tree():
     b = box([0.0, 0.0, 0.0], 1.0, 1.0, 1.0)
     s = sphere([3.0, 0, 0], 0.5, 8)
     n_sphere = len(leaf_triangles(s, 8)[0])
-    tris, closed = scene_occluders(IritList([b, s]), IRIT_VIEW)
+    occ = scene_occluders(IritList([b, s]), IRIT_VIEW)
+    tris, closed, leaf = occ.tris, occ.closed, occ.leaf
+    assert np.allclose(occ.deviation, 0.0, atol=1e-12)
     assert n_sphere > 0 and len(tris) == 12 + n_sphere and closed.all()
+    assert (leaf[:12] == 0).all() and (leaf[12:] == 1).all()
     assert np.allclose(tris[:12].reshape(-1, 3), leaf_triangles(b, 8)[0].reshape(-1, 3) @ IRIT_VIEW[:3, :3])
     # the box's own edges against its own triangles: 9 visible, 3 hidden
     from hidden_helpers import cube_mesh

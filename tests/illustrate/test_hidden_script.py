@@ -29,7 +29,8 @@ def test_script_box_silhouette_and_hidden_edges():
     spts, soff = leaf_silhouette(s, d)
     assert len(soff) >= 2 and np.all(np.linalg.norm(spts - [0, 0, 3], axis=1) < 0.5 + 1e-9)
     # the silhouette in view space, against the box's own triangles: all visible
-    tris, closed = scene_occluders(b, IRIT_VIEW)
+    occ = scene_occluders(b, IRIT_VIEW)
+    tris, closed = occ.tris, occ.closed
     ps = PolylineSet.from_csr(pts @ IRIT_VIEW[:3, :3], off)
     out, hid = classify_set(ps, tris, closed=closed)
     assert not hid.any() and out.n_records == 1

@@ -315,18 +315,22 @@ def _torus_agreement(opts: IllustrtOptions) -> tuple[float, float]:
     return agree, wrong
 
 
-def test_torus_visibility_agrees_with_a_ray_cast_on_the_true_surface(monkeypatch):
-    # default settings: the disagreements are all within a few degrees of the contour
-    # (lines just past the rim kept by the depth tolerance); the near side is not hidden
+def test_torus_visibility_agrees_with_a_ray_cast_on_the_true_surface():
+    # default settings: the isocurves are cut at their contours and know their side, the
+    # far side of the closed torus is hidden outright, the near side is hidden only by
+    # facets in front by more than the line's and the facet's own faceting error
+    # (measured: 99.99 % agreement, 0.01 % wrongly hidden)
     agree, wrong = _torus_agreement(IllustrtOptions(isolines=(12, 12, 12), trim=0,
                                                     hidden="thin"))
-    assert agree > 0.97 and wrong < 0.006
-    # finer curves, occluders and tolerance converge on the exact answer
-    import irilike.illustrate.hidden as hidden_mod
-    monkeypatch.setattr(hidden_mod, "DEFAULT_TOL_FRACTION", 0.001)
-    agree, wrong = _torus_agreement(IllustrtOptions(isolines=(12, 12, 12), samples=128, trim=0,
-                                                    hidden="thin", occluder_resolution=64))
-    assert agree > 0.994 and wrong < 0.001
+    assert agree > 0.999 and wrong < 0.001
+    # coarse occluders lose little (measured 99.98 %); coarse curves more: 16 samples
+    # around the ring put the cuts at the contour off by a chord's bulge (measured 98.5 %)
+    agree, wrong = _torus_agreement(IllustrtOptions(isolines=(12, 12, 12), trim=0,
+                                                    hidden="thin", occluder_resolution=8))
+    assert agree > 0.999 and wrong < 0.001
+    agree, wrong = _torus_agreement(IllustrtOptions(isolines=(12, 12, 12), samples=16, trim=0,
+                                                    hidden="thin"))
+    assert agree > 0.98 and wrong < 0.015
 
 
 # --------------------------------------------------------------------------- flags
