@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import need_gs
 
 from irilike.illustrate import pipeline
 from irilike.illustrate.scene import build_scene
@@ -106,7 +107,6 @@ def test_every_figure_has_a_script():
 
 
 def test_every_postscript_renders_with_ghostscript(runs):
-    from conftest import need_gs
     gs = need_gs()
     files = [f for r in runs.values() for f in sorted(r.cwd.glob("*.ps"))]
     assert len(files) == 29
