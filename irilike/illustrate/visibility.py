@@ -82,11 +82,13 @@ def hidden_stage(ps: PolylineSet, value: Any, matrix: np.ndarray, styles: StyleT
     faced = np.array([s.faced for s in styles.styles] or [False])[sub.obj] & ~contour
     back = (sub.flags & FLAG_BACKFACE) != 0
     facing = np.where(faced, np.where(back, -1, 1), 0)
-    # the far side of a closed surface is behind its near side, whatever the occluders say
+    # the far side of a closed surface is behind its near side, whatever the occluders say;
+    # the sides follow the winding in view xy, which a mirroring view turns over
     solid = np.array([s.closed_surface for s in styles.styles] or [False])[sub.obj]
+    far = back if np.linalg.det(np.asarray(matrix, dtype=np.float64)) > 0 else ~back
     vis = classify_visibility(sub.points, sub.offsets, tris, edge_owner=owner, closed=occ.closed,
                               contour=contour, facing=facing if faced.any() else None,
-                              behind=faced & back & solid,
+                              behind=faced & far & solid,
                               line_obj=np.array([s.leaf for s in styles.styles] or [-1])[sub.obj],
                               tri_obj=occ.leaf, tri_dev=occ.deviation)
     pieces = apply_to_set(sub, vis)

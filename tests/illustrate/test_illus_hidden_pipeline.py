@@ -432,3 +432,23 @@ def test_square_behind_a_general_cube_is_cut_on_the_projected_outline():
         dist = np.linalg.norm(a + t[:, None] * (b - a) - p, axis=1)
         assert dist.min() < 1e-7          # the stage's output is rounded to 7 decimals
     assert abs(ends[0, 1] + 0.07) < 1e-12 and abs(ends[1, 1] + 0.07) < 1e-12
+
+
+def test_a_mirrored_view_hides_the_mirror_image():
+    # the far side of the closed torus is hidden outright: in a mirror too
+    scene, view = _torus_scene(12)
+    opts = IllustrtOptions(isolines=(12, 12, 12), trim=0, hidden="remove")
+    plain = illustrt_stage(scene, opts).ps
+    mirror = view @ scale([-1.0, 1.0, 1.0])
+    mirrored = illustrt_stage(IritList([_named(mirror), scene.items[1]]), opts).ps
+
+    def length_by_x(ps, flip):
+        st = ps.segment_starts()
+        mid = 0.5 * (ps.points[st, 0] + ps.points[st + 1, 0]) * flip
+        ln = np.linalg.norm(ps.points[st + 1, :2] - ps.points[st, :2], axis=1)
+        return np.histogram(mid, np.linspace(-1, 1, 21), weights=ln)[0]
+
+    # the same visible drawing, flipped in x (the mirror keeps its back faces as
+    # occluders, so pieces may end a hair apart)
+    a, b = length_by_x(plain, 1.0), length_by_x(mirrored, -1.0)
+    assert a.sum() > 1.0 and np.abs(a - b).max() < 2e-3 * a.sum()
