@@ -76,7 +76,10 @@ def run_illustration(st, value: Any, out: str, iflags: str = "", pflags: str = "
               "our own -H (remove hidden lines), -h width (draw hidden lines thin with that "
               "width) and -S (add silhouette curves); per object, the attribute hidden "
               "(\"remove\", \"thin\", \"dashed\", \"gray\") and hiddenwidth choose how its hidden "
-              "lines are drawn, silhouette (on/off) and silwidth its silhouettes.")
+              "lines are drawn, silhouette (on/off) and silwidth its silhouettes. Hidden lines "
+              "are found in object space against polygons and the surfaces' facets (curves "
+              "hide nothing); a surface's isocurves are cut at its contours, so a curve just "
+              "past a rim is hidden by the rim.")
 def _illustrate(st, objects: Any, file: Any, iflags: str, pflags: str) -> None:
     if isinstance(objects, str):
         # illustrate("out.ps" [, flags...]): the display list

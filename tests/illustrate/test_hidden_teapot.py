@@ -2,6 +2,7 @@
 cast from the true surface (trimesh with Embree, on a much finer tessellation)."""
 from __future__ import annotations
 
+import functools
 import io
 
 import embreex  # noqa: F401  (trimesh casts the reference rays with it: the test extra)
@@ -22,15 +23,16 @@ from irilike.model.transform import rot_axis
 from irilike.model.values import IritList, Matrix, walk
 
 
-def _teapot_patches() -> list[Surface]:
+@functools.lru_cache(maxsize=1)
+def _teapot_patches() -> tuple[Surface, ...]:
     from irilike.lang.state import State
     from irilike.library.setup import new_interpreter
     interp = new_interpreter(State(out=io.StringIO()))
     interp.run_text('include("teapot.irs");', "<t>")
-    return [leaf for leaf, _ in walk(interp.state.get("teapot")) if isinstance(leaf, Surface)]
+    return tuple(leaf for leaf, _ in walk(interp.state.get("teapot")) if isinstance(leaf, Surface))
 
 
-def _scene_records(patches: list[Surface], opts: IllustrtOptions, m: np.ndarray
+def _scene_records(patches: tuple[Surface, ...], opts: IllustrtOptions, m: np.ndarray
                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The isocurves as the scene cuts them at contours, with (u, v, patch) per point:
     (object-space points (P, 3), offsets, (P, 3) u, v, patch)."""
@@ -70,7 +72,7 @@ def test_teapot_isocurves_match_a_ray_cast_from_the_true_surface(angles, least, 
     assert len(patches) == 32
     view = Matrix(rot_axis(2, angles[0]) @ rot_axis(0, angles[1]))
     view.name = "VIEW_MAT"
-    scene = IritList([view] + patches)
+    scene = IritList([view] + list(patches))
     opts = IllustrtOptions(isolines=(4, 4, 4), samples=32, trim=0, hidden="thin")
     m = scene_matrix(scene)
     ps = illustrt_stage(scene, opts).ps
