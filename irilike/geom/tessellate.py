@@ -8,7 +8,7 @@ computation per curve or surface, no loop per point.
 """
 from __future__ import annotations
 
-from typing import Callable
+from typing import Callable, NamedTuple
 
 import numpy as np
 
@@ -154,11 +154,20 @@ def _bending(e: np.ndarray) -> tuple[float, float]:
     return float(du.max(initial=0.0)), float(dv.max(initial=0.0))
 
 
-def _surface_mesh(srf: Surface, resolution: int, flatness: float | None = None
-                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool, tuple]:
-    """(verts, faces, (u, v) per vertex, whether the faces were turned outward, the
-    faces' centres in the parameter grid as two grids and the faces kept:
-    (u1, v1, u2, v2, kept))."""
+class _Mesh(NamedTuple):
+    verts: np.ndarray
+    faces: np.ndarray
+    params: np.ndarray      # (u, v) per vertex
+    flip: bool              # the faces were turned outward
+    centre: tuple           # the faces' centres as two parameter grids and the faces kept:
+                            # (u1, v1, u2, v2, kept)
+    u: np.ndarray           # the grid's parameters and points (len(v), len(u), 3)
+    v: np.ndarray
+    grid: np.ndarray
+
+
+def _surface_mesh(srf: Surface, resolution: int, flatness: float | None = None) -> _Mesh:
+    """The welded triangles of a surface on its sample grid (see ``surface_triangles``)."""
     u, v = _grid_params(srf, resolution, flatness)
     P = nb.pad3(nb.surface_grid(srf, u, v))               # (nv, nu, 3)
     nv, nu = P.shape[:2]
@@ -194,7 +203,7 @@ def _surface_mesh(srf: Surface, resolution: int, flatness: float | None = None
     flip = bool(_is_closed_mesh(faces) and _signed_volume(verts, faces) < 0)
     if flip:
         faces = faces[:, ::-1]
-    return verts, faces, params, flip, centre
+    return _Mesh(verts, faces, params, flip, centre, u, v, P)
 
 
 def surface_triangles(srf: Surface, resolution: int, normals: bool = False) -> PolyObj:
@@ -204,7 +213,7 @@ def surface_triangles(srf: Surface, resolution: int, normals: bool = False) -> P
     outward (positive volume) so it is usable as a Boolean operand
     (``surface_orientation`` tells which).
     """
-    verts, faces, params, flip, _ = _surface_mesh(srf, resolution)
+    verts, faces, params, flip = _surface_mesh(srf, resolution)[:4]
     out_normals = None
     if normals:
         vn = _param_normals(srf, params)
@@ -217,7 +226,8 @@ def surface_triangles(srf: Surface, resolution: int, normals: bool = False) -> P
 def surface_orientation(srf: Surface) -> tuple[bool, int]:
     """(whether the surface tessellates to a closed solid, -1 when ``surface_triangles``
     turns its faces against dS/du x dS/dv because they point inward, else +1)."""
-    _, faces, _, flip, _ = _surface_mesh(srf, 8)
+    mesh = _surface_mesh(srf, 8)
+    faces, flip = mesh.faces, mesh.flip
     return flip or _is_closed_mesh(faces), -1 if flip else 1
 
 
@@ -233,27 +243,28 @@ def surface_facets(srf: Surface, resolution: int, flatness: float | None = None,
     it changes sign (those holding a contour of that view) are tessellated again
     ``refine`` times finer and added, so that the facets' outline follows the true
     one closely (the coarse cells stay: no cracks open)."""
-    verts, faces, _, flip, centre = _surface_mesh(srf, resolution, flatness)
-    u1, v1, u2, v2, kept = centre
+    mesh = _surface_mesh(srf, resolution, flatness)
+    verts, faces, flip = mesh.verts, mesh.faces, mesh.flip
+    u1, v1, u2, v2, kept = mesh.centre
     mids = np.concatenate([nb.pad3(nb.surface_grid(srf, u1, v1)).reshape(-1, 3),
                            nb.pad3(nb.surface_grid(srf, u2, v2)).reshape(-1, 3)])[kept]
     tris = verts[faces]
     closed = flip or _is_closed_mesh(faces)
     if facing is not None and refine > 1:
-        extra, extra_mids = _contour_cells(srf, *_grid_params(srf, resolution, flatness),
-                                           facing, flip, int(refine))
+        extra, extra_mids = _contour_cells(srf, mesh, facing, int(refine))
         if len(extra):
             tris = np.concatenate([tris, extra])
             mids = np.concatenate([mids, extra_mids])
     return tris, mids, closed
 
 
-def _contour_cells(srf: Surface, u: np.ndarray, v: np.ndarray,
-                   facing: Callable[[np.ndarray, np.ndarray], np.ndarray], flip: bool, k: int
+def _contour_cells(srf: Surface, mesh: _Mesh,
+                   facing: Callable[[np.ndarray, np.ndarray], np.ndarray], k: int
                    ) -> tuple[np.ndarray, np.ndarray]:
     """Triangles (and centre points) of the grid cells a contour crosses, k x k finer."""
+    u, v, flip = mesh.u, mesh.v, mesh.flip
     nv, nu = len(v), len(u)
-    P = nb.pad3(nb.surface_grid(srf, u, v)).reshape(-1, 3)
+    P = mesh.grid.reshape(-1, 3)
     N = surface_grid_normals(srf, u, v).reshape(-1, 3) * (-1.0 if flip else 1.0)
     f = np.asarray(facing(P, N), dtype=np.float64).reshape(nv, nu)
     c = np.stack([f[:-1, :-1], f[:-1, 1:], f[1:, 1:], f[1:, :-1]], axis=-1)

@@ -51,13 +51,14 @@ def split_at_contour(points: np.ndarray, offsets: np.ndarray, facing: np.ndarray
     parameters, ...).  Returns (points, offsets, side (K,) int8: +1 facing the
     viewer, -1 facing away, 0 edge-on)."""
     f = np.asarray(facing, dtype=np.float64).reshape(-1)
-    p = np.asarray(points, dtype=np.float64).reshape(len(f), -1)
+    p = np.asarray(points, dtype=np.float64)
+    p = p.reshape(len(f), -1) if p.ndim != 2 else p     # any columns: xyz, uv, ...
     off = np.asarray(offsets, dtype=np.int64)
     n = len(f)
-    c = np.where(f > edge, 1, np.where(f < -edge, -1, 0)).astype(np.int8)
-    first = off[:-1][np.diff(off) > 0]           # empty records give no piece
     if n == 0:
         return p, np.zeros(1, np.int64), np.zeros(0, np.int8)
+    c = np.where(f > edge, 1, np.where(f < -edge, -1, 0)).astype(np.int8)
+    first = off[:-1][np.diff(off) > 0]           # empty records give no piece
     # segment i joins point i to i + 1 when both are in one record
     inner = np.ones(n - 1, dtype=bool)
     ends = off[1:-1] - 1

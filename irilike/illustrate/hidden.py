@@ -27,8 +27,8 @@ interval, so a line on or just under its own facet is never hidden by it;
 and the triangles owning a mesh edge (``edge_owner``) are skipped for that
 edge.  Isocurves that know which side of their surface they show (cut at the
 contours by ``facing.py``) get sharper rules: facets of the other side hide
-them by the plain gap, the tolerance is the faceting error rather than a share
-of the scene, the piece just past a contour is hidden where the facets stop
+them by the plain gap, the tolerance is mostly the faceting error rather than
+a share of the scene, the piece just past a contour is hidden where the facets stop
 short of the true outline, and the far side of a closed surface is hidden
 outright (see ``classify_visibility``).  Where the pair does hide, the cut is
 exact (no offset), so an edge hidden up to a silhouette vertex leaves no
@@ -59,16 +59,17 @@ _PARAM_EPS = 1e-9
 _SLOPE_CAP = 4.0
 #: the slope factor for a facet facing the other way from the line's own surface
 _OPPOSITE_CAP = 1.0
-_OWN_CAP = np.inf
+_OWN_CAP = 16.0
 #: lines with known sides: tolerance = _FIT_FLOOR * tol + _FIT_FACTOR * (the line's
 #: and the facet's own distance from the true surface)
 _FIT_FLOOR = 0.2
 _FIT_FACTOR = 3.0
-#: turning angles above this (radians) are corners, not curve sampling
-_MAX_TURN = 0.6
 #: occluding surfaces are tessellated finer where they bend, to stray at most about this
 #: share of their size from the true surface
 _FLATNESS = 5e-4
+#: a line along its own contour is not hidden by its own object's facets in front by less
+#: than this many times their size
+_CONTOUR_REACH = 1.0
 #: grid cells of occluding surfaces that hold a contour are tessellated this much finer
 _CONTOUR_REFINE = 4
 #: how far past a contour (in typical facet sizes) the occluders may start late
@@ -311,12 +312,48 @@ def _pair_intervals(sa: np.ndarray, sb: np.ndarray, tr: _Tris, ti: np.ndarray,
     return ta, tb, deep & (tb > ta)
 
 
+@dataclass(frozen=True, slots=True)
+class _PairRules:
+    """How far in front a triangle must be to hide a segment, per pair (see
+    ``classify_visibility``): per segment a tolerance, a slope cap, the side of its
+    surface it shows (0 unknown), its object, whether it lies along a contour; per
+    prepared triangle its object, the tolerance its deviation adds and its size."""
+
+    seg_tol: np.ndarray
+    seg_cap: np.ndarray
+    seg_side: np.ndarray | None = None
+    seg_obj: np.ndarray | None = None
+    seg_contour: np.ndarray | None = None
+    tri_obj: np.ndarray | None = None
+    tri_tol: np.ndarray | None = None
+    tri_size: np.ndarray | None = None
+
+    def pairs(self, s: np.ndarray, t: np.ndarray, tri_side: np.ndarray
+              ) -> tuple[np.ndarray, np.ndarray]:
+        """(tolerance, slope cap) of the pairs (segment s, triangle t)."""
+        tol, cap = self.seg_tol[s], self.seg_cap[s]
+        mine = None if self.seg_obj is None else self.seg_obj[s] == self.tri_obj[t]
+        if self.seg_side is not None:
+            ss = self.seg_side[s]
+            # a facet on the line's own side of its own surface hides it only when in
+            # front along the facet's normal, however steep (up to _OWN_CAP); a facet
+            # facing the other way (the near sheet over a line just past a rim) is no
+            # facet the line lies on: the depth gap itself counts
+            own = (ss != 0) if mine is None else (ss != 0) & mine
+            cap = np.where(ss * tri_side[t] < 0, _OPPOSITE_CAP, np.where(own, _OWN_CAP, cap))
+            if self.tri_tol is not None:
+                tol = tol + np.where(ss != 0, self.tri_tol[t], 0.0)
+        if self.seg_contour is not None and mine is not None and self.tri_size is not None:
+            # a line along its own contour lies on the outline, which its sampled chords
+            # cut inside: the facets rising next to it there are its own, however high
+            tol = np.where(self.seg_contour[s] & mine,
+                           np.maximum(tol, _CONTOUR_REACH * self.tri_size[t]), tol)
+        return tol, cap
+
+
 def _hidden_intervals(pts: np.ndarray, seg_start: np.ndarray, real: np.ndarray,
-                      seg_owner: np.ndarray, tr: _Tris, seg_tol: np.ndarray,
-                      seg_cap: np.ndarray, seg_side: np.ndarray | None,
-                      seg_obj: np.ndarray | None, tri_obj: np.ndarray | None,
-                      tri_tol: np.ndarray | None, eps_xy: float, eps_z: float
-                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                      seg_owner: np.ndarray, tr: _Tris, rules: "_PairRules", eps_xy: float,
+                      eps_z: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """All (segment, t_lo, t_hi) hidden intervals, unmerged."""
     # a one-point record's degenerate segment ends where it starts
     sa, sb = pts[seg_start], pts[seg_start + real]
@@ -371,17 +408,7 @@ def _hidden_intervals(pts: np.ndarray, seg_start: np.ndarray, real: np.ndarray,
             s, t = s[m], t[m]
         if len(s) == 0:
             continue
-        cap, tol = seg_cap[s], seg_tol[s]
-        if seg_side is not None:
-            ss = seg_side[s]
-            # a facet on the line's own side of its own surface hides it only when in
-            # front along the facet's normal, however steep; a facet facing the other
-            # way (the near sheet over a line just past a rim) is no facet the line lies
-            # on: the depth gap itself counts
-            mine = (ss != 0) if seg_obj is None else (ss != 0) & (seg_obj[s] == tri_obj[t])
-            cap = np.where(ss * tr.side[t] < 0, _OPPOSITE_CAP, np.where(mine, _OWN_CAP, cap))
-            if tri_tol is not None:
-                tol = tol + np.where(ss != 0, tri_tol[t], 0.0)
+        tol, cap = rules.pairs(s, t, tr.side)
         ta, tb, ok = _pair_intervals(sa[s], sb[s], tr, t, tol, cap, eps_z)
         out_s.append(s[ok])
         out_a.append(ta[ok])
@@ -433,8 +460,6 @@ def _sagitta(pts: np.ndarray, seg_start: np.ndarray, seg_rec: np.ndarray, real: 
         joined = (seg_rec[1:] == seg_rec[:-1]) & real[1:] & real[:-1]
         cosang = np.einsum("ij,ij->i", d[1:], d[:-1]) / np.maximum(ln[1:] * ln[:-1], 1e-300)
         turn[1:n] = np.where(joined, np.arccos(np.clip(cosang, -1.0, 1.0)), 0.0)
-    # a polygon's corner is no sampled curve: such turns do not count
-    turn = np.where(turn < _MAX_TURN, turn, 0.0)
     return ln * np.maximum(turn[:-1], turn[1:]) / 8.0
 
 
@@ -450,20 +475,24 @@ def _facet_size(tris: np.ndarray) -> float:
 
 def _fold_fill(pts: np.ndarray, off: np.ndarray, seg_start: np.ndarray, seg_rec: np.ndarray,
                real: np.ndarray, fc: np.ndarray, ms: np.ndarray, ma: np.ndarray, mb: np.ndarray,
-               reach: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Hidden intervals to add where an isocurve passes a contour (two records of
-    opposite facing meeting at one point): the piece that goes away from the viewer
-    there lies under the near sheet, but the near sheet's facets stop short of the
-    true contour (by the faceting error), so the occluders cover that piece only from
-    some way on.  That first stretch, up to ``reach`` long, is hidden too (a piece
-    shorter than ``reach`` with no cover at all, wholly)."""
+               reach: float, rec_obj: np.ndarray | None = None
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Hidden intervals to add where an isocurve passes a contour (two records of one
+    object, of opposite facing, meeting at one point): the piece that goes away from
+    the viewer there lies under the near sheet, but the near sheet's facets stop
+    short of the true contour (by the faceting error), so the occluders cover that
+    piece only from some way on.  When they begin within ``reach`` of the contour
+    point, the stretch before is hidden too.  (A piece they never cover is left
+    alone: past a contour of an open surface, the far side may well show.)"""
     counts = np.diff(off)
     m = len(counts)
     empty = (np.zeros(0, np.int64), np.zeros(0), np.zeros(0))
-    if m < 2 or reach <= 0:
+    if m < 2 or reach <= 0 or len(ms) == 0:
         return empty
     r = np.arange(1, m)
     ok = (counts[r - 1] >= 2) & (counts[r] >= 2) & (fc[r - 1].astype(np.int16) * fc[r] < 0)
+    if rec_obj is not None:
+        ok &= rec_obj[r - 1] == rec_obj[r]
     r = r[ok]
     r = r[np.all(pts[off[r] - 1] == pts[off[r]], axis=1)]
     if len(r) == 0:
@@ -471,8 +500,6 @@ def _fold_fill(pts: np.ndarray, off: np.ndarray, seg_start: np.ndarray, seg_rec:
     zc = pts[off[r], 2]
     d_prev = pts[off[r] - 2, 2] - zc           # the record ending at the contour point
     d_next = pts[off[r] + 1, 2] - zc           # the record starting there
-    far_next = (d_next < 0) & (d_prev > 0)
-    far_prev = (d_prev < 0) & (d_next > 0)
     nseg = len(seg_start)
     seglen = np.where(real, np.linalg.norm(pts[seg_start + real] - pts[seg_start], axis=1), 0.0)
     c = np.cumsum(seglen)
@@ -482,34 +509,26 @@ def _fold_fill(pts: np.ndarray, off: np.ndarray, seg_start: np.ndarray, seg_rec:
     total = np.zeros(m)
     has = last_seg >= first_seg
     total[has] = at[last_seg[has]] + seglen[last_seg[has]]
-    parts_s, parts_a, parts_b = [], [], []
-    # far piece starting at the contour: up to its first hidden interval
-    rn = r[far_next]
-    i = np.searchsorted(ms, first_seg[rn])
-    hit = (i < len(ms)) & (ms[np.minimum(i, max(len(ms) - 1, 0))] <= last_seg[rn]) if len(ms) \
-        else np.zeros(len(rn), dtype=bool)
-    i = np.minimum(i, max(len(ms) - 1, 0))
-    stop_seg = np.where(hit, ms[i] if len(ms) else 0, last_seg[rn])
-    stop_t = np.where(hit, ma[i] if len(ms) else 0.0, 1.0)
-    gap = at[stop_seg] + stop_t * seglen[stop_seg]
-    go = hit & (gap > 0) & (gap <= reach)
-    k0, k1, kt = first_seg[rn[go]], stop_seg[go], stop_t[go]
+    # far piece starting at the contour: hidden up to its first hidden interval
+    rn = r[(d_next < 0) & (d_prev > 0)]
+    i = np.minimum(np.searchsorted(ms, first_seg[rn]), len(ms) - 1)
+    i, rn = i[ms[i] >= first_seg[rn]], rn[ms[i] >= first_seg[rn]]
+    i, rn = i[ms[i] <= last_seg[rn]], rn[ms[i] <= last_seg[rn]]
+    gap = at[ms[i]] + ma[i] * seglen[ms[i]]
+    go = (gap > 0) & (gap <= reach)
+    k0, k1, kt = first_seg[rn[go]], ms[i[go]], ma[i[go]]
     n_full = k1 - k0
     full = np.repeat(k0 - np.cumsum(n_full) + n_full, n_full) + np.arange(int(n_full.sum()))
-    parts_s += [full, k1]
-    parts_a += [np.zeros(len(full)), np.zeros(len(k1))]
-    parts_b += [np.ones(len(full)), kt]
-    # far piece ending at the contour: from its last hidden interval on
-    rp = r[far_prev] - 1
-    i = np.searchsorted(ms, last_seg[rp], side="right") - 1
-    hit = (i >= 0) & (ms[np.maximum(i, 0)] >= first_seg[rp]) if len(ms) \
-        else np.zeros(len(rp), dtype=bool)
-    i = np.maximum(i, 0)
-    from_seg = np.where(hit, ms[i] if len(ms) else 0, first_seg[rp])
-    from_t = np.where(hit, mb[i] if len(ms) else 0.0, 0.0)
-    gap = total[rp] - (at[from_seg] + from_t * seglen[from_seg])
-    go = hit & (gap > 0) & (gap <= reach)
-    k0, k1, kt = from_seg[go], last_seg[rp[go]], from_t[go]
+    parts_s, parts_a, parts_b = [full, k1], [np.zeros(len(full)), np.zeros(len(k1))], \
+        [np.ones(len(full)), kt]
+    # far piece ending at the contour: hidden from its last hidden interval on
+    rp = r[(d_prev < 0) & (d_next > 0)] - 1
+    i = np.maximum(np.searchsorted(ms, last_seg[rp], side="right") - 1, 0)
+    i, rp = i[ms[i] <= last_seg[rp]], rp[ms[i] <= last_seg[rp]]
+    i, rp = i[ms[i] >= first_seg[rp]], rp[ms[i] >= first_seg[rp]]
+    gap = total[rp] - (at[ms[i]] + mb[i] * seglen[ms[i]])
+    go = (gap > 0) & (gap <= reach)
+    k0, k1, kt = ms[i[go]], last_seg[rp[go]], mb[i[go]]
     n_full = k1 - k0
     full = np.repeat(k0 + 1 - np.cumsum(n_full) + n_full, n_full) + np.arange(int(n_full.sum()))
     parts_s += [k0, full]
@@ -701,13 +720,16 @@ def classify_visibility(points: np.ndarray, offsets: np.ndarray, tris: np.ndarra
                 if fc.shape != (len(off) - 1,):
                     raise ValueError(f"facing must be ({len(off) - 1},), got {fc.shape}")
                 seg_side = fc[seg_rec]
-            seg_obj = tri_ids = None
-            if line_obj is not None and tri_obj is not None:
-                lo_ = np.asarray(line_obj, dtype=np.int64).reshape(-1)
+            seg_obj = tri_ids = rec_obj = None
+            if line_obj is not None:
+                rec_obj = np.asarray(line_obj, dtype=np.int64).reshape(-1)
+                if rec_obj.shape != (len(off) - 1,):
+                    raise ValueError(f"line_obj must be ({len(off) - 1},), got {rec_obj.shape}")
+            if rec_obj is not None and tri_obj is not None:
                 to_ = np.asarray(tri_obj, dtype=np.int64).reshape(-1)
-                if lo_.shape != (len(off) - 1,) or to_.shape != (len(tri),):
-                    raise ValueError("line_obj must be (M,) and tri_obj (T,)")
-                seg_obj, tri_ids = lo_[seg_rec], to_[tr.ids]
+                if to_.shape != (len(tri),):
+                    raise ValueError(f"tri_obj must be ({len(tri)},), got {to_.shape}")
+                seg_obj, tri_ids = rec_obj[seg_rec], to_[tr.ids]
             seg_tol, tri_tol = np.full(len(seg_start), tol), None
             if seg_side is not None and tri_dev is not None:
                 # lines on surfaces with known sides: the tolerance is what the line and
@@ -719,8 +741,15 @@ def classify_visibility(points: np.ndarray, offsets: np.ndarray, tris: np.ndarra
                 sag = _sagitta(pts, seg_start, seg_rec, real)
                 seg_tol = np.where(fit, _FIT_FLOOR * tol + _FIT_FACTOR * sag, tol)
                 tri_tol = _FIT_FACTOR * dv[tr.ids]
-            s, a, b = _hidden_intervals(pts, seg_start, real, seg_owner, tr, seg_tol, seg_cap,
-                                        seg_side, seg_obj, tri_ids, tri_tol, eps_xy, eps_z)
+            tri_size = None
+            if tri_ids is not None:
+                t3 = tri[tr.ids]
+                tri_size = np.linalg.norm(t3 - np.roll(t3, -1, axis=1), axis=2).max(axis=1)
+            rules = _PairRules(seg_tol, seg_cap, seg_side, seg_obj,
+                               None if contour is None else cm[seg_rec], tri_ids, tri_tol,
+                               tri_size)
+            s, a, b = _hidden_intervals(pts, seg_start, real, seg_owner, tr, rules, eps_xy,
+                                        eps_z)
             seglen = np.hypot(*(pts[seg_start + real, :2] - pts[seg_start, :2]).T)
             eps_t = np.minimum(_PARAM_EPS * scale / np.maximum(seglen, 1e-300), 1e-3)
             eps_t = np.where(real, eps_t, 0.0)
@@ -735,7 +764,7 @@ def classify_visibility(points: np.ndarray, offsets: np.ndarray, tris: np.ndarra
                                     np.concatenate([mb, np.ones(len(whole))]), eps_t)
             if fc is not None:
                 fs, fa, fb = _fold_fill(pts, off, seg_start, seg_rec, real, fc, ms, ma, mb,
-                                        _FOLD_REACH * _facet_size(tri))
+                                        _FOLD_REACH * _facet_size(tri), rec_obj)
                 if len(fs):
                     ms, ma, mb = _merge(np.concatenate([ms, fs]), np.concatenate([ma, fa]),
                                         np.concatenate([mb, fb]), eps_t)
@@ -903,9 +932,9 @@ def scene_occluders(value: object, matrix: np.ndarray, resolution: int = 20) -> 
     A mirroring view turns the closed marks off (their back faces would look like
     front faces)."""
     from ..model.values import walk
-    from .view import to_view
+    from .view import mirrors, to_view
     m = np.asarray(matrix, dtype=np.float64)
-    keep_closed = np.linalg.det(m[:3, :3]) > 0
+    keep_closed = not mirrors(m)
     tris, closed, leaves, dev = [], [], [], []
     for k, (leaf, attrs) in enumerate(walk(value)):
         if "illustrtnoprocess" in attrs:

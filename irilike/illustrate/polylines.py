@@ -29,6 +29,7 @@ FLAG_HIDDEN = 32      # a piece behind an opaque face (kept only to be drawn thi
 FLAG_SILHOUETTE = 64  # a silhouette (contour) curve, drawn with its own style
 FLAG_BACKFACE = 128   # an isocurve piece where its surface faces away (see facing.py)
 FLAG_EDGEON = 256     # an isocurve piece along its surface's contour, seen edge-on
+FLAG_OFFSURFACE = 512  # a line of a surface not lying on it (its control mesh)
 
 _EMPTY3 = np.zeros((0, 3))
 

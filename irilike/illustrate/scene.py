@@ -19,7 +19,8 @@ from ..model.recattrs import column_or_dicts
 from ..model.values import CtlPt, IritList, Matrix, Point, Vector, ptype_dim, ptype_rational, walk
 from .decorations import object_decorations
 from .options import IllustrtOptions
-from .polylines import (FLAG_DTYPE, FLAG_BACKFACE, FLAG_EDGEON, FLAG_FILL, FLAG_HIDDEN, FLAG_NOPROCESS, FLAG_POINT, FLAG_SILHOUETTE,
+from .polylines import (FLAG_BACKFACE, FLAG_DTYPE, FLAG_EDGEON, FLAG_FILL, FLAG_HIDDEN,
+                        FLAG_NOPROCESS, FLAG_OFFSURFACE, FLAG_POINT, FLAG_SILHOUETTE,
                         FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet, concat)
 from .styletable import ObjStyle, StyleTable, style_from_attrs
 from .view import to_view
@@ -193,13 +194,20 @@ def curve_polylines(crv: Curve, opts: Any, attrs: dict) -> tuple[np.ndarray, np.
     return _stack(recs)
 
 
-def surface_polylines(srf: Surface, opts: Any, attrs: dict, facing: np.ndarray | None = None
+#: the side mark of a surface's lines that do not lie on it (see ``surface_polylines``)
+OFF_SURFACE = 2
+
+
+def surface_polylines(srf: Surface, opts: Any, attrs: dict,
+                      facing: tuple[np.ndarray, int] | None = None
                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Isocurves in both directions (-I, scaled by num_of_isolines); control mesh on -M.
 
-    With a ``facing`` matrix the isocurves are cut where the surface turns away
-    from that view (``facing.split_at_contour``); the third result gives, per
-    record, the side it shows: +1 near, -1 far, 0 edge-on (all +1 without it).
+    With ``facing`` (a view matrix, and -1 where the occluders' winding turns the
+    surface's normals over: ``surface_orientation``) the isocurves are cut where
+    the surface turns away from that view (``facing.split_at_contour``); the third
+    result gives, per record, the side it shows: +1 near, -1 far, 0 edge-on (all +1
+    without it), and ``OFF_SURFACE`` for the control mesh, which is not on the surface.
     """
     pts_list, off_list, side_list = [], [], []
     if opts.draw_surface:
@@ -214,7 +222,7 @@ def surface_polylines(srf: Surface, opts: Any, attrs: dict, facing: np.ndarray |
         pts = np.asarray(pts, float).reshape(-1, 3)
         side = np.ones(len(off) - 1, dtype=np.int8)
         if facing is not None:
-            pts, off, side = _cut_at_contour(srf, (nu, nv, ns), pts, off, facing)
+            pts, off, side = _cut_at_contour(srf, (nu, nv, ns), pts, off, *facing)
         pts_list.append(pts)
         off_list.append(np.asarray(off, np.int64))
         side_list.append(side)
@@ -225,18 +233,17 @@ def surface_polylines(srf: Surface, opts: Any, attrs: dict, facing: np.ndarray |
         p, o = _stack(rows)
         pts_list.append(p)
         off_list.append(o)
-        side_list.append(np.ones(len(o) - 1, dtype=np.int8))
+        side_list.append(np.full(len(o) - 1, OFF_SURFACE, dtype=np.int8))
     pts, off = _merge_csr(pts_list, off_list)
     return pts, off, np.concatenate(side_list) if side_list else np.zeros(0, dtype=np.int8)
 
 
 def _cut_at_contour(srf: Surface, grid: tuple[int, int, int], pts: np.ndarray, off: np.ndarray,
-                    matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                    matrix: np.ndarray, sign: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Isocurves cut where the surface turns away from the view, with the side each
     piece shows, in the sense of the occluders' winding (``leaf_triangles``)."""
     from .facing import split_at_contour, view_facing
-    t = _tess()
-    normals = t.isocurve_normals(srf, *grid) * t.surface_orientation(srf)[1]
+    normals = _tess().isocurve_normals(srf, *grid) * sign
     return split_at_contour(pts, off, view_facing(pts, normals, matrix))
 
 
@@ -257,10 +264,11 @@ def _merge_csr(pts: list[np.ndarray], offs: list[np.ndarray]) -> tuple[np.ndarra
 
 
 # the scene --------------------------------------------------------------------------
-def leaf_polylines(leaf: Any, attrs: dict, opts: Any, facing: np.ndarray | None = None
+def leaf_polylines(leaf: Any, attrs: dict, opts: Any,
+                   facing: tuple[np.ndarray, int] | None = None
                    ) -> tuple[np.ndarray, np.ndarray, bool, np.ndarray | None]:
     """(points, offsets, is_points, side per record) of one leaf in object space; None
-    for non-geometry.  Only surfaces given a ``facing`` view give sides (see
+    for non-geometry.  Only surfaces given ``facing`` give sides (see
     ``surface_polylines``)."""
     if isinstance(leaf, PolyObj):
         if leaf.kind == POLYGONS:
@@ -343,10 +351,11 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
         # hidden lines ahead: cut isocurves at their contours (see facing.py)
         style.faced = isinstance(leaf, Surface) and act and "illustrtnoprocess" not in attrs \
             and (style.hidden or opts.hidden) is not None and "fill" not in attrs
-        pts, off, is_pts, side = leaf_polylines(leaf, attrs, opts,
-                                                matrix if style.faced else None)
+        facing = None
         if style.faced:
-            style.closed_surface = _tess().surface_orientation(leaf)[0]
+            style.closed_surface, sign = _tess().surface_orientation(leaf)
+            facing = (matrix, sign)
+        pts, off, is_pts, side = leaf_polylines(leaf, attrs, opts, facing)
         oi = styles.add(style)
         counts["objects"] += 1
         sil = None
@@ -359,8 +368,8 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
                                               _chain_segments(*sil))
         flag: Any = FLAG_POINT if is_pts else 0
         if side is not None:
-            flag = np.where(side < 0, FLAG_BACKFACE, np.where(side == 0, FLAG_EDGEON, 0))
-            flag = flag.astype(FLAG_DTYPE)
+            flag = np.select([side == OFF_SURFACE, side < 0, side == 0],
+                             [FLAG_OFFSURFACE, FLAG_BACKFACE, FLAG_EDGEON], 0).astype(FLAG_DTYPE)
         if isinstance(leaf, PolyObj) and leaf.kind == POLYGONS and "fill" in attrs:
             # a filled polygon object (IRIT's IllustrtShadeBG output) stays filled
             pts, off, flag = leaf.verts[leaf.index], leaf.offsets, FLAG_FILL

@@ -249,6 +249,9 @@ def surface_silhouette(srf: Surface, view_dir: np.ndarray | None = None,
     where = nb.pad3(nb.surface_grid(srf, u, v)).reshape(-1, 3) if eye is not None else None
     g = _facing(ts.surface_grid_normals(srf, u, v).reshape(-1, 3), where, view_dir,
                 eye).reshape(nv, nu)
+    # a contour lying along a grid line (a symmetric view) gives values of rounding size
+    # and random sign there: take them as zero, so the line counts as one side
+    g = np.where(np.abs(g) <= 1e-12 * max(float(np.abs(g).max(initial=0.0)), 1e-300), 0.0, g)
     pos = g >= 0
     # grid edges: h edges (j, i)-(j, i+1) ids 0.., v edges (j, i)-(j+1, i) after them
     nh = nv * (nu - 1)

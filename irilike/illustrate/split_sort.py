@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .polylines import (FLAG_DTYPE, FLAG_FILL, FLAG_POINT, FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet,
-                        arc_lengths_2d)
+from .polylines import (FLAG_DTYPE, FLAG_FILL, FLAG_POINT, FLAG_TRIM_END, FLAG_TRIM_START,
+                        PolylineSet, arc_lengths_2d)
 
 
 # How far (projected arc length, view units: the page is 2 wide) a sorted piece keeps

@@ -59,3 +59,10 @@ def to_view(m: np.ndarray, pts: np.ndarray) -> np.ndarray:
     # a point behind the eye (w <= 0) has no image; keep it finite rather than flipping
     w = np.where(np.abs(w) < 1e-12, 1e-12, w)
     return np.ascontiguousarray(h[:, :3] / w)
+
+
+def mirrors(m: np.ndarray) -> bool:
+    """Whether a row-vector 4x4 view matrix turns space over (what is counter-clockwise
+    seen from the viewer comes out clockwise): the sign of its determinant, which for
+    a projective matrix is that of its map's Jacobian wherever w > 0."""
+    return bool(np.linalg.det(np.asarray(m, dtype=np.float64)) < 0)

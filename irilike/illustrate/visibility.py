@@ -21,10 +21,11 @@ from typing import Any
 import numpy as np
 
 from .hidden import apply_to_set, classify_visibility, mesh_edge_owner, scene_occluders
-from .polylines import (FLAG_DTYPE, FLAG_BACKFACE, FLAG_EDGEON, FLAG_FILL, FLAG_HIDDEN, FLAG_NOPROCESS, FLAG_POINT, FLAG_SILHOUETTE,
-                        FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet, arc_lengths_2d,
-                        concat)
+from .polylines import (FLAG_BACKFACE, FLAG_DTYPE, FLAG_EDGEON, FLAG_FILL, FLAG_HIDDEN,
+                        FLAG_NOPROCESS, FLAG_OFFSURFACE, FLAG_POINT, FLAG_SILHOUETTE,
+                        PolylineSet, arc_lengths_2d, concat)
 from .styletable import HIDDEN_MODES, StyleTable
+from .view import mirrors
 
 #: per-object mode codes: 0 untouched, then HIDDEN_MODES in order (1 = remove)
 MODE_CODES = {m: i + 1 for i, m in enumerate(HIDDEN_MODES)}
@@ -79,13 +80,14 @@ def hidden_stage(ps: PolylineSet, value: Any, matrix: np.ndarray, styles: StyleT
     contour = (sub.flags & (FLAG_SILHOUETTE | FLAG_EDGEON)) != 0
     owner = mesh_edge_owner(sub.points, sub.offsets, tris)
     # isocurves of surfaces cut at their contours know which side of the surface they show
-    faced = np.array([s.faced for s in styles.styles] or [False])[sub.obj] & ~contour
+    faced = np.array([s.faced for s in styles.styles] or [False])[sub.obj] & ~contour \
+        & ((sub.flags & FLAG_OFFSURFACE) == 0)
     back = (sub.flags & FLAG_BACKFACE) != 0
     facing = np.where(faced, np.where(back, -1, 1), 0)
     # the far side of a closed surface is behind its near side, whatever the occluders say;
     # the sides follow the winding in view xy, which a mirroring view turns over
     solid = np.array([s.closed_surface for s in styles.styles] or [False])[sub.obj]
-    far = back if np.linalg.det(np.asarray(matrix, dtype=np.float64)) > 0 else ~back
+    far = ~back if mirrors(matrix) else back
     vis = classify_visibility(sub.points, sub.offsets, tris, edge_owner=owner, closed=occ.closed,
                               contour=contour, facing=facing if faced.any() else None,
                               behind=faced & far & solid,

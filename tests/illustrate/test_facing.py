@@ -91,3 +91,9 @@ def test_split_keeps_every_point_and_the_sides_are_right(recs):
             assert np.all(y <= EDGE_ON)
         else:
             assert np.all(np.abs(y) <= EDGE_ON)
+
+
+def test_split_of_nothing_is_nothing():
+    for off in ([0], [0, 0]):
+        out, o, side = split_at_contour(np.zeros((0, 3)), np.array(off), np.zeros(0))
+        assert out.shape == (0, 3) and o.tolist() == [0] and len(side) == 0

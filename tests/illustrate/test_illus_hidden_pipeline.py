@@ -452,3 +452,40 @@ def test_a_mirrored_view_hides_the_mirror_image():
     # occluders, so pieces may end a hair apart)
     a, b = length_by_x(plain, 1.0), length_by_x(mirrored, -1.0)
     assert a.sum() > 1.0 and np.abs(a - b).max() < 2e-3 * a.sum()
+
+
+def test_the_control_mesh_is_not_taken_for_the_surface():
+    # -M lines do not lie on the surface: no side rules for them, in a mirror neither
+    scene, view = _torus_scene(12)
+    opts = IllustrtOptions(isolines=(12, 12, 12), trim=0, hidden="thin", draw_mesh=True,
+                           draw_surface=False)
+
+    def hidden_share(v):
+        ps = illustrt_stage(IritList([_named(v), scene.items[1]]), opts).ps
+        st, rec = ps.segment_starts(), ps.segment_records()
+        ln = np.linalg.norm(ps.points[st + 1, :2] - ps.points[st, :2], axis=1)
+        return ln[(ps.flags[rec] & FLAG_HIDDEN) != 0].sum() / ln.sum()
+
+    plain, mirrored = hidden_share(view), hidden_share(view @ scale([-1.0, 1.0, 1.0]))
+    assert 0.2 < plain < 0.8 and mirrored == pytest.approx(plain, abs=0.02)
+
+
+def test_a_torus_seen_from_straight_above_keeps_its_outlines_whole():
+    # the view is symmetric: the contours run along grid lines (silhouette tracing sees
+    # values of rounding size there) and the outer and inner equators are isocurves
+    # lying on the outline, their chords just inside it, under the facets rising there
+    scene, _ = _torus_scene(12)
+    view = scale([0.6, 0.6, 0.6])
+    ps = illustrt_stage(IritList([_named(view), scene.items[1]]),
+                        IllustrtOptions(isolines=(12, 12, 12), trim=0, hidden="thin",
+                                        silhouettes=True)).ps
+    st, rec = ps.segment_starts(), ps.segment_records()
+    ln = np.linalg.norm(ps.points[st + 1, :2] - ps.points[st, :2], axis=1)
+    sil = (ps.flags[rec] & FLAG_SILHOUETTE) != 0
+    hid = (ps.flags[rec] & FLAG_HIDDEN) != 0
+    # both outlines, whole and visible: 2 pi (1.4 + 0.6) x 0.6
+    assert ln[sil].sum() == pytest.approx(2 * np.pi * 2.0 * 0.6, rel=0.01)
+    assert not np.any(sil & hid)
+    r = np.hypot(*(0.5 * (ps.points[st, :2] + ps.points[st + 1, :2])).T)
+    on_outer = r > 1.4 * 0.6 - 0.01
+    assert ln[on_outer & ~sil & ~hid].sum() > 0.95 * 2 * np.pi * 1.4 * 0.6   # the equator
