@@ -315,6 +315,21 @@ def _signed_volume(verts: np.ndarray, faces: np.ndarray) -> float:
     return float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6.0)
 
 
+def _unit_normals(su: np.ndarray, sv: np.ndarray,
+                  fallback: Callable[[np.ndarray], np.ndarray]) -> np.ndarray:
+    """Unit su x sv, with ``fallback(mask)`` giving the normals where the cross product
+    vanishes (a partial is zero there: a pole)."""
+    n = np.cross(su, sv)
+    ln = np.linalg.norm(n, axis=1)
+    scale = max(float(np.linalg.norm(su, axis=1).max(initial=0.0)),
+                float(np.linalg.norm(sv, axis=1).max(initial=0.0)), 1e-300)
+    bad = ln < 1e-10 * scale * scale
+    if np.any(bad):
+        n[bad] = fallback(bad)
+        ln = np.linalg.norm(n, axis=1)
+    return n / np.where(ln > 0, ln, 1.0)[:, None]
+
+
 def _param_normals(srf: Surface, params: np.ndarray) -> np.ndarray:
     """Unit normals dS/du x dS/dv at (u, v) pairs.
 
@@ -326,21 +341,19 @@ def _param_normals(srf: Surface, params: np.ndarray) -> np.ndarray:
     u, v = params[:, 0].copy(), params[:, 1].copy()
     _, su, sv = nb.surface_partials(srf, u, v)
     su, sv = nb.pad3(su), nb.pad3(sv)
-    n = np.cross(su, sv)
-    ln = np.linalg.norm(n, axis=1)
     scale = max(float(np.linalg.norm(su, axis=1).max(initial=0.0)),
                 float(np.linalg.norm(sv, axis=1).max(initial=0.0)), 1e-300)
-    bad = ln < 1e-10 * scale * scale
-    if np.any(bad):
+
+    def off_the_pole(bad: np.ndarray) -> np.ndarray:
         dead_u = np.linalg.norm(su[bad], axis=1) < 1e-8 * scale
         eps_u, eps_v = 1e-8 * (u1 - u0), 1e-8 * (v1 - v0)
         ub, vb = u[bad], v[bad]
         # move off the collapsed edge: along v when dS/du vanished, else along u
         vb = np.where(dead_u, vb + np.where(vb > 0.5 * (v0 + v1), -eps_v, eps_v), vb)
         ub = np.where(~dead_u, ub + np.where(ub > 0.5 * (u0 + u1), -eps_u, eps_u), ub)
-        n[bad] = _raw_normals(srf, ub, vb)
-        ln = np.linalg.norm(n, axis=1)
-    return n / np.where(ln > 0, ln, 1.0)[:, None]
+        return _raw_normals(srf, ub, vb)
+
+    return _unit_normals(su, sv, off_the_pole)
 
 
 def _raw_normals(srf: Surface, u: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -365,16 +378,10 @@ def surface_grid_normals(srf: Surface, u: np.ndarray, v: np.ndarray) -> np.ndarr
     else:
         su, sv = au, av
     su, sv = nb.pad3(su.reshape(-1, su.shape[-1])), nb.pad3(sv.reshape(-1, sv.shape[-1]))
-    n = np.cross(su, sv)
-    ln = np.linalg.norm(n, axis=1)
-    scale = max(float(np.linalg.norm(su, axis=1).max(initial=0.0)),
-                float(np.linalg.norm(sv, axis=1).max(initial=0.0)), 1e-300)
-    bad = ln < 1e-10 * scale * scale
-    if np.any(bad):
-        uu, vv = np.meshgrid(u, v)
-        n[bad] = _param_normals(srf, np.stack([uu.reshape(-1)[bad], vv.reshape(-1)[bad]], axis=1))
-        ln = np.linalg.norm(n, axis=1)
-    return (n / np.where(ln > 0, ln, 1.0)[:, None]).reshape(len(v), len(u), 3)
+    uu, vv = np.meshgrid(u, v)
+    grid = np.stack([uu.reshape(-1), vv.reshape(-1)], axis=1)
+    n = _unit_normals(su, sv, lambda bad: _param_normals(srf, grid[bad]))
+    return n.reshape(len(v), len(u), 3)
 
 
 def isocurve_normals(srf: Surface, n_u: int, n_v: int, n_samples: int) -> np.ndarray:

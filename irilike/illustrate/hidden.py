@@ -36,8 +36,9 @@ visible sliver.
 
 Helpers for the pipeline: ``scene_occluders`` (opaque triangles of a scene in
 view space, surfaces tessellated finer where they bend and along the view's
-contours, with each facet's distance from its surface), ``classify_set`` (the stage on a PolylineSet), ``apply_to_set``,
-``fan_triangles`` and ``mesh_edge_owner``.
+contours, with each facet's distance from its surface), ``classify_set`` (the
+stage on a PolylineSet), ``apply_to_set``, ``fan_triangles`` and
+``mesh_edge_owner``.
 """
 from __future__ import annotations
 
@@ -59,6 +60,8 @@ _PARAM_EPS = 1e-9
 _SLOPE_CAP = 4.0
 #: the slope factor for a facet facing the other way from the line's own surface
 _OPPOSITE_CAP = 1.0
+#: ... and for a facet of the line's own side and object (steep facets of its own
+#: surface next to it would hide it otherwise)
 _OWN_CAP = 16.0
 #: lines with known sides: tolerance = _FIT_FLOOR * tol + _FIT_FACTOR * (the line's
 #: and the facet's own distance from the true surface)
@@ -352,7 +355,7 @@ class _PairRules:
 
 
 def _hidden_intervals(pts: np.ndarray, seg_start: np.ndarray, real: np.ndarray,
-                      seg_owner: np.ndarray, tr: _Tris, rules: "_PairRules", eps_xy: float,
+                      seg_owner: np.ndarray, tr: _Tris, rules: _PairRules, eps_xy: float,
                       eps_z: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """All (segment, t_lo, t_hi) hidden intervals, unmerged."""
     # a one-point record's degenerate segment ends where it starts
@@ -684,7 +687,10 @@ def classify_visibility(points: np.ndarray, offsets: np.ndarray, tris: np.ndarra
     piece going away from the viewer is hidden from the contour point on up to
     where the occluders begin to hide it, if that is within ``_FOLD_REACH``
     facets: facets stop short of the true outline.  ``behind`` (M,) bool marks
-    records hidden outright (the far side of a closed surface).
+    records hidden outright (the far side of a closed surface).  A ``contour``
+    record is not hidden by facets of its own object in front of it by less than
+    ``_CONTOUR_REACH`` times their size: its chords cut inside the outline, under
+    the facets rising there.
     """
     pts = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 3)
     off = np.asarray(offsets, dtype=np.int64).reshape(-1)
