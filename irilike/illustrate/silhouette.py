@@ -339,24 +339,36 @@ def _weld_seams(xyz: np.ndarray, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarr
 def _refine(srf: Surface, u0: np.ndarray, v0: np.ndarray, u1: np.ndarray, v1: np.ndarray,
             g0: np.ndarray, g1: np.ndarray, view_dir: np.ndarray | None,
             eye: np.ndarray | None) -> np.ndarray:
-    """Zero of n . view on each grid edge (Illinois regula falsi, all edges at once)."""
+    """Zero of n . view on each grid edge (Illinois regula falsi, all edges at once;
+    edges whose value is down to rounding drop out)."""
     lo, hi = np.zeros(len(u0)), np.ones(len(u0))
     glo, ghi = g0.astype(np.float64).copy(), g1.astype(np.float64).copy()
     side = np.zeros(len(u0), dtype=np.int8)
     t = np.full(len(u0), 0.5)
+    # the facing values are cosines: an edge is done when its value is at rounding level
+    done = 1e-12 * max(float(np.abs(glo).max(initial=0.0)), float(np.abs(ghi).max(initial=0.0)))
+    act = np.arange(len(u0))
     for _ in range(REFINE_STEPS):
-        den = glo - ghi
-        t = np.where(np.abs(den) > 0, lo + (hi - lo) * glo / np.where(den != 0, den, 1.0),
-                     0.5 * (lo + hi))
-        t = np.clip(t, lo, hi)
-        gt = _srf_facing(srf, u0 + t * (u1 - u0), v0 + t * (v1 - v0), view_dir, eye)
-        same_lo = (gt >= 0) == (glo >= 0)
+        if len(act) == 0:
+            break
+        la, ha, gl, gh = lo[act], hi[act], glo[act], ghi[act]
+        den = gl - gh
+        ta = np.where(np.abs(den) > 0, la + (ha - la) * gl / np.where(den != 0, den, 1.0),
+                      0.5 * (la + ha))
+        ta = np.clip(ta, la, ha)
+        t[act] = ta
+        gt = _srf_facing(srf, u0[act] + ta * (u1[act] - u0[act]),
+                         v0[act] + ta * (v1[act] - v0[act]), view_dir, eye)
+        same_lo = (gt >= 0) == (gl >= 0)
         # Illinois: halve the stale end's value when the same end moves twice
-        lo, glo = np.where(same_lo, t, lo), np.where(same_lo, gt, glo)
-        hi, ghi = np.where(same_lo, hi, t), np.where(same_lo, ghi, gt)
-        ghi = np.where(same_lo & (side == 1), 0.5 * ghi, ghi)
-        glo = np.where(~same_lo & (side == -1), 0.5 * glo, glo)
-        side = np.where(same_lo, 1, -1).astype(np.int8)
+        sd = side[act]
+        lo[act], glo[act] = np.where(same_lo, ta, la), np.where(same_lo, gt, gl)
+        hi[act] = np.where(same_lo, ha, ta)
+        gh = np.where(same_lo, gh, gt)
+        ghi[act] = np.where(same_lo & (sd == 1), 0.5 * gh, gh)
+        glo[act] = np.where(~same_lo & (sd == -1), 0.5 * glo[act], glo[act])
+        side[act] = np.where(same_lo, 1, -1)
+        act = act[np.abs(gt) > done]
     return np.stack([u0 + t * (u1 - u0), v0 + t * (v1 - v0)], axis=1)
 
 
