@@ -10,7 +10,9 @@ contours, and the surfaces' isocurves with the side they show, their object
 and, for closed surfaces, the far side hidden outright); hidden
 pieces are dropped ("remove") or kept with ``FLAG_HIDDEN`` for the style
 stage, and the pieces of polygonal solids are cut into single edges (see
-``split_edges``).  Hidden vertex points are always dropped: a marker for a
+``split_edges``), while the pieces of a surface's isocurve that meet end to end
+in one state are joined again (``rejoin``: the cuts at contours only served the
+classification).  Hidden vertex points are always dropped: a marker for a
 vertex nobody sees has no thin or dashed form.
 """
 from __future__ import annotations
@@ -23,7 +25,7 @@ import numpy as np
 from .hidden import apply_to_set, classify_visibility, mesh_edge_owner, scene_occluders
 from .polylines import (FLAG_BACKFACE, FLAG_DTYPE, FLAG_EDGEON, FLAG_FILL, FLAG_HIDDEN,
                         FLAG_NOPROCESS, FLAG_OFFSURFACE, FLAG_POINT, FLAG_SILHOUETTE,
-                        PolylineSet, arc_lengths_2d, concat)
+                        FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet, arc_lengths_2d, concat)
 from .styletable import HIDDEN_MODES, StyleTable
 from .view import mirrors
 
@@ -108,6 +110,10 @@ def hidden_stage(ps: PolylineSet, value: Any, matrix: np.ndarray, styles: StyleT
     st.removed = int(np.count_nonzero(drop))
     pieces = pieces.select(~drop)
     src = src[~drop]
+    # the cuts at contours were for classifying only: pieces of a surface's isocurve that
+    # meet end to end in the same state become one polyline again
+    faced_obj = np.array([s.faced for s in styles.styles] or [False])
+    pieces, src = rejoin(pieces, src, faced_obj[pieces.obj])
     rest = np.flatnonzero(~work)
     if len(rest) == 0:
         return pieces
@@ -115,6 +121,47 @@ def hidden_stage(ps: PolylineSet, value: Any, matrix: np.ndarray, styles: StyleT
     both = concat([pieces, ps.take(rest)])
     order = np.argsort(np.concatenate([src, rest]), kind="stable")
     return both.take(order)
+
+
+def rejoin(ps: PolylineSet, src: np.ndarray, mask: np.ndarray) -> tuple[PolylineSet, np.ndarray]:
+    """Join each record of ``mask`` to the next one when both are lines of one object,
+    with the same hidden and silhouette marks, the first ending exactly where the
+    second begins, and no haloing cut between them.  Returns the new set and, per
+    new record, ``src`` of its first piece.  The side marks (FLAG_BACKFACE,
+    FLAG_EDGEON) of joined records are dropped: they only serve classification."""
+    n = ps.n_records
+    if n < 2:
+        return ps, src
+    off, fl = ps.offsets, ps.flags
+    m = np.asarray(mask, dtype=bool) & ps.is_line() & (np.diff(off) >= 2)
+    keep_bits = FLAG_DTYPE(FLAG_HIDDEN | FLAG_SILHOUETTE)
+    ends = ps.end_offsets()
+    j = (m[:-1] & m[1:] & (ps.obj[:-1] == ps.obj[1:])
+         & ((fl[:-1] & keep_bits) == (fl[1:] & keep_bits))
+         & ((fl[:-1] & FLAG_TRIM_END) == 0) & ((fl[1:] & FLAG_TRIM_START) == 0)
+         & (ends[:-1, 1] == 0) & (ends[1:, 0] == 0))
+    jj = np.flatnonzero(j)
+    j[jj] = np.all(ps.points[off[jj + 1] - 1] == ps.points[off[jj + 1]], axis=1)
+    if not j.any():
+        return ps, src
+    group = np.concatenate([[0], np.cumsum(~j)])          # new record of each old one
+    first = np.concatenate([[True], ~j])                  # old records starting a group
+    last = np.concatenate([~j, [True]])
+    # every point but the first of a record joined to the one before it
+    drop_pt = np.zeros(ps.n_points, dtype=bool)
+    drop_pt[off[:-1][~first]] = True
+    pts = ps.points[~drop_pt]
+    counts = np.bincount(group, weights=np.diff(off) - (~first), minlength=group[-1] + 1)
+    new_off = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+    side_bits = FLAG_DTYPE(FLAG_BACKFACE | FLAG_EDGEON)
+    f_first, f_last = fl[first], fl[last]
+    joined = np.bincount(group, minlength=group[-1] + 1) > 1
+    flags = (f_first & ~FLAG_DTYPE(FLAG_TRIM_END)) | (f_last & FLAG_DTYPE(FLAG_TRIM_END))
+    flags = np.where(joined, flags & ~side_bits, flags).astype(FLAG_DTYPE)
+    out = PolylineSet(pts, new_off, ps.obj[first], flags)
+    if ps.ends is not None:
+        out = out.with_ends(np.stack([ends[first, 0], ends[last, 1]], axis=1))
+    return out, np.asarray(src)[first]
 
 
 def split_edges(ps: PolylineSet, mask: np.ndarray) -> tuple[PolylineSet, np.ndarray]:

@@ -489,3 +489,43 @@ def test_a_torus_seen_from_straight_above_keeps_its_outlines_whole():
     r = np.hypot(*(0.5 * (ps.points[st, :2] + ps.points[st + 1, :2])).T)
     on_outer = r > 1.4 * 0.6 - 0.01
     assert ln[on_outer & ~sil & ~hid].sum() > 0.95 * 2 * np.pi * 1.4 * 0.6   # the equator
+
+
+def test_rejoin_joins_abutting_pieces_in_one_state():
+    from irilike.illustrate.polylines import FLAG_BACKFACE, PolylineSet
+    from irilike.illustrate.visibility import rejoin
+    recs = [[(0, 0, 0), (1, 0, 0)], [(1, 0, 0), (2, 0, 0)], [(2, 0, 0), (3, 0, 0)],
+            [(3, 0, 0), (4, 0, 0)], [(4, 0, 0), (5, 0, 0)], [(9, 0, 0), (10, 0, 0)]]
+    flags = [FLAG_TRIM_START, FLAG_BACKFACE, FLAG_HIDDEN, FLAG_HIDDEN | FLAG_TRIM_END,
+             FLAG_HIDDEN, 0]
+    ps = PolylineSet.from_records(recs, obj=0, flags=flags)
+    out, src = rejoin(ps, np.arange(6) * 10, np.ones(6, bool))
+    # 0+1 join (side mark dropped, trim start kept); 2+3 join; 3 ends at a halo cut so 4
+    # stays; 5 does not touch 4
+    assert out.n_records == 4 and src.tolist() == [0, 20, 40, 50]
+    assert out.counts().tolist() == [3, 3, 2, 2]
+    assert out.flags.tolist() == [FLAG_TRIM_START, FLAG_HIDDEN | FLAG_TRIM_END, FLAG_HIDDEN, 0]
+    # records outside the mask stay apart
+    out, _ = rejoin(ps, np.arange(6), np.array([True, False, True, True, True, True]))
+    assert out.n_records == 5
+
+
+def test_isocurves_cut_at_contours_come_out_whole_where_their_state_holds():
+    from irilike.model.geom import Surface
+    ctl = np.zeros((2, 3, 3))
+    ctl[:, :, 0] = [-1, 0, 1]
+    ctl[:, :, 2] = [0.6, -0.6, 0.6]
+    ctl[0, :, 1], ctl[1, :, 1] = -1, 1
+    trough = Surface((3, 2), "E3", ctl)
+    view = rot_axis(1, 40.0) @ rot_axis(0, -60.0)
+    sc = IritList([_named(view), trough])
+    opts = IllustrtOptions(isolines=(6, 6, 6), trim=0, hidden="thin")
+    from irilike.illustrate.scene import build_scene
+    from irilike.illustrate.view import scene_matrix
+    cut = build_scene(sc, opts, scene_matrix(sc)).main
+    ps = illustrt_stage(sc, opts).ps
+    assert cut.n_records > 12                     # some isocurves were cut at the contour
+    hid = (ps.flags & FLAG_HIDDEN) != 0
+    abut = np.all(ps.points[ps.offsets[1:-1] - 1] == ps.points[ps.offsets[1:-1]], axis=1)
+    # wherever two output pieces meet end to end, their state differs
+    assert hid.any() and not np.any(abut & (hid[:-1] == hid[1:]))
