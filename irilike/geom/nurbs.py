@@ -137,19 +137,18 @@ def find_spans(knots: np.ndarray, order: int, n: int, t: np.ndarray) -> np.ndarr
     return np.clip(span, order - 1, last)
 
 
-def basis_funs(knots: np.ndarray, order: int, n: int, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The k non-zero B-spline basis values at each t: (spans (N,), values (N, k)).
-
-    Cox-de Boor's triangle, vectorized over the parameters (the loops run over
-    the degree only).  values[:, r] belongs to control point spans - k + 1 + r.
-    """
-    t = np.asarray(t, dtype=np.float64).reshape(-1)
-    span = find_spans(knots, order, n, t)
+def _triangle(knots: np.ndarray, order: int, t: np.ndarray, span: np.ndarray
+              ) -> tuple[np.ndarray, np.ndarray]:
+    """Cox-de Boor's triangle at t in the given spans: (the k values of degree k - 1,
+    the k - 1 values of degree k - 2 it passed through (none for k = 1))."""
     N = np.zeros((t.shape[0], order))
     N[:, 0] = 1.0
+    lower = N[:, :0].copy()
     left = np.empty((t.shape[0], order))
     right = np.empty((t.shape[0], order))
     for j in range(1, order):
+        if j == order - 1:
+            lower = N[:, :j].copy()
         left[:, j] = t - knots[span + 1 - j]
         right[:, j] = knots[span + j] - t
         saved = np.zeros(t.shape[0])
@@ -159,7 +158,40 @@ def basis_funs(knots: np.ndarray, order: int, n: int, t: np.ndarray) -> tuple[np
             N[:, r] = saved + right[:, r + 1] * temp
             saved = left[:, j - r] * temp
         N[:, j] = saved
-    return span, N
+    return N, lower
+
+
+def basis_funs(knots: np.ndarray, order: int, n: int, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The k non-zero B-spline basis values at each t: (spans (N,), values (N, k)).
+
+    Cox-de Boor's triangle, vectorized over the parameters (the loops run over
+    the degree only).  values[:, r] belongs to control point spans - k + 1 + r.
+    """
+    t = np.asarray(t, dtype=np.float64).reshape(-1)
+    span = find_spans(knots, order, n, t)
+    return span, _triangle(knots, order, t, span)[0]
+
+
+def basis_funs_d1(knots: np.ndarray, order: int, n: int, t: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``basis_funs`` with the first derivatives: (spans, values (N, k), d/dt (N, k)),
+    from one Cox-de Boor triangle (the derivative of a degree-p basis function is
+    p times a difference of two degree-(p-1) ones)."""
+    t = np.asarray(t, dtype=np.float64).reshape(-1)
+    span = find_spans(knots, order, n, t)
+    N, lower = _triangle(knots, order, t, span)
+    p = order - 1
+    if p == 0:
+        return span, N, np.zeros_like(N)
+    i = span[:, None] - p + np.arange(order)[None, :]
+    a = knots[i + p] - knots[i]
+    b = knots[i + p + 1] - knots[i + 1]
+    zero = np.zeros((len(t), 1))
+    nl = np.concatenate([zero, lower], axis=1)      # N_{i, p-1}
+    nr = np.concatenate([lower, zero], axis=1)      # N_{i+1, p-1}
+    d = p * (np.divide(nl, a, out=np.zeros_like(nl), where=a != 0)
+             - np.divide(nr, b, out=np.zeros_like(nr), where=b != 0))
+    return span, N, d
 
 
 def basis_matrix(knots: np.ndarray, order: int, n: int, t: np.ndarray) -> np.ndarray:
@@ -278,17 +310,15 @@ def surface_partials(srf: Surface, u: Any, v: Any) -> tuple[np.ndarray, np.ndarr
     u = np.asarray(u, dtype=np.float64).reshape(-1)
     v = np.asarray(v, dtype=np.float64).reshape(-1)
     rat = ptype_rational(srf.ptype)
-
-    def raw_at(du: int, dv: int) -> np.ndarray:
-        s = _derived_surface(srf, du, dv)
-        (ku, kv), tu, tv, p = s
-        su, bu = basis_funs(tu, ku, p.shape[1], u)
-        sv, bv = basis_funs(tv, kv, p.shape[0], v)
-        iu = su[:, None] - ku + 1 + np.arange(ku)
-        iv = sv[:, None] - kv + 1 + np.arange(kv)
-        return np.einsum("nj,ni,njiw->nw", bv, bu, p[iv[:, :, None], iu[:, None, :]])
-
-    a, au, av = raw_at(0, 0), raw_at(1, 0), raw_at(0, 1)
+    (ku, kv), tu, tv, p = surface_arrays(srf)
+    su, bu, du = basis_funs_d1(tu, ku, p.shape[1], u)
+    sv, bv, dv = basis_funs_d1(tv, kv, p.shape[0], v)
+    iu = su[:, None] - ku + 1 + np.arange(ku)
+    iv = sv[:, None] - kv + 1 + np.arange(kv)
+    g = p[iv[:, :, None], iu[:, None, :]]          # (N, kv, ku, w)
+    a = np.einsum("nj,ni,njiw->nw", bv, bu, g)
+    au = np.einsum("nj,ni,njiw->nw", bv, du, g)
+    av = np.einsum("nj,ni,njiw->nw", dv, bu, g)
     if not rat:
         return a, au, av
     w, wu, wv = a[:, :1], au[:, :1], av[:, :1]

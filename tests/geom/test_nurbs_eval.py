@@ -151,3 +151,45 @@ def test_grid_evaluation_is_fast_enough() -> None:
     for _ in range(10):
         nb.surface_grid(srf, g, g)
     assert (time.perf_counter() - t) / 10 < 0.01
+
+
+@pytest.mark.parametrize("order", [1, 2, 3, 4, 6])
+def test_basis_derivatives_match_finite_differences(order: int) -> None:
+    rng = np.random.default_rng(order)
+    n = 9
+    kn = np.concatenate([np.zeros(order), np.sort(rng.random(n - order)), np.ones(order)])
+    t = rng.uniform(0.01, 0.99, 200)
+    span, vals, ders = nb.basis_funs_d1(kn, order, n, t)
+    s0, v0 = nb.basis_funs(kn, order, n, t)
+    assert np.array_equal(span, s0) and np.array_equal(vals, v0)
+    h = 1e-7
+    fd = (nb.basis_matrix(kn, order, n, t + h) - nb.basis_matrix(kn, order, n, t - h)) / (2 * h)
+    got = np.zeros((len(t), n))
+    np.put_along_axis(got, span[:, None] - order + 1 + np.arange(order), ders, axis=1)
+    near_knot = np.min(np.abs(t[:, None] - kn[None, :]), axis=1) < 1e-5
+    assert np.abs(got - fd)[~near_knot].max() < 1e-5 * max(1.0, np.abs(fd).max())
+
+
+def test_paired_partials_agree_with_the_hodograph_grid() -> None:
+    # a rational, closed torus and a multi-span open patch: two independent derivative paths
+    from irilike.geom import freeform as ff
+    from irilike.model.transform import rot_axis, transform, translate
+    from irilike.model.values import ptype_rational
+    rng = np.random.default_rng(7)
+    tor = ff.surfrev(transform(ff.circle(np.zeros(3), 0.4), rot_axis(0, 90.0) @ translate([1, 0, 0])))
+    ku, kv = nb.knots_open(5, 3), nb.knots_open(6, 4)
+    patch = Surface((3, 4), "E3", rng.normal(size=(6, 5, 3)), knots_u=ku, knots_v=kv)
+    for srf in (tor, patch):
+        u0, u1, v0, v1 = nb.surface_domain(srf)
+        u, v = np.linspace(u0, u1, 7), np.linspace(v0, v1, 5)
+        uu, vv = np.meshgrid(u, v)
+        _, su, sv = nb.surface_partials(srf, uu.reshape(-1), vv.reshape(-1))
+        raw = [nb.surface_grid_raw(srf, u, v, a, b) for a, b in ((0, 0), (1, 0), (0, 1))]
+        if ptype_rational(srf.ptype):
+            w = raw[0][..., :1]
+            pt = raw[0][..., 1:] / w
+            gu, gv = ((r[..., 1:] - r[..., :1] * pt) / w for r in raw[1:])
+        else:
+            gu, gv = raw[1], raw[2]
+        assert np.allclose(su, gu.reshape(su.shape), atol=1e-9)
+        assert np.allclose(sv, gv.reshape(sv.shape), atol=1e-9)
