@@ -319,14 +319,15 @@ def _pair_intervals(sa: np.ndarray, sb: np.ndarray, tr: _Tris, ti: np.ndarray,
 class _PairRules:
     """How far in front a triangle must be to hide a segment, per pair (see
     ``classify_visibility``): per segment a tolerance, a slope cap, the side of its
-    surface it shows (0 unknown), its object, whether it lies along a contour; per
-    prepared triangle its object, the tolerance its deviation adds and its size."""
+    surface it shows (0 unknown), its object, whether it lies along its contour; per
+    prepared triangle its object, the tolerance its deviation adds and its size (0
+    for flat facets)."""
 
     seg_tol: np.ndarray
     seg_cap: np.ndarray
     seg_side: np.ndarray | None = None
     seg_obj: np.ndarray | None = None
-    seg_contour: np.ndarray | None = None
+    seg_along: np.ndarray | None = None
     tri_obj: np.ndarray | None = None
     tri_tol: np.ndarray | None = None
     tri_size: np.ndarray | None = None
@@ -346,10 +347,10 @@ class _PairRules:
             cap = np.where(ss * tri_side[t] < 0, _OPPOSITE_CAP, np.where(own, _OWN_CAP, cap))
             if self.tri_tol is not None:
                 tol = tol + np.where(ss != 0, self.tri_tol[t], 0.0)
-        if self.seg_contour is not None and mine is not None and self.tri_size is not None:
+        if self.seg_along is not None and mine is not None and self.tri_size is not None:
             # a line along its own contour lies on the outline, which its sampled chords
             # cut inside: the facets rising next to it there are its own, however high
-            tol = np.where(self.seg_contour[s] & mine,
+            tol = np.where(self.seg_along[s] & mine,
                            np.maximum(tol, _CONTOUR_REACH * self.tri_size[t]), tol)
         return tol, cap
 
@@ -646,7 +647,8 @@ def classify_visibility(points: np.ndarray, offsets: np.ndarray, tris: np.ndarra
                         behind: np.ndarray | None = None,
                         line_obj: np.ndarray | None = None,
                         tri_obj: np.ndarray | None = None,
-                        tri_dev: np.ndarray | None = None) -> Visibility:
+                        tri_dev: np.ndarray | None = None,
+                        edge_on: np.ndarray | None = None) -> Visibility:
     """Split polylines where they pass behind triangles; mark each piece hidden or visible.
 
     ``points`` (N, 3) and ``offsets`` (M + 1,) are the polylines (CSR, view space);
@@ -679,7 +681,8 @@ def classify_visibility(points: np.ndarray, offsets: np.ndarray, tris: np.ndarra
     facet of the other side hides such a line by the plain gap (the near sheet over
     a line just past a rim); a facet of the line's own side and own object
     (``line_obj`` (M,) against ``tri_obj`` (T,), when given) only by the gap along
-    its normal, however steep; with ``tri_dev`` (T,), how far each facet strays
+    its normal, even when steep (the slope factor is capped at ``_OWN_CAP`` only);
+    with ``tri_dev`` (T,), how far each facet strays
     from its true surface, the tolerance for these lines becomes what the line and
     the facet may stray (``_FIT_FACTOR`` times the line's bulge and the facet's
     deviation, plus ``_FIT_FLOOR`` of ``tol``) instead of a share of the scene.
@@ -687,8 +690,9 @@ def classify_visibility(points: np.ndarray, offsets: np.ndarray, tris: np.ndarra
     piece going away from the viewer is hidden from the contour point on up to
     where the occluders begin to hide it, if that is within ``_FOLD_REACH``
     facets: facets stop short of the true outline.  ``behind`` (M,) bool marks
-    records hidden outright (the far side of a closed surface).  A ``contour``
-    record is not hidden by facets of its own object in front of it by less than
+    records hidden outright (the far side of a closed surface).  An ``edge_on``
+    record (M,) bool, an isocurve lying along its own contour, is not hidden by
+    curved facets (``tri_dev`` > 0) of its own object in front of it by less than
     ``_CONTOUR_REACH`` times their size: its chords cut inside the outline, under
     the facets rising there.
     """
@@ -747,12 +751,18 @@ def classify_visibility(points: np.ndarray, offsets: np.ndarray, tris: np.ndarra
                 sag = _sagitta(pts, seg_start, seg_rec, real)
                 seg_tol = np.where(fit, _FIT_FLOOR * tol + _FIT_FACTOR * sag, tol)
                 tri_tol = _FIT_FACTOR * dv[tr.ids]
-            tri_size = None
-            if tri_ids is not None:
+            seg_along = tri_size = None
+            if edge_on is not None and tri_ids is not None and tri_dev is not None:
+                eo = np.asarray(edge_on, dtype=bool).reshape(-1)
+                if eo.shape != (len(off) - 1,):
+                    raise ValueError(f"edge_on must be ({len(off) - 1},) bool, got {eo.shape}")
+                seg_along = eo[seg_rec]
                 t3 = tri[tr.ids]
-                tri_size = np.linalg.norm(t3 - np.roll(t3, -1, axis=1), axis=2).max(axis=1)
-            rules = _PairRules(seg_tol, seg_cap, seg_side, seg_obj,
-                               None if contour is None else cm[seg_rec], tri_ids, tri_tol,
+                # only facets of curved surfaces rise beside a chord cut inside the outline
+                curved = np.asarray(tri_dev, dtype=np.float64).reshape(-1)[tr.ids] > 0
+                tri_size = np.where(curved, np.linalg.norm(t3 - np.roll(t3, -1, axis=1),
+                                                           axis=2).max(axis=1), 0.0)
+            rules = _PairRules(seg_tol, seg_cap, seg_side, seg_obj, seg_along, tri_ids, tri_tol,
                                tri_size)
             s, a, b = _hidden_intervals(pts, seg_start, real, seg_owner, tr, rules, eps_xy,
                                         eps_z)

@@ -64,5 +64,5 @@ def to_view(m: np.ndarray, pts: np.ndarray) -> np.ndarray:
 def mirrors(m: np.ndarray) -> bool:
     """Whether a row-vector 4x4 view matrix turns space over (what is counter-clockwise
     seen from the viewer comes out clockwise): the sign of its determinant, which for
-    a projective matrix is that of its map's Jacobian wherever w > 0."""
+    a projective matrix is that of its map's Jacobian (det / w^4) wherever w != 0."""
     return bool(np.linalg.det(np.asarray(m, dtype=np.float64)) < 0)

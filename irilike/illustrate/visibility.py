@@ -94,7 +94,8 @@ def hidden_stage(ps: PolylineSet, value: Any, matrix: np.ndarray, styles: StyleT
                               contour=contour, facing=facing if faced.any() else None,
                               behind=faced & far & solid,
                               line_obj=np.array([s.leaf for s in styles.styles] or [-1])[sub.obj],
-                              tri_obj=occ.leaf, tri_dev=occ.deviation)
+                              tri_obj=occ.leaf, tri_dev=occ.deviation,
+                              edge_on=(sub.flags & FLAG_EDGEON) != 0)
     pieces = apply_to_set(sub, vis)
     flags = np.where(vis.hidden, pieces.flags | FLAG_DTYPE(FLAG_HIDDEN), pieces.flags)
     pieces = pieces.with_flags(flags.astype(FLAG_DTYPE))
@@ -113,7 +114,8 @@ def hidden_stage(ps: PolylineSet, value: Any, matrix: np.ndarray, styles: StyleT
     # the cuts at contours were for classifying only: pieces of a surface's isocurve that
     # meet end to end in the same state become one polyline again
     faced_obj = np.array([s.faced for s in styles.styles] or [False])
-    pieces, src = rejoin(pieces, src, faced_obj[pieces.obj])
+    pieces, src = rejoin(pieces, src,
+                         faced_obj[pieces.obj] & ((pieces.flags & FLAG_OFFSURFACE) == 0))
     rest = np.flatnonzero(~work)
     if len(rest) == 0:
         return pieces
@@ -126,7 +128,8 @@ def hidden_stage(ps: PolylineSet, value: Any, matrix: np.ndarray, styles: StyleT
 def rejoin(ps: PolylineSet, src: np.ndarray, mask: np.ndarray) -> tuple[PolylineSet, np.ndarray]:
     """Join each record of ``mask`` to the next one when both are lines of one object,
     with the same hidden and silhouette marks, the first ending exactly where the
-    second begins, and no haloing cut between them.  Returns the new set and, per
+    second begins and going on smoothly (within 60 degrees), and no haloing cut
+    between them.  Returns the new set and, per
     new record, ``src`` of its first piece.  The side marks (FLAG_BACKFACE,
     FLAG_EDGEON) of joined records are dropped: they only serve classification."""
     n = ps.n_records
@@ -142,6 +145,11 @@ def rejoin(ps: PolylineSet, src: np.ndarray, mask: np.ndarray) -> tuple[Polyline
          & (ends[:-1, 1] == 0) & (ends[1:, 0] == 0))
     jj = np.flatnonzero(j)
     j[jj] = np.all(ps.points[off[jj + 1] - 1] == ps.points[off[jj + 1]], axis=1)
+    # and the curve goes on smoothly there (a cut, not two curves meeting at a corner)
+    jj = np.flatnonzero(j)
+    a = ps.points[off[jj + 1] - 1] - ps.points[off[jj + 1] - 2]
+    b = ps.points[off[jj + 1] + 1] - ps.points[off[jj + 1]]
+    j[jj] = np.einsum("ij,ij->i", a, b) > 0.5 * np.linalg.norm(a, axis=1) * np.linalg.norm(b, axis=1)
     if not j.any():
         return ps, src
     group = np.concatenate([[0], np.cumsum(~j)])          # new record of each old one

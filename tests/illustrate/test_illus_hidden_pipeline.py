@@ -529,3 +529,19 @@ def test_isocurves_cut_at_contours_come_out_whole_where_their_state_holds():
     abut = np.all(ps.points[ps.offsets[1:-1] - 1] == ps.points[ps.offsets[1:-1]], axis=1)
     # wherever two output pieces meet end to end, their state differs
     assert hid.any() and not np.any(abut & (hid[:-1] == hid[1:]))
+
+
+def test_a_solids_silhouette_behind_its_own_faces_is_hidden():
+    # polygon silhouettes are exact edges: none of the chord rules for curved surfaces
+    from irilike.geom.primitives import extrude_polygon
+    u = extrude_polygon([(0, 0, 0), (3, 0, 0), (3, 3, 0), (2, 3, 0), (2, 1, 0), (1, 1, 0),
+                         (1, 3, 0), (0, 3, 0)], (0, 0, 1), 3)
+    view = rot_axis(1, 80.0) @ rot_axis(0, 10.0) @ scale([0.3, 0.3, 0.3])
+    ps = illustrt_stage(IritList([_named(view), u]),
+                        IllustrtOptions(trim=0, hidden="thin", silhouettes=True)).ps
+    st, rec = ps.segment_starts(), ps.segment_records()
+    ln = np.linalg.norm(ps.points[st + 1, :2] - ps.points[st, :2], axis=1)
+    sil = (ps.flags[rec] & FLAG_SILHOUETTE) != 0
+    hid = (ps.flags[rec] & FLAG_HIDDEN) != 0
+    # measured: 0.907 of 4.575 hidden (the arm behind the other arm)
+    assert ln[sil & hid].sum() > 0.15 * ln[sil].sum()
