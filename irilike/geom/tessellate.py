@@ -276,7 +276,8 @@ def _contour_cells(srf: Surface, mesh: _Mesh,
     cv = v[jj, None] + (v[jj + 1] - v[jj])[:, None] * s
     pu = np.broadcast_to(cu[:, None, :], (len(ii), k + 1, k + 1))
     pv = np.broadcast_to(cv[:, :, None], (len(ii), k + 1, k + 1))
-    Q = nb.pad3(nb.surface_eval(srf, pu.reshape(-1), pv.reshape(-1))).reshape(len(ii), k + 1, k + 1, 3)
+    Q = nb.pad3(nb.surface_eval(srf, pu.reshape(-1), pv.reshape(-1)))
+    Q = Q.reshape(len(ii), k + 1, k + 1, 3)
     a, b = Q[:, :-1, :-1], Q[:, :-1, 1:]
     cc, d = Q[:, 1:, 1:], Q[:, 1:, :-1]
     tri = np.concatenate([np.stack([a, b, cc], axis=-2).reshape(-1, 3, 3),

@@ -3,10 +3,11 @@
 Hidden-line removal needs it near contours: a line just past a rim lies a hair
 behind the near sheet, by less than any depth tolerance that keeps a line on
 its own steep facets visible, but the facets of that near sheet face the other
-way from the line's own.  So isocurves are cut where their surface turns away
+way from the line's own. So isocurves are cut where their surface turns away
 from the viewer (``split_at_contour``) and each piece is marked front, back or
-edge-on (a curve lying along the contour) in the same sense as the occluding triangles' winding in view xy
-(``view_facing``), whatever the view (mirroring, perspective).
+edge-on (a curve lying along the contour) in the same sense as the occluding
+triangles' winding in view xy (``view_facing``), whatever the view (mirroring,
+perspective).
 """
 from __future__ import annotations
 

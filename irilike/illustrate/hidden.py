@@ -68,8 +68,8 @@ _OWN_CAP = 16.0
 _FIT_FLOOR = 0.2
 _FIT_FACTOR = 3.0
 #: occluding surfaces are tessellated finer where they bend, to stray at most about this
-#: share of their size from the true surface
-_FLATNESS = 5e-4
+#: share of the scene's size from the true surface
+_FLATNESS = 1.3e-4
 #: a line along its own contour is not hidden by its own object's facets in front by less
 #: than this many times their size
 _CONTOUR_REACH = 1.0
@@ -691,10 +691,10 @@ def classify_visibility(points: np.ndarray, offsets: np.ndarray, tris: np.ndarra
     where the occluders begin to hide it, if that is within ``_FOLD_REACH``
     facets: facets stop short of the true outline.  ``behind`` (M,) bool marks
     records hidden outright (the far side of a closed surface).  An ``edge_on``
-    record (M,) bool, an isocurve lying along its own contour, is not hidden by
-    curved facets (``tri_dev`` > 0) of its own object in front of it by less than
-    ``_CONTOUR_REACH`` times their size: its chords cut inside the outline, under
-    the facets rising there.
+    record (M,) bool, a curve lying along its own contour (a silhouette, an isocurve
+    seen edge-on), is not hidden by curved facets (``tri_dev`` above rounding) of its
+    own object in front of it by less than ``_CONTOUR_REACH`` times their size: its
+    chords cut inside the outline, under the facets rising there.
     """
     pts = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 3)
     off = np.asarray(offsets, dtype=np.int64).reshape(-1)
@@ -759,7 +759,8 @@ def classify_visibility(points: np.ndarray, offsets: np.ndarray, tris: np.ndarra
                 seg_along = eo[seg_rec]
                 t3 = tri[tr.ids]
                 # only facets of curved surfaces rise beside a chord cut inside the outline
-                curved = np.asarray(tri_dev, dtype=np.float64).reshape(-1)[tr.ids] > 0
+                dev_t = np.asarray(tri_dev, dtype=np.float64).reshape(-1)[tr.ids]
+                curved = dev_t > 1e-9 * scale
                 tri_size = np.where(curved, np.linalg.norm(t3 - np.roll(t3, -1, axis=1),
                                                            axis=2).max(axis=1), 0.0)
             rules = _PairRules(seg_tol, seg_cap, seg_side, seg_obj, seg_along, tri_ids, tri_tol,
@@ -892,26 +893,38 @@ def _closed_mesh(verts: np.ndarray, offsets: np.ndarray, index: np.ndarray) -> b
     return bool(np.all(cnt == 2))
 
 
-def leaf_triangles(leaf: object, resolution: int, matrix: np.ndarray | None = None
-                   ) -> tuple[np.ndarray, bool, np.ndarray]:
-    """Opaque triangles of one scene leaf in its own space: polygon objects by fans,
-    surfaces tessellated at ``resolution`` (finer where they bend and, given the
-    view ``matrix``, along their contours); curves, polylines and points occlude
-    nothing.  Returns (tris (T, 3, 3), whether they form a closed solid, the true
-    surface point at each triangle's centre (T, 3): a polygon's own centroid)."""
-    from ..model.geom import POLYGONS, PolyObj, Surface
+def _extent(leaf: object) -> np.ndarray | None:
+    """(2, 3) bounding box of a leaf's control net or vertices, None for no geometry."""
+    from ..model.geom import PolyObj, Surface
     if isinstance(leaf, Surface):
         from ..geom.nurbs import euclidean_ctlpts, pad3
+        p = pad3(euclidean_ctlpts(leaf.ptype, leaf.ctlpts)).reshape(-1, 3)
+    elif isinstance(leaf, PolyObj):
+        p = np.asarray(leaf.verts, dtype=np.float64).reshape(-1, 3)
+    else:
+        return None
+    p = p[np.all(np.isfinite(p), axis=1)]
+    return np.stack([p.min(axis=0), p.max(axis=0)]) if len(p) else None
+
+
+def leaf_triangles(leaf: object, resolution: int, matrix: np.ndarray | None = None,
+                   flatness: float | None = None) -> tuple[np.ndarray, bool, np.ndarray]:
+    """Opaque triangles of one scene leaf in its own space: polygon objects by fans,
+    surfaces tessellated at ``resolution`` (finer where they bend, to stray about
+    ``flatness`` at most, and, given the view ``matrix``, along their contours);
+    curves, polylines and points occlude nothing.  Returns (tris (T, 3, 3), whether
+    they form a closed solid, the true surface point at each triangle's centre
+    (T, 3): a polygon's own centroid)."""
+    from ..model.geom import POLYGONS, PolyObj, Surface
+    if isinstance(leaf, Surface):
         from ..geom.tessellate import surface_facets
-        net = pad3(euclidean_ctlpts(leaf.ptype, leaf.ctlpts)).reshape(-1, 3)
-        size = float(np.linalg.norm(np.ptp(net, axis=0))) if len(net) else 0.0
         facing = None
         if matrix is not None:
             from .facing import view_facing
             facing = lambda p, n: view_facing(p, n, matrix)  # noqa: E731
         tris, mids, closed = surface_facets(leaf, max(int(resolution), 4),
-                                            _FLATNESS * size if size > 0 else None, facing,
-                                            _CONTOUR_REFINE)
+                                            flatness if flatness and flatness > 0 else None,
+                                            facing, _CONTOUR_REFINE)
         return tris, closed, mids
     if isinstance(leaf, PolyObj) and leaf.kind == POLYGONS and leaf.n_records:
         tris, _ = fan_triangles(leaf.verts, leaf.offsets, leaf.index)
@@ -952,10 +965,14 @@ def scene_occluders(value: object, matrix: np.ndarray, resolution: int = 20) -> 
     m = np.asarray(matrix, dtype=np.float64)
     keep_closed = not mirrors(m)
     tris, closed, leaves, dev = [], [], [], []
-    for k, (leaf, attrs) in enumerate(walk(value)):
-        if "illustrtnoprocess" in attrs:
-            continue
-        t, c, mids = leaf_triangles(leaf, resolution, m)
+    items = [(k, leaf) for k, (leaf, attrs) in enumerate(walk(value))
+             if "illustrtnoprocess" not in attrs]
+    # surfaces are tessellated to stray a share of the whole scene's size at most: the
+    # errors that matter are those seen in the drawing
+    boxes = [b for b in (_extent(leaf) for _, leaf in items) if b is not None]
+    size = float(np.linalg.norm(np.ptp(np.concatenate(boxes), axis=0))) if boxes else 0.0
+    for k, leaf in items:
+        t, c, mids = leaf_triangles(leaf, resolution, m, _FLATNESS * size)
         if len(t):
             tv = to_view(m, t.reshape(-1, 3)).reshape(-1, 3, 3)
             tris.append(tv)

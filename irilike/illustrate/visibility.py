@@ -95,7 +95,7 @@ def hidden_stage(ps: PolylineSet, value: Any, matrix: np.ndarray, styles: StyleT
                               behind=faced & far & solid,
                               line_obj=np.array([s.leaf for s in styles.styles] or [-1])[sub.obj],
                               tri_obj=occ.leaf, tri_dev=occ.deviation,
-                              edge_on=(sub.flags & FLAG_EDGEON) != 0)
+                              edge_on=(sub.flags & (FLAG_EDGEON | FLAG_SILHOUETTE)) != 0)
     pieces = apply_to_set(sub, vis)
     flags = np.where(vis.hidden, pieces.flags | FLAG_DTYPE(FLAG_HIDDEN), pieces.flags)
     pieces = pieces.with_flags(flags.astype(FLAG_DTYPE))
@@ -149,7 +149,8 @@ def rejoin(ps: PolylineSet, src: np.ndarray, mask: np.ndarray) -> tuple[Polyline
     jj = np.flatnonzero(j)
     a = ps.points[off[jj + 1] - 1] - ps.points[off[jj + 1] - 2]
     b = ps.points[off[jj + 1] + 1] - ps.points[off[jj + 1]]
-    j[jj] = np.einsum("ij,ij->i", a, b) > 0.5 * np.linalg.norm(a, axis=1) * np.linalg.norm(b, axis=1)
+    la, lb = np.linalg.norm(a, axis=1), np.linalg.norm(b, axis=1)
+    j[jj] = np.einsum("ij,ij->i", a, b) > 0.5 * la * lb
     if not j.any():
         return ps, src
     group = np.concatenate([[0], np.cumsum(~j)])          # new record of each old one

@@ -514,10 +514,10 @@ def test_isocurves_cut_at_contours_come_out_whole_where_their_state_holds():
     from irilike.model.geom import Surface
     ctl = np.zeros((2, 3, 3))
     ctl[:, :, 0] = [-1, 0, 1]
-    ctl[:, :, 2] = [0.6, -0.6, 0.6]
+    ctl[:, :, 2] = [2.0, -2.0, 2.0]
     ctl[0, :, 1], ctl[1, :, 1] = -1, 1
-    trough = Surface((3, 2), "E3", ctl)
-    view = rot_axis(1, 40.0) @ rot_axis(0, -60.0)
+    trough = Surface((3, 2), "E3", ctl)                 # a deep U: its arms hide each other
+    view = rot_axis(1, 40.0) @ rot_axis(0, -30.0)
     sc = IritList([_named(view), trough])
     opts = IllustrtOptions(isolines=(6, 6, 6), trim=0, hidden="thin")
     from irilike.illustrate.scene import build_scene
