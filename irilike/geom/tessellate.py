@@ -242,7 +242,10 @@ def surface_facets(srf: Surface, resolution: int, flatness: float | None = None,
     With ``facing`` (points, outward normals) -> signed values, the grid cells where
     it changes sign (those holding a contour of that view) are tessellated again
     ``refine`` times finer and added, so that the facets' outline follows the true
-    one closely (the coarse cells stay: no cracks open)."""
+    one closely (the coarse cells stay: no cracks open).  Along the open boundary a
+    thin triangle per edge reaches out to the true boundary curve at the edge's
+    middle, so that two surfaces meeting there leave no crack between their facets
+    however differently they are tessellated."""
     mesh = _surface_mesh(srf, resolution, flatness)
     verts, faces, flip = mesh.verts, mesh.faces, mesh.flip
     u1, v1, u2, v2, kept = mesh.centre
@@ -250,12 +253,49 @@ def surface_facets(srf: Surface, resolution: int, flatness: float | None = None,
                            nb.pad3(nb.surface_grid(srf, u2, v2)).reshape(-1, 3)])[kept]
     tris = verts[faces]
     closed = flip or _is_closed_mesh(faces)
+    caps = _boundary_caps(srf, mesh)
+    if len(caps):
+        tris = np.concatenate([tris, caps])
+        mids = np.concatenate([mids, caps.mean(axis=1)])
     if facing is not None and refine > 1:
         extra, extra_mids = _contour_cells(srf, mesh, facing, int(refine))
         if len(extra):
             tris = np.concatenate([tris, extra])
             mids = np.concatenate([mids, extra_mids])
     return tris, mids, closed
+
+
+def _boundary_caps(srf: Surface, mesh: _Mesh) -> np.ndarray:
+    """(C, 3, 3) triangles from each open boundary edge of the sample grid to the
+    surface point at the edge's middle parameter, wound like the facet beside them;
+    only where the boundary bulges out of its chord (where it bends inward the facet
+    already reaches past it)."""
+    u, v, P = mesh.u, mesh.v, mesh.grid
+    cu, cv = _boundary_closed(srf)
+    caps, sides = [], []
+    um, vm = 0.5 * (u[:-1] + u[1:]), 0.5 * (v[:-1] + v[1:])
+
+    def ev(uu: np.ndarray, vv: np.ndarray) -> np.ndarray:
+        return nb.pad3(nb.surface_eval(srf, uu, vv)).reshape(-1, 3)
+
+    def add(p: np.ndarray, q: np.ndarray, mid: np.ndarray, inner: np.ndarray) -> None:
+        # the cap runs q -> p -> mid; the facet beside it p -> q -> inner
+        caps.append(np.stack([q, p, mid], axis=1))
+        sides.append(np.stack([p, q, inner], axis=1))
+
+    if not cv:
+        add(P[0, :-1], P[0, 1:], ev(um, np.full(len(um), v[0])), P[1, 1:])
+        add(P[-1, 1:], P[-1, :-1], ev(um, np.full(len(um), v[-1])), P[-2, :-1])
+    if not cu:
+        add(P[1:, 0], P[:-1, 0], ev(np.full(len(vm), u[0]), vm), P[:-1, 1])
+        add(P[:-1, -1], P[1:, -1], ev(np.full(len(vm), u[-1]), vm), P[1:, -2])
+    if not caps:
+        return np.zeros((0, 3, 3))
+    c, f = np.concatenate(caps), np.concatenate(sides)
+    nc = np.cross(c[:, 1] - c[:, 0], c[:, 2] - c[:, 0])
+    nf = np.cross(f[:, 1] - f[:, 0], f[:, 2] - f[:, 0])
+    c = c[np.einsum("ij,ij->i", nc, nf) > 0]
+    return c[:, ::-1] if mesh.flip else c
 
 
 def _contour_cells(srf: Surface, mesh: _Mesh,

@@ -172,3 +172,32 @@ def test_facets_follow_bending_and_contours() -> None:
     extra = look[len(plain):]
     assert len(extra) > 0 and len(extra) % 32 == 0
     assert np.all(np.abs(extra[..., 2]).min(axis=1) < 0.2)          # all at the contours
+
+
+def test_open_boundaries_get_caps_out_to_the_true_curve() -> None:
+    # a flat quarter annulus, radii 0.5 and 1: its outer arc bulges out of its chords
+    # (capped), its inner arc into the facets (left alone)
+    w = np.sqrt(0.5)
+    arc = np.array([[1.0, 1.0, 0.0, 0.0], [w, w, w, 0.0], [1.0, 0.0, 1.0, 0.0]])
+    net = np.stack([arc * [1, 0.5, 0.5, 0.5], arc])                  # rows v = 0, v = 1
+    srf = Surface((3, 2), "P3", net)
+    tris, mids, closed = ts.surface_facets(srf, 8)
+    plain = ts.surface_triangles(srf, 8)
+    caps = tris[plain.n_records:]
+    assert not closed and len(caps) > 0
+    assert np.allclose(np.linalg.norm(caps[:, 2, :2], axis=1), 1.0)      # tips on the arc
+    n = np.cross(caps[:, 1] - caps[:, 0], caps[:, 2] - caps[:, 0])
+    base = tris[:plain.n_records]
+    nb_ = np.cross(base[:, 1] - base[:, 0], base[:, 2] - base[:, 0])
+    assert np.all(np.sign(n[:, 2]) == np.sign(nb_[0, 2]))               # wound alike
+    # just inside the true arc, between two grid points: only a cap covers it
+    tip = caps[0, 2]
+    probe = tip * (1 - 1e-4)
+
+    def covers(t: np.ndarray, p: np.ndarray) -> np.ndarray:
+        a, b, c = t[:, 0, :2], t[:, 1, :2], t[:, 2, :2]
+        d = lambda u, v, q: (v[:, 0] - u[:, 0]) * (q[1] - u[:, 1]) - (v[:, 1] - u[:, 1]) * (q[0] - u[:, 0])
+        s1, s2, s3 = d(a, b, p), d(b, c, p), d(c, a, p)
+        return ((s1 >= 0) & (s2 >= 0) & (s3 >= 0)) | ((s1 <= 0) & (s2 <= 0) & (s3 <= 0))
+
+    assert not covers(base, probe[:2]).any() and covers(caps, probe[:2]).any()

@@ -62,7 +62,7 @@ def _arc(points: np.ndarray, offsets: np.ndarray) -> np.ndarray:
 
 # (view angles about z then x, least agreement, most wrongly hidden); measured: 99.60 %
 # and 0.26 % from above at a slant, 99.46 % and 0.75 % exactly from the side, where the
-# patches' seams lie on the contour (edge-on isocurves); six more views gave 98.4-99.8 %
+# patches' seams lie on the contour (edge-on isocurves); six more views gave 99.0-99.8 %
 VIEWS = [((-35.0, -62.0), 0.995, 0.004), ((0.0, -90.0), 0.993, 0.01)]
 
 
