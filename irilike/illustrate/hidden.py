@@ -468,12 +468,14 @@ def _sagitta(pts: np.ndarray, seg_start: np.ndarray, seg_rec: np.ndarray, real: 
 
 
 # --------------------------------------------------------------------------- folds
-def _facet_size(tris: np.ndarray) -> float:
+def _longest_edges(tris: np.ndarray) -> np.ndarray:
+    """(T,) the longest edge of each triangle."""
+    return np.linalg.norm(tris - np.roll(tris, -1, axis=1), axis=2).max(axis=1)
+
+
+def _facet_size(longest: np.ndarray) -> float:
     """A typical occluder size: the median over triangles of the longest edge."""
-    if len(tris) == 0:
-        return 0.0
-    e = np.linalg.norm(tris - np.roll(tris, -1, axis=1), axis=2).max(axis=1)
-    e = e[np.isfinite(e)]
+    e = longest[np.isfinite(longest)]
     return float(np.median(e)) if len(e) else 0.0
 
 
@@ -757,12 +759,9 @@ def classify_visibility(points: np.ndarray, offsets: np.ndarray, tris: np.ndarra
                 if eo.shape != (len(off) - 1,):
                     raise ValueError(f"edge_on must be ({len(off) - 1},) bool, got {eo.shape}")
                 seg_along = eo[seg_rec]
-                t3 = tri[tr.ids]
                 # only facets of curved surfaces rise beside a chord cut inside the outline
                 dev_t = np.asarray(tri_dev, dtype=np.float64).reshape(-1)[tr.ids]
-                curved = dev_t > 1e-9 * scale
-                tri_size = np.where(curved, np.linalg.norm(t3 - np.roll(t3, -1, axis=1),
-                                                           axis=2).max(axis=1), 0.0)
+                tri_size = np.where(dev_t > 1e-9 * scale, _longest_edges(tri[tr.ids]), 0.0)
             rules = _PairRules(seg_tol, seg_cap, seg_side, seg_obj, seg_along, tri_ids, tri_tol,
                                tri_size)
             s, a, b = _hidden_intervals(pts, seg_start, real, seg_owner, tr, rules, eps_xy,
@@ -781,7 +780,8 @@ def classify_visibility(points: np.ndarray, offsets: np.ndarray, tris: np.ndarra
                                     np.concatenate([mb, np.ones(len(whole))]), eps_t)
             if fc is not None:
                 fs, fa, fb = _fold_fill(pts, off, seg_start, seg_rec, real, fc, ms, ma, mb,
-                                        _FOLD_REACH * _facet_size(tri), rec_obj)
+                                        _FOLD_REACH * _facet_size(_longest_edges(tri)),
+                                        rec_obj)
                 if len(fs):
                     ms, ma, mb = _merge(np.concatenate([ms, fs]), np.concatenate([ma, fa]),
                                         np.concatenate([mb, fb]), eps_t)
@@ -940,9 +940,6 @@ class Occluders:
     closed: np.ndarray     # (T,) bool: part of a closed solid
     leaf: np.ndarray       # (T,) position of the triangle's leaf in walk order
     deviation: np.ndarray  # (T,) distance of the true surface from the facet at its centre
-
-    def __len__(self) -> int:
-        return len(self.tris)
 
 
 def facet_deviation(tris: np.ndarray, mids: np.ndarray) -> np.ndarray:

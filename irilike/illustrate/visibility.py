@@ -82,18 +82,18 @@ def hidden_stage(ps: PolylineSet, value: Any, matrix: np.ndarray, styles: StyleT
     contour = (sub.flags & (FLAG_SILHOUETTE | FLAG_EDGEON)) != 0
     owner = mesh_edge_owner(sub.points, sub.offsets, tris)
     # isocurves of surfaces cut at their contours know which side of the surface they show
-    faced = np.array([s.faced for s in styles.styles] or [False])[sub.obj] & ~contour \
-        & ((sub.flags & FLAG_OFFSURFACE) == 0)
+    faced_obj = styles.array("faced", 0.0) > 0
+    faced = faced_obj[sub.obj] & ~contour & ((sub.flags & FLAG_OFFSURFACE) == 0)
     back = (sub.flags & FLAG_BACKFACE) != 0
     facing = np.where(faced, np.where(back, -1, 1), 0)
     # the far side of a closed surface is behind its near side, whatever the occluders say;
     # the sides follow the winding in view xy, which a mirroring view turns over
-    solid = np.array([s.closed_surface for s in styles.styles] or [False])[sub.obj]
+    solid = (styles.array("closed_surface", 0.0) > 0)[sub.obj]
     far = ~back if mirrors(matrix) else back
     vis = classify_visibility(sub.points, sub.offsets, tris, edge_owner=owner, closed=occ.closed,
                               contour=contour, facing=facing if faced.any() else None,
                               behind=faced & far & solid,
-                              line_obj=np.array([s.leaf for s in styles.styles] or [-1])[sub.obj],
+                              line_obj=styles.array("leaf", -1.0).astype(np.int64)[sub.obj],
                               tri_obj=occ.leaf, tri_dev=occ.deviation,
                               edge_on=(sub.flags & (FLAG_EDGEON | FLAG_SILHOUETTE)) != 0)
     pieces = apply_to_set(sub, vis)
@@ -101,7 +101,7 @@ def hidden_stage(ps: PolylineSet, value: Any, matrix: np.ndarray, styles: StyleT
     pieces = pieces.with_flags(flags.astype(FLAG_DTYPE))
     # polygonal solids are written edge by edge (as IRIT's poly3d-h does): which runs of
     # edges a boundary polyline holds depends on the face order, not on the drawing
-    poly = np.array([s.polygonal for s in styles.styles] or [False])
+    poly = styles.array("polygonal", 0.0) > 0
     pieces, from_rec = split_edges(pieces, poly[pieces.obj] & pieces.is_line())
     src = idx[vis.record][from_rec]
     hid = (pieces.flags & FLAG_HIDDEN) != 0
@@ -113,7 +113,6 @@ def hidden_stage(ps: PolylineSet, value: Any, matrix: np.ndarray, styles: StyleT
     src = src[~drop]
     # the cuts at contours were for classifying only: pieces of a surface's isocurve that
     # meet end to end in the same state become one polyline again
-    faced_obj = np.array([s.faced for s in styles.styles] or [False])
     pieces, src = rejoin(pieces, src,
                          faced_obj[pieces.obj] & ((pieces.flags & FLAG_OFFSURFACE) == 0))
     rest = np.flatnonzero(~work)

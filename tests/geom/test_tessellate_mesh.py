@@ -146,7 +146,9 @@ def test_orientation_of_closed_and_open_surfaces() -> None:
     n = ts.surface_normals(torus(), uv[:, 0], uv[:, 1]) * sign
     at = nb.pad3(nb.surface_eval(torus(), uv[:, 0], uv[:, 1]))
     assert np.allclose(at, p, atol=1e-9) and n[0, 0] > 0.99         # outward at the outer rim
-    assert m.normals is not None
+    corners = m.verts[m.index]
+    k = np.argmin(np.linalg.norm(corners - p, axis=1))
+    assert np.dot(m.normals[k], n[0]) > 0.99                          # the tessellation's too
     assert ts.surface_orientation(Surface((4, 4), "E3", np.random.default_rng(0).random((4, 4, 3)))) \
         == (False, 1)
 
