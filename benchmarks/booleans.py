@@ -38,7 +38,8 @@ def molecule(resolution: int, seed: int = 7) -> list:
 def main() -> None:
     import manifold3d as m3d
 
-    from irilike.geom import booleans as boo, polyops
+    from irilike.geom import booleans as boo
+    from irilike.geom import polyops
 
     ap = argparse.ArgumentParser()
     ap.add_argument("--resolution", type=int, default=32)

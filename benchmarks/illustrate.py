@@ -22,7 +22,6 @@ import time
 
 
 def torus_surface():
-    import numpy as np
     from irilike.geom.freeform import circle, surfrev
     from irilike.model.transform import rot_axis, transform, translate
     prof = circle([0.0, 0.0, 0.0], 0.22)
@@ -48,6 +47,7 @@ def one(n: int, out_dir: str) -> dict:
 def finder() -> int:
     """The grid crossing finder on uniform random segments (the issue's reference sizes)."""
     import numpy as np
+
     from irilike.illustrate.intersect import find_crossings
     rng = np.random.default_rng(0)
     for n, length in ((200_000, 0.005), (1_000_000, 0.00224)):

@@ -29,6 +29,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("-i", dest="interactive", action="store_true",
                    help="stay in the interactive shell after running the scripts")
     p.add_argument("--no-init", action="store_true", help="do not run stdlib/init.irs")
+    p.add_argument("--no-history", action="store_true",
+                   help="keep the shell's history in memory only (default file: ~/.irilike_history, "
+                        "or $IRILIKE_HISTORY; IRILIKE_HISTORY= turns it off too)")
     p.add_argument("--timeout", type=float, metavar="S",
                    help="stop a script that runs longer than S seconds")
     p.add_argument("--debug", action="store_true", help="show internal tracebacks")
@@ -107,7 +110,7 @@ def _run_source(interp, text: str, name: str, debug: bool, timeout: float | None
     try:
         with _Timeout(timeout):
             interp.run_text(text, name)
-    except ExitRequest as e:
+    except ExitRequest:
         raise
     except IritError as e:
         report_error(e, debug)
@@ -174,7 +177,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 return status
         if args.interactive or (not args.scripts and not args.exprs):
             from .repl.shell import run_repl
-            return run_repl(interp, debug=args.debug)
+            return run_repl(interp, debug=args.debug, history=not args.no_history)
     except ExitRequest as e:
         return e.status
     return 0

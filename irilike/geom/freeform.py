@@ -67,7 +67,7 @@ def ctlpts_array(points: Sequence[Any], arg: int | None = None) -> tuple[str, np
         if isinstance(p, CtlPt):
             types.append(p.ptype)
             raws.append(p.coords)
-        elif hasattr(p, "xyz") and len(getattr(p, "xyz")) == 3:
+        elif hasattr(p, "xyz") and len(p.xyz) == 3:
             types.append("E3")
             raws.append(p.xyz)
         else:

@@ -7,9 +7,8 @@ manifold3d's ear-clipping triangulator.
 """
 from __future__ import annotations
 
-from typing import Any, Sequence
-
 import math
+from typing import Any, Sequence
 
 import numpy as np
 
@@ -59,12 +58,32 @@ def internal_face_groups(obj: PolyObj) -> np.ndarray:
     # (internal edges may join triangles of different sources: coincident coplanar
     # faces of two operands make one face)
     r1, r2 = rec[sel][hit], rec[order][pos][hit]
+    # Only triangles that face the same way are one face: a sliver left where two
+    # nearly coincident cutters met (1e-12 apart) has a meaningless normal and
+    # would otherwise join faces that turn by 45 degrees or more.
+    nrm = newell_vectors(obj)
+    ln = np.linalg.norm(nrm, axis=1)
+    unit = nrm / np.where(ln > 0, ln, 1.0)[:, None]
+    flat = np.einsum("ij,ij->i", unit[r1], unit[r2]) > 1 - 1e-10
+    return component_labels(n, r1[flat], r2[flat])
+
+
+def component_labels(n: int, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Per node of a graph with edges (a[i], b[i]): the smallest node of its component.
+
+    Min-label propagation with pointer jumping: a few whole-array passes, no
+    Python loop per node or edge.
+    """
     label = np.arange(n, dtype=np.int64)
+    a = np.asarray(a, np.int64)
+    b = np.asarray(b, np.int64)
+    if len(a) == 0:
+        return label
     while True:
-        m = np.minimum(label[r1], label[r2])
+        m = np.minimum(label[a], label[b])
         new = label.copy()
-        np.minimum.at(new, label[r1], m)   # hook each root onto the smaller label
-        np.minimum.at(new, label[r2], m)
+        np.minimum.at(new, label[a], m)    # hook each root onto the smaller label
+        np.minimum.at(new, label[b], m)
         new = new[new]                      # jump: follow labels towards their roots
         while True:
             nn = new[new]
@@ -457,20 +476,84 @@ def weld_groups(obj: PolyObj, groups: np.ndarray | None, tol: float = 0.0) -> tu
     v = obj.verts + 0.0  # turns -0.0 into 0.0 so equal coordinates compare equal
     g = np.zeros(len(v), np.int64) if groups is None else np.asarray(groups, np.int64)
     if tol > 0 and len(v):
-        from scipy.sparse import coo_matrix
-        from scipy.sparse.csgraph import connected_components
-        from scipy.spatial import cKDTree
-
-        pairs = cKDTree(v).query_pairs(tol, output_type="ndarray")
-        pairs = pairs[g[pairs[:, 0]] == g[pairs[:, 1]]]
-        graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(v), len(v)))
-        _, label = connected_components(graph, directed=False)
-        _, rep = np.unique(label, return_index=True)
-        new_verts, new_groups, inverse = v[rep], g[rep], label  # labels are 0..k-1 already
+        a, b = close_pairs(v, tol)
+        keep = g[a] == g[b]
+        label = component_labels(len(v), a[keep], b[keep])
+        rep, inverse = np.unique(label, return_inverse=True)   # rep: the smallest vertex of each
+        new_verts, new_groups = v[rep], g[rep]
     else:
         new_verts, new_groups, inverse = _unique_rows(v, g)
     index = np.asarray(inverse).reshape(-1)[obj.index]
     return _drop_repeats(obj, new_verts, index), new_groups
+
+
+_MIX = np.array([0x9E3779B97F4A7C15, 0xC2B2AE3D27D4EB4F, 0x165667B19E3779F9], dtype=np.uint64)
+
+
+def _row_hash(rows: np.ndarray) -> np.ndarray:
+    """One uint64 per row of three int64 columns (wrapping multiply-xor)."""
+    r = rows.astype(np.uint64, copy=False) * _MIX
+    return r[:, 0] ^ r[:, 1] ^ r[:, 2]
+
+
+def _runs(keys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Sort order of ``keys`` and, per sorted position, whether it starts a run of equal keys."""
+    order = np.argsort(keys, kind="stable")
+    start = np.ones(len(keys), bool)
+    start[1:] = keys[order][1:] != keys[order][:-1]
+    return order, start
+
+
+def close_pairs(v: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray]:
+    """Pairs (a, b) of rows of ``v`` at most ``tol`` apart, each close pair at least once.
+
+    Equal rows are paired with one copy first (a hash of their bits); the
+    distinct points go into cells of side 4 tol: a point keys its own cell,
+    plus the neighbouring cell across every face it lies within ``tol`` of, so
+    any close pair shares the cell that holds one of them, and only points
+    sharing a cell key are compared.  Cells are keyed by a hash: a collision
+    only adds candidates that the distance test then drops.
+    """
+    v = np.ascontiguousarray(v, dtype=np.float64) + 0.0     # -0.0 and 0.0 hash alike
+    order, start = _runs(_row_hash(v.view(np.int64)))
+    rows = v[order]
+    start[1:] |= np.any(rows[1:] != rows[:-1], axis=1)   # a hash collision starts a run too
+    first = order[np.flatnonzero(start)]             # one original row per distinct point
+    run_first = first[np.cumsum(start) - 1]
+    dup = run_first != order
+    dup_a, dup_b = order[dup], run_first[dup]
+    u = v[first]
+    size = 4.0 * tol
+    rel = (u - u.min(axis=0)) / size
+    cell = np.floor(rel).astype(np.int64)
+    frac = rel - cell
+    near = np.stack([frac * size <= tol, (1.0 - frac) * size <= tol])   # near the low / high face
+    keys, owner, home = [_row_hash(cell)], [np.arange(len(u))], [np.ones(len(u), bool)]
+    for d in np.array(np.meshgrid([-1, 0, 1], [-1, 0, 1], [-1, 0, 1], indexing="ij")).reshape(3, -1).T:
+        if not d.any():
+            continue
+        ok = np.ones(len(u), bool)
+        for k in np.flatnonzero(d):
+            ok &= near[int(d[k] > 0), :, k]
+        idx = np.flatnonzero(ok)
+        if len(idx):
+            keys.append(_row_hash(cell[idx] + d))
+            owner.append(idx)
+            home.append(np.zeros(len(idx), bool))
+    kord, kstart = _runs(np.concatenate(keys))
+    ko, kh = np.concatenate(owner)[kord], np.concatenate(home)[kord]
+    gstart = np.flatnonzero(kstart)
+    gid = np.cumsum(kstart) - 1
+    gsize = np.diff(np.concatenate([gstart, [len(ko)]]))
+    # Every home row against every row of its cell.
+    hrow = np.flatnonzero(kh & (gsize[gid] > 1))
+    cnt = gsize[gid[hrow]]
+    offs = np.concatenate([[0], np.cumsum(cnt)[:-1]])
+    pb = np.repeat(gstart[gid[hrow]] - offs, cnt) + np.arange(int(cnt.sum()))
+    a, b = ko[np.repeat(hrow, cnt)], ko[pb]
+    diff = u[a] - u[b]
+    close = (a != b) & (np.einsum("ij,ij->i", diff, diff) <= tol * tol)
+    return np.concatenate([dup_a, first[a[close]]]), np.concatenate([dup_b, first[b[close]]])
 
 
 def _unique_rows(v: np.ndarray, g: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -560,7 +643,7 @@ def cap_planar_holes(obj: PolyObj, rel_tol: float = 1e-6,
         loops.append(vid[::-1])  # walked against the surface's edges: consistent orientation
     if not loops:
         return obj
-    caps = PolyObj(POLYGONS, w.verts, np.concatenate([[0], np.cumsum([len(l) for l in loops])]),
+    caps = PolyObj(POLYGONS, w.verts, np.concatenate([[0], np.cumsum([len(loop) for loop in loops])]),
                    np.concatenate(loops))
     out = merge([w, caps], keep_source=True, track=False)
     out.copy_attrs_from(obj)

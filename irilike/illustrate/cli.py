@@ -12,7 +12,7 @@ from typing import Any, Callable
 
 from ..lang.errors import IritError
 from ..model.values import IritList
-from .options import (UsageError, describe, parse_illustrt, parse_irit2ps, split_flags)
+from .options import UsageError, describe, parse_illustrt, parse_irit2ps, split_flags
 
 USAGE_ILLUSTRT = ("usage: irilike illustrt [-I u[:v]] [-f opt n|tol] [-s] [-M] [-P] [-p] [-O] "
                   "[-l tau] [-a] [-t delta] [-o out] [-Z samez] [-m] [-z] "

@@ -91,7 +91,8 @@ def layout(st: Styled, tubular: np.ndarray, state_always: bool) -> Layout:
     inner_r = np.flatnonzero(tub & is_path)
     inner_state_pos = start[inner_r] + need[inner_r] + counts[inner_r]
     ti = np.repeat(inner_r, counts[inner_r])
-    tk = np.arange(int(counts[inner_r].sum())) - np.repeat(np.cumsum(counts[inner_r]) - counts[inner_r], counts[inner_r])
+    first_k = np.cumsum(counts[inner_r]) - counts[inner_r]
+    tk = np.arange(int(counts[inner_r].sum())) - np.repeat(first_k, counts[inner_r])
     path_pt = np.concatenate([ppt, ps.offsets[:-1][ti] + tk])
     path_rec = np.concatenate([pr, ti])
     path_pos = np.concatenate([ppos, start[ti] + need[ti] + counts[ti] + 1 + tk])

@@ -14,8 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .intersect import find_crossings
-from .polylines import (FLAG_DTYPE, FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet, arc_lengths_2d,
-                        concat)
+from .polylines import FLAG_DTYPE, FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet, arc_lengths_2d, concat
 
 _T_EPS = 1e-9      # a crossing this close to a segment end is at a vertex
 _MIN_PIECE = 1e-9  # pieces shorter than this (projected) are dropped

@@ -46,8 +46,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .polylines import (FLAG_DTYPE, FLAG_FILL, FLAG_NOPROCESS, FLAG_TRIM_END, FLAG_TRIM_START,
-                        PolylineSet, concat)
+from .polylines import FLAG_DTYPE, FLAG_FILL, FLAG_NOPROCESS, FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet, concat
 
 #: default depth tolerance as a fraction of the scene's z extent
 DEFAULT_TOL_FRACTION = 0.005

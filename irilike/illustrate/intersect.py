@@ -108,7 +108,8 @@ def find_crossings(a: np.ndarray, b: np.ndarray, cell: float | None = None,
         res = _pairs_of_entries(ent[e0:e1], cnt[ent[e0:e1]], key, seg, geo, c0, c1, gx,
                                 origin, h, chained, (ylo32, yhi32))
         if res is not None:
-            out_i.append(res[0]); out_j.append(res[1]); out_ti.append(res[2]); out_tj.append(res[3])
+            for out, part in zip((out_i, out_j, out_ti, out_tj), res):
+                out.append(part)
     if not out_i:
         return empty
     return (np.concatenate(out_i), np.concatenate(out_j), np.concatenate(out_ti),

@@ -20,8 +20,7 @@ from ..model.geom import POINTS, POLYGONS, POLYLINES, PolyObj
 from ..model.recattrs import RecordAttrs
 from ..model.values import Matrix
 from .pipeline import Drawing
-from .polylines import (FLAG_FILL, FLAG_HIDDEN, FLAG_POINT, FLAG_SILHOUETTE, FLAG_TRIM_END,
-                        FLAG_TRIM_START)
+from .polylines import FLAG_FILL, FLAG_HIDDEN, FLAG_POINT, FLAG_SILHOUETTE, FLAG_TRIM_END, FLAG_TRIM_START
 
 # attributes consumed by illustrt itself: not passed on to irit2ps
 _CONSUMED = {"illustrtshadebg", "speedwave", "heatwave", "illustrtnoprocess", "speed", "halo",

@@ -210,7 +210,8 @@ def _parse(prog: str, argv: list[str], table: dict, opts: Any) -> list[str]:
         elif kind in ("nonneg", "pos", "num"):
             v = _num(prog, letter, need(1, letter)[0])
             if (kind == "nonneg" and v < 0) or (kind == "pos" and v <= 0):
-                raise UsageError(f"{prog}: -{letter} expects a {'positive' if kind == 'pos' else 'non-negative'} number")
+                sign = "positive" if kind == "pos" else "non-negative"
+                raise UsageError(f"{prog}: -{letter} expects a {sign} number")
             if kind == "num" and v == 0:
                 raise UsageError(f"{prog}: -{letter} expects a non-zero width")
             setattr(opts, name, v)
@@ -314,9 +315,11 @@ _LIST_IRIT2PS = [
     ("-F opt n", "surface polygonization (accepted for IRIT's scripts, not used)", lambda o: ""),
     ("-M", "draw control meshes", lambda o: _onoff(o.draw_mesh)),
     ("-W width", "line width (negative: a factor of the default 0.004)", lambda o: f"{o.width:g}"),
-    ("-w len width", "widen trimmed ends over len to width", lambda o: " ".join(f"{v:g}" for v in o.widen) if o.widen else "off"),
+    ("-w len width", "widen trimmed ends over len to width",
+     lambda o: " ".join(f"{v:g}" for v in o.widen) if o.widen else "off"),
     ("-b r g b", "background colour (0..255)", lambda o: " ".join(map(str, o.background)) if o.background else "none"),
-    ("-B x1 y1 x2 y2", "clip box, in view coordinates", lambda o: " ".join(f"{v:g}" for v in o.clip) if o.clip else "none"),
+    ("-B x1 y1 x2 y2", "clip box, in view coordinates",
+     lambda o: " ".join(f"{v:g}" for v in o.clip) if o.clip else "none"),
     ("-c", "colour output", lambda o: _onoff(o.color)),
     ("-i", "draw internal edges", lambda o: _onoff(o.show_internal)),
     ("-d [zmin zmax]", "depth cue of the line width", lambda o: _onoff(o.depth_width)),

@@ -29,7 +29,6 @@ from .styletable import StyleTable
 from .view import scene_matrix
 from .visibility import HiddenStats, hidden_stage, mode_array, resolve_styles
 
-
 OUTPUT_DECIMALS = 7
 
 

@@ -8,9 +8,10 @@ Record order is drawing order.  Optional ``ends`` (M, 2): for a record that is a
 part of a longer haloed polyline (cut by splitting, sorting or visibility), the
 projected arc length from its first point back to that polyline's start and from
 its last point on to its end, so trimmed-end cues (-w) are measured along the
-whole trimmed polyline; None means zeros (each record is a whole polyline).  ``FLAG_HIDDEN`` and ``FLAG_SILHOUETTE`` only
-choose a style; they do not change how a record is processed (except that
-silhouettes are classified as contours by the hidden-line stage).  Stages never modify a set in place.
+whole trimmed polyline; None means zeros (each record is a whole polyline).
+``FLAG_HIDDEN`` and ``FLAG_SILHOUETTE`` only choose a style; they do not change
+how a record is processed (except that silhouettes are classified as contours by
+the hidden-line stage).  Stages never modify a set in place.
 """
 from __future__ import annotations
 

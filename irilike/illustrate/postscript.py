@@ -9,13 +9,13 @@ reaches the file.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 import time
+from collections.abc import Callable
 
 import numpy as np
 
-from .output import write_output
 from .emit import assemble_lines, drawn_extent, fmt_rows, layout, row_matrix, text_matrix
+from .output import write_output
 from .style import Styled
 
 _PROCS = """/m {moveto} bind def

@@ -19,9 +19,21 @@ from ..model.recattrs import column_or_dicts
 from ..model.values import CtlPt, IritList, Matrix, Point, Vector, ptype_dim, ptype_rational, walk
 from .decorations import object_decorations
 from .options import IllustrtOptions
-from .polylines import (FLAG_BACKFACE, FLAG_DTYPE, FLAG_EDGEON, FLAG_FILL, FLAG_HIDDEN,
-                        FLAG_NOPROCESS, FLAG_OFFSURFACE, FLAG_POINT, FLAG_SILHOUETTE,
-                        FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet, concat)
+from .polylines import (
+    FLAG_BACKFACE,
+    FLAG_DTYPE,
+    FLAG_EDGEON,
+    FLAG_FILL,
+    FLAG_HIDDEN,
+    FLAG_NOPROCESS,
+    FLAG_OFFSURFACE,
+    FLAG_POINT,
+    FLAG_SILHOUETTE,
+    FLAG_TRIM_END,
+    FLAG_TRIM_START,
+    PolylineSet,
+    concat,
+)
 from .styletable import ObjStyle, StyleTable, style_from_attrs
 from .view import to_view
 

@@ -10,9 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .polylines import (FLAG_DTYPE, FLAG_FILL, FLAG_POINT, FLAG_TRIM_END, FLAG_TRIM_START,
-                        PolylineSet, arc_lengths_2d)
-
+from .polylines import FLAG_DTYPE, FLAG_FILL, FLAG_POINT, FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet, arc_lengths_2d
 
 # How far (projected arc length, view units: the page is 2 wide) a sorted piece keeps
 # the mark of the trimmed end it belongs to: -w ramps longer than this are cut here.
@@ -44,10 +42,8 @@ def split_long(ps: PolylineSet, tau: float) -> PolylineSet:
 
 def sort_by_depth(ps: PolylineSet) -> PolylineSet:
     """Pieces and points ordered by middle z, farthest first; fills keep their place first."""
-    is_line = ps.is_line()
     starts = ps.segment_starts()
     srec = ps.segment_records()
-    counts = ps.counts()
     # every piece keeps its record's trim flags; the arc length from a run of pieces
     # to its record's ends goes into the new records' end offsets (see polylines)
     sflags = ps.flags[srec]
@@ -55,7 +51,7 @@ def sort_by_depth(ps: PolylineSet) -> PolylineSet:
     prec = np.flatnonzero(ps.flags & FLAG_POINT)
     zpt = ps.points[ps.offsets[:-1][prec], 2] if len(prec) else np.zeros(0)
     frec = np.flatnonzero(ps.flags & FLAG_FILL)
-    ns, npt = len(starts), len(prec)
+    ns = len(starts)
     z = np.concatenate([zseg, zpt])
     order = np.argsort(z, kind="stable")
     is_seg = order < ns

@@ -4,11 +4,10 @@ View units throughout; the root group flips y so larger y is up, as on the page.
 """
 from __future__ import annotations
 
-
 import numpy as np
 
-from .output import write_output
 from .emit import drawn_extent, fmt_rows, layout
+from .output import write_output
 from .style import MODE_FILL, MODE_SEGMENTS, Styled
 
 

@@ -23,9 +23,22 @@ from typing import Any
 import numpy as np
 
 from .hidden import apply_to_set, classify_visibility, mesh_edge_owner, scene_occluders
-from .polylines import (FLAG_BACKFACE, FLAG_DTYPE, FLAG_EDGEON, FLAG_FILL, FLAG_HIDDEN,
-                        FLAG_NOPROCESS, FLAG_OFFSURFACE, FLAG_POINT, FLAG_SILHOUETTE,
-                        FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet, arc_lengths_2d, concat)
+from .polylines import (
+    FLAG_BACKFACE,
+    FLAG_DTYPE,
+    FLAG_EDGEON,
+    FLAG_FILL,
+    FLAG_HIDDEN,
+    FLAG_NOPROCESS,
+    FLAG_OFFSURFACE,
+    FLAG_POINT,
+    FLAG_SILHOUETTE,
+    FLAG_TRIM_END,
+    FLAG_TRIM_START,
+    PolylineSet,
+    arc_lengths_2d,
+    concat,
+)
 from .styletable import HIDDEN_MODES, StyleTable
 from .view import mirrors
 

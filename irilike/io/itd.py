@@ -39,8 +39,7 @@ from irilike.io.itd_numbers import fast_decimals, fixed_rows, words_view
 from irilike.lang.errors import IritError
 from irilike.model.geom import POINTS, POLYGONS, POLYLINES, Curve, PolyObj, Surface
 from irilike.model.recattrs import RecordAttrs
-from irilike.model.values import (PTYPES, CtlPt, IObj, IritList, Matrix, Plane, Point, Vector,
-                                  ptype_width)
+from irilike.model.values import PTYPES, CtlPt, IObj, IritList, Matrix, Plane, Point, Vector, ptype_width
 
 __all__ = ["load_itd", "loads_itd", "read_bytes_itd", "save_itd", "dumps_itd", "dumps_bytes_itd",
            "format_numbers"]

@@ -86,6 +86,27 @@ _F1 = _ZEROS & ~_V1
 _C76 = _U(0x7676767676767676)  # d + 0x76 sets a byte's high bit when d >= 10
 
 
+def _lowest_flag_byte_frexp(z: np.ndarray) -> np.ndarray:
+    """Per word of byte flags (0x80 bits): the lowest flagged byte, 8 when none.
+
+    numpy < 2.0 has no popcount: the lowest set bit, a power of two, converts to
+    a float exactly, and its exponent is the bit's position.
+    """
+    with np.errstate(over="ignore"):
+        low = z & (~z + _U(1))
+    e = np.frexp(low.astype(np.float64))[1].astype(np.int64) - 1
+    return np.where(z == 0, 8, e >> 3)
+
+
+def _lowest_flag_byte_popcount(z: np.ndarray) -> np.ndarray:
+    """As :func:`_lowest_flag_byte_frexp`: the bits below the lowest flag, counted."""
+    with np.errstate(over="ignore"):
+        return (np.bitwise_count((z - _U(1)) & ~z) >> 3).astype(np.int64)
+
+
+_lowest_flag_byte = _lowest_flag_byte_popcount if hasattr(np, "bitwise_count") else _lowest_flag_byte_frexp
+
+
 def _chunk(words: np.ndarray, starts: np.ndarray, lens: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """fast_decimals on one cache-sized batch of tokens."""
     s = starts.astype(np.int64, copy=False)
@@ -96,7 +117,7 @@ def _chunk(words: np.ndarray, starts: np.ndarray, lens: np.ndarray) -> tuple[np.
         # its flag count 8 k + 7 (64 when there is none: k = 8)
         x = g ^ _DOTS
         z = (x - _ONES) & ~x & _HIGH
-        dc = (np.bitwise_count((z - _U(1)) & ~z) >> 3).astype(np.int64)
+        dc = _lowest_flag_byte(z)
     dot = np.minimum(dc, L)  # no point (or one past the token): a virtual point at its end
     fd = L - dot  # fraction digits plus one (0 without a point)
     ok = (dot <= 7) & (fd <= 9)

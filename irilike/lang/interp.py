@@ -18,7 +18,7 @@ from . import operators as ops
 from .builtins import REGISTRY, Builtin, type_name
 from .errors import ExitRequest, Interrupt, IritError, Source, Span
 from .parser import parse
-from .state import Cell, State
+from .state import State
 
 Code = Callable[[list], Any]
 
@@ -83,11 +83,11 @@ def _guarded(fn: Callable[..., Any], span: Span, *args: Any) -> Any:
     try:
         r = fn(*args)
     except IritError as e:
-        raise _located(e, span)
+        raise _located(e, span) from None
     except (ExitRequest, Interrupt, RecursionError):
         raise
     except Exception as e:
-        raise _internal(e, span)
+        raise _internal(e, span) from e
     if type(r) is float and r - r != 0.0:
         raise IritError("number overflow: the result is not a finite number", span)
     return r
@@ -199,7 +199,8 @@ class Compiler:
         # dispatch on the operator (it is the interpreter's hottest code).
         if op == "+":
             def code(f: list) -> Any:
-                a = left(f); b = right(f)
+                a = left(f)
+                b = right(f)
                 if type(a) is float and type(b) is float:
                     r = a + b
                     if r - r == 0.0:  # finite (inf - inf and nan - nan are nan)
@@ -208,7 +209,8 @@ class Compiler:
                 return generic(a, b)
         elif op == "-":
             def code(f: list) -> Any:
-                a = left(f); b = right(f)
+                a = left(f)
+                b = right(f)
                 if type(a) is float and type(b) is float:
                     r = a - b
                     if r - r == 0.0:  # finite (inf - inf and nan - nan are nan)
@@ -217,7 +219,8 @@ class Compiler:
                 return generic(a, b)
         elif op == "*":
             def code(f: list) -> Any:
-                a = left(f); b = right(f)
+                a = left(f)
+                b = right(f)
                 if type(a) is float and type(b) is float:
                     r = a * b
                     if r - r == 0.0:  # finite (inf - inf and nan - nan are nan)
@@ -226,7 +229,8 @@ class Compiler:
                 return generic(a, b)
         elif op == "/":
             def code(f: list) -> Any:
-                a = left(f); b = right(f)
+                a = left(f)
+                b = right(f)
                 if type(a) is float and type(b) is float:
                     if b == 0.0:
                         raise IritError("division by zero", span)
@@ -237,7 +241,8 @@ class Compiler:
                 return generic(a, b)
         elif op == "^":
             def code(f: list) -> Any:
-                a = left(f); b = right(f)
+                a = left(f)
+                b = right(f)
                 if type(a) is float and type(b) is float:
                     try:
                         r = math.pow(a, b)
@@ -249,7 +254,8 @@ class Compiler:
             want = op == "=="
 
             def code(f: list) -> Any:
-                a = left(f); b = right(f)
+                a = left(f)
+                b = right(f)
                 if type(a) is float and type(b) is float:
                     return 1.0 if (a == b) == want else 0.0
                 return 1.0 if _equal(a, b) == want else 0.0
@@ -258,7 +264,8 @@ class Compiler:
                    "<=": lambda a, b: a <= b, ">=": lambda a, b: a >= b}[op]
 
             def code(f: list) -> Any:
-                a = left(f); b = right(f)
+                a = left(f)
+                b = right(f)
                 if (type(a) is float and type(b) is float) or (type(a) is str and type(b) is str):
                     return 1.0 if cmp(a, b) else 0.0
                 raise IritError(f"'{op}' is not defined for {type_name(a)} {op} {type_name(b)}", span)
@@ -400,7 +407,7 @@ class Compiler:
             except MemoryError:
                 raise IritError(f"{name}: out of memory", span) from None
             except Exception as e:
-                raise _internal(e, span)
+                raise _internal(e, span) from e
             t = type(r)
             if t is float:
                 if r - r == 0.0:

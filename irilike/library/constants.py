@@ -7,7 +7,7 @@ import numpy as np
 
 from ..lang.state import State
 from ..model.geom import PolyObj
-from ..model.values import IritList, Matrix
+from ..model.values import Matrix
 
 # IRIT's object type numbers, as thisobj() returns them.
 TYPE_CONSTANTS = {

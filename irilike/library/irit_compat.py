@@ -55,7 +55,6 @@ def _polylines(pts: np.ndarray, offs: np.ndarray) -> PolyObj:
     _, vid = np.unique(np.round(pts / (1e-6 * size)), axis=0, return_inverse=True)
     vid = vid.reshape(-1)
     counts = np.diff(offs)
-    rec = np.repeat(np.arange(len(counts)), counts)
     last = np.zeros(len(pts), bool)
     last[offs[1:][counts > 0] - 1] = True
     a, b = vid[:-1][~last[:-1]], vid[1:][~last[:-1]]
@@ -115,7 +114,8 @@ def _silhouette(st: Any, obj: Any, view: Vector, eps: float) -> Any:
          P("frame", (float, Vector, Curve), 0.0), P("refine", NUM, 0.0), group="freeform",
          help="swpsclsrf(cross, axis, scale, frame, refine): sweeps the cross-section along the "
               "axis like sweepsrf, scaling it by scale, a number or a curve whose domain follows "
-              "the axis (a scalar curve gives the scale, an E2 curve its Y coordinate). frame is OFF, a vector or a curve as in sweepsrf; refine adds "
+              "the axis (a scalar curve gives the scale, an E2 curve its Y coordinate). frame is OFF, "
+              "a vector or a curve as in sweepsrf; refine adds "
               "that many knots to the axis first so a varying scale is followed closely.")
 def _swpsclsrf(st: Any, cross: Curve, axis: Curve, scale: Any, frame: Any, refine: float) -> Surface:
     frame = sweep_frame(frame, "swpsclsrf", 3)

@@ -8,7 +8,8 @@ from typing import Any, Callable
 import numpy as np
 
 from ..geom import booleans as boo
-from ..geom import polyops, primitives as prim
+from ..geom import polyops
+from ..geom import primitives as prim
 from ..lang import operators as ops
 from ..lang.builtins import ANY, NUM, P, builtin, type_name
 from ..lang.errors import IritError

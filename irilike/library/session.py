@@ -2,8 +2,8 @@
 from __future__ import annotations
 
 import os
-import textwrap
 import sys
+import textwrap
 import time as _time
 from typing import Any
 
@@ -227,7 +227,7 @@ def _iritstate(st, name: str, value: Any) -> Any:
 @builtin("varlist", group="misc",
          help="varlist(): list the variables of the session with their types.")
 def _varlist(st) -> None:
-    for key, c in sorted(st.cells.items()):
+    for _key, c in sorted(st.cells.items()):
         if c.value is None or c.const:
             continue
         st.out.write(f"{c.name:<20} {format_value(c.value).splitlines()[0]}\n")

@@ -9,10 +9,9 @@ import pkgutil
 from typing import Any
 
 from ..lang import ast
-from ..lang.errors import IritError
 from ..lang.interp import Interpreter
 from ..lang.state import State
-from ..model.values import UNDEF, IritList, Matrix
+from ..model.values import UNDEF
 from . import constants
 
 _LOADED = False

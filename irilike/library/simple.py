@@ -11,9 +11,9 @@ from ..lang.builtins import ANY, NUM, P, also_accept, builtin, type_name
 from ..lang.errors import IritError
 from ..lang.limits import check_list
 from ..model import transform as tf
-from .files import nonfinite_leaf
 from ..model.geom import Curve, PolyObj, Surface
 from ..model.values import CtlPt, IObj, IritList, Matrix, Plane, Point, Vector, copy_value, walk
+from .files import nonfinite_leaf
 
 # IRIT takes points and vectors for one another in built-in arguments.
 also_accept(Point, Vector)

@@ -8,7 +8,7 @@ are never modified in place: algorithms build new arrays, so copying an object
 """
 from __future__ import annotations
 
-from typing import Any, Iterator
+from typing import Any, Iterator, Self
 
 import numpy as np
 
@@ -71,7 +71,7 @@ class IObj:
         self.name = other.name
 
     # copying --------------------------------------------------------------
-    def copy(self) -> "IObj":
+    def copy(self) -> Self:
         """A copy sharing the (immutable) arrays, with its own attribute table."""
         new = object.__new__(type(self))
         for cls in type(self).__mro__:

@@ -12,6 +12,14 @@ from ..lang.parser import is_complete
 
 KEYWORDS = ("function", "procedure", "for", "if", "while", "return", "include", "free", "exit")
 HISTORY = os.path.join(os.path.expanduser("~"), ".irilike_history")
+
+
+def history_path() -> str | None:
+    """Where the shell keeps its history: $IRILIKE_HISTORY if set (empty: nowhere), else HISTORY."""
+    env = os.environ.get("IRILIKE_HISTORY")
+    if env is None:
+        return HISTORY
+    return os.path.expanduser(env) if env.strip() else None
 BANNER = "irilike {version}: an IRIT-style modeling shell. help(\"\") lists the built-ins; exit(); or Ctrl-D leaves."
 
 
@@ -81,6 +89,7 @@ def make_session(interp, input=None, output=None, history: bool = True):
     from prompt_toolkit.key_binding import KeyBindings
     from prompt_toolkit.layout.processors import HighlightMatchingBracketProcessor
     from prompt_toolkit.lexers import PygmentsLexer
+
     from .lexer import make_lexer
 
     kb = KeyBindings()
@@ -96,9 +105,10 @@ def make_session(interp, input=None, output=None, history: bool = True):
             buf.insert_text("\n")
 
     hist = _bounded(InMemoryHistory)()
-    if history:
+    path = history_path() if history else None
+    if path is not None:
         try:
-            hist = _bounded(FileHistory)(HISTORY)
+            hist = _bounded(FileHistory)(path)
         except OSError:
             pass
     lexer = PygmentsLexer(make_lexer([b.name for b in REGISTRY.values()]))

@@ -3,6 +3,8 @@ must not bring its triangulation diagonals into the next result."""
 from __future__ import annotations
 
 import numpy as np
+from hypothesis import example, given, settings
+from hypothesis import strategies as st
 
 from irilike.geom import booleans as boo
 from irilike.geom import polyops
@@ -58,13 +60,12 @@ def test_face_groups_without_internal_marks_are_singletons():
     assert np.array_equal(polyops.internal_face_groups(box), np.arange(6))
 
 
-from hypothesis import given, settings
-from hypothesis import strategies as st
-
 
 @settings(max_examples=25, deadline=None)
 @given(st.lists(st.tuples(st.floats(-0.8, 0.6), st.floats(-0.8, 0.6), st.floats(-0.8, 0.6),
                           st.floats(0.2, 0.9)), min_size=2, max_size=3))
+# two cutters 1e-12 apart leave slivers whose normals point anywhere (manifold3d 4.0)
+@example([(0, 0, 1e-12, 0.5), (0, 0, 0, 0.5)])
 def test_face_groups_of_chained_results_are_flat(cuts):
     r = prim.box((-1, -1, -1), 2, 2, 2)
     for x, y, z, s in cuts:

@@ -2,13 +2,12 @@
 from __future__ import annotations
 
 import numpy as np
+from tests.compat.compat_helpers import run_vars
 
 from irilike.geom import booleans as boo
 from irilike.geom import polyops
 from irilike.geom import primitives as prim
 from irilike.model.geom import POLYGONS, POLYLINES
-
-from tests.compat.compat_helpers import run_vars
 
 
 def test_sphere_box_curve_is_one_closed_circle():

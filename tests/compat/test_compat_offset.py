@@ -5,12 +5,11 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from tests.compat.compat_helpers import run_vars
 
 from irilike.geom import polyoffset, polyops
 from irilike.geom import primitives as prim
 from irilike.lang.errors import IritError
-
-from tests.compat.compat_helpers import run_vars
 
 LETTER_I = ("poly(list(vector(0, 0, 0), vector(0.3, 0, 0), vector(0.3, 0.1, 0), vector(0.2, 0.1, 0), "
             "vector(0.2, 0.5, 0), vector(0.3, 0.5, 0), vector(0.3, 0.6, 0), vector(0, 0.6, 0), "

@@ -3,13 +3,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from tests.compat.compat_helpers import run_vars
 
 from irilike.geom import booleans as boo
 from irilike.geom import polyops
 from irilike.geom import primitives as prim
 from irilike.lang.errors import IritError
-
-from tests.compat.compat_helpers import run_vars
 
 
 def test_uncapped_cylinder_through_a_box_acts_as_the_solid_cylinder():

@@ -5,13 +5,12 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from tests.compat.compat_helpers import run_vars
 
 from irilike.geom import planeclip as pc
 from irilike.geom import primitives as prim
 from irilike.lang.errors import IritError
 from irilike.model.geom import PolyObj
-
-from tests.compat.compat_helpers import run_vars
 
 
 def test_box_against_a_middle_plane():

@@ -7,11 +7,10 @@ import sys
 import time
 
 import numpy as np
+from tests.compat.compat_helpers import run_vars
 
 from irilike.io.itd import load_itd
 from irilike.model.geom import POLYGONS, POLYLINES, Surface
-
-from tests.compat.compat_helpers import run_vars
 
 SCRIPT = r"""
 save_mat = view_mat;

@@ -3,11 +3,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from tests.compat.compat_helpers import run_vars
 
 from irilike.lang.errors import IritError
 from irilike.model.geom import POLYLINES
-
-from tests.compat.compat_helpers import run_vars
 
 
 def test_sphere_surface_seen_from_above_is_the_equator():

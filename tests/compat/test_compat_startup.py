@@ -2,11 +2,10 @@
 from __future__ import annotations
 
 import numpy as np
+from tests.compat.compat_helpers import run_vars
 
 from irilike.geom import nurbs as nb
 from irilike.model.geom import POLYGONS, POLYLINES, Curve, Surface
-
-from tests.compat.compat_helpers import run_vars
 
 
 def _grid(srf, n=9):

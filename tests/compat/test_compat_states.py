@@ -7,7 +7,7 @@ from tests.compat.compat_helpers import run_vars
 def test_unmodelled_state_warns_once_and_returns_old_value():
     out, v = run_vars('a = iritstate("PrimType", 1); b = iritstate("PrimType", 0);'
                       'c = iritstate("Coplanar", true); d = iritstate("BspProdMethod", 0);', "a", "b")
-    lines = [l for l in out.splitlines() if l.startswith("warning:")]
+    lines = [ln for ln in out.splitlines() if ln.startswith("warning:")]
     assert len(lines) == 3
     assert "'PrimType' is accepted but not modelled: primitives stay polygonal" in lines[0]
     assert v["b"] == 1.0

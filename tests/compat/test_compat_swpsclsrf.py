@@ -3,11 +3,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from tests.compat.compat_helpers import run_vars
 
 from irilike.geom import nurbs as nb
 from irilike.lang.errors import IritError
-
-from tests.compat.compat_helpers import run_vars
 
 AXIS = "cbspline(3, list(ctlpt(E3, 0, 0, 0), ctlpt(E3, 0, 0, 1), ctlpt(E3, 0, 0, 2)), list(KV_OPEN))"
 

@@ -7,18 +7,17 @@ from __future__ import annotations
 import dataclasses
 import os
 import re
-import shutil
 import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import need_gs
 
 from irilike.illustrate import pipeline
 from irilike.illustrate.scene import build_scene
 from irilike.illustrate.view import scene_matrix
 from irilike.library.setup import new_interpreter
+from support import need_gs
 
 REPO = Path(__file__).resolve().parents[2]
 EXAMPLES = REPO / "examples"

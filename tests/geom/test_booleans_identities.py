@@ -4,13 +4,16 @@ import math
 import numpy as np
 import pytest
 import trimesh
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from irilike.geom import booleans as boo, polyops, primitives as prim
+from irilike.geom import booleans as boo
+from irilike.geom import polyops
+from irilike.geom import primitives as prim
 from irilike.model import transform as tf
 from irilike.model.geom import PolyObj
 
-U, I, D = boo.UNION, boo.INTERSECTION, boo.DIFFERENCE
+U, ISECT, D = boo.UNION, boo.INTERSECTION, boo.DIFFERENCE
 
 
 def vol(o):
@@ -42,7 +45,7 @@ PAIRS = {
 def test_volume_identities(name):
     a, b = PAIRS[name]
     va, vb = vol(a), vol(b)
-    union, inter, diff = boo.boolean(a, b, U), boo.boolean(a, b, I), boo.boolean(a, b, D)
+    union, inter, diff = boo.boolean(a, b, U), boo.boolean(a, b, ISECT), boo.boolean(a, b, D)
     vu, vi, vd = vol(union), vol(inter), vol(diff)
     assert vi > 0.01  # the pair really overlaps
     assert vu == pytest.approx(va + vb - vi, rel=1e-9)
@@ -60,7 +63,7 @@ def test_coplanar_shared_face():
     assert vol(u) == pytest.approx(2.0, abs=1e-12) and watertight(u)
     lo, hi = polyops.bbox(u)
     assert np.allclose(lo, 0) and np.allclose(hi, [2, 1, 1])
-    inter = boo.boolean(a, b, I)
+    inter = boo.boolean(a, b, ISECT)
     assert vol(inter) == pytest.approx(0.0, abs=1e-12)
     d = boo.boolean(a, b, D)
     assert vol(d) == pytest.approx(1.0, abs=1e-12) and watertight(d)
@@ -70,7 +73,7 @@ def test_coplanar_shared_face_rotated_a_micro_degree():
     a = prim.box((0, 0, 0), 1, 1, 1)
     for axis in range(3):
         b = moved(prim.box((1, 0, 0), 1, 1, 1), tf.rot_axis(axis, 1e-6))
-        vi = vol(boo.boolean(a, b, I))
+        vi = vol(boo.boolean(a, b, ISECT))
         u, d = boo.boolean(a, b, U), boo.boolean(a, b, D)
         assert vi == pytest.approx(0.0, abs=1e-7)
         assert vol(u) == pytest.approx(vol(a) + vol(b) - vi, abs=1e-9)
@@ -96,7 +99,7 @@ def test_irit_csg_demo_box_and_truncated_cone():
     v_box, v_cone = 1.2, frustum(3, 0.7, 0.3)
     v_in = frustum(0.5, radius(-0.25), radius(0.25))  # the cone piece inside the slab
     want = {("box", D): v_box - v_in, ("cone", D): v_cone - v_in, ("box", U): v_box + v_cone - v_in,
-            ("box", I): v_in}
+            ("box", ISECT): v_in}
     for (first, op), v in want.items():
         a, b = (box, cone) if first == "box" else (cone, box)
         r = boo.boolean(a, b, op)
@@ -108,7 +111,7 @@ def test_irit_csg_demo_box_and_truncated_cone():
 def test_disjoint_operands():
     a = prim.box((0, 0, 0), 1, 1, 1)
     b = prim.sphere((5, 0, 0), 1, 12)
-    inter = boo.boolean(a, b, I)
+    inter = boo.boolean(a, b, ISECT)
     assert inter.n_records == 0 and inter.kind == "polygons"
     u = boo.boolean(a, b, U)
     assert vol(u) == pytest.approx(1 + vol(b), rel=1e-12) and watertight(u)
@@ -163,11 +166,11 @@ def test_inside_out_operand_is_a_complement():
     b = prim.sphere((1, 1, 1), 0.5, 16)
     nb = boo.inside_out(b)
     assert vol(nb) == pytest.approx(-vol(b))
-    assert vol(boo.boolean(a, nb, I)) == pytest.approx(vol(a) - vol(b), rel=1e-9)
+    assert vol(boo.boolean(a, nb, ISECT)) == pytest.approx(vol(a) - vol(b), rel=1e-9)
     assert vol(boo.boolean(a, nb, D)) == pytest.approx(vol(b), rel=1e-9)
     # a + ~b is the complement of b - a (empty here): an inside-out result.
     na = boo.inside_out(a)
-    r = boo.boolean(na, nb, I)   # ~a * ~b = ~(a + b)
+    r = boo.boolean(na, nb, ISECT)   # ~a * ~b = ~(a + b)
     assert vol(r) == pytest.approx(-vol(a), rel=1e-9)
 
 
@@ -198,7 +201,7 @@ def test_polyline_points_and_empty_operands():
     a = prim.box((0, 0, 0), 1, 1, 1)
     line = prim.poly([(0, 0, 0), (1, 1, 1)], True)
     with pytest.raises(boo.BooleanError, match="right operand is a polyline object"):
-        boo.boolean(a, line, I)
+        boo.boolean(a, line, ISECT)
     pts = PolyObj("points", [[0, 0, 0]], [0, 1], [0])
     with pytest.raises(boo.BooleanError, match="left operand is a point list"):
         boo.boolean(pts, a, U)
@@ -254,7 +257,7 @@ def test_surface_operands_are_tessellated():
     ball.set_attr("color", 5.0)
     mesh_volume = vol(tess.surface_triangles(ball, 20))
     box = prim.box((0, 0, 0), 2, 2, 2)
-    octant = boo.boolean(box, ball, I, 20)
+    octant = boo.boolean(box, ball, ISECT, 20)
     assert vol(octant) == pytest.approx(mesh_volume / 8, rel=0.02)
     rest = boo.boolean(ball, box, D, 20)
     assert vol(rest) == pytest.approx(mesh_volume - vol(octant), rel=1e-9)
@@ -268,7 +271,7 @@ def test_surface_operands_are_tessellated():
 def test_identities_hold_for_random_placements(x, y, z, r, angle):
     a = moved(prim.box((-0.5, -0.5, -0.5), 1, 1, 1), tf.rot_vec((1, 1, 0), angle))
     b = prim.sphere((x, y, z), r, 12)
-    vi = vol(boo.boolean(a, b, I))
+    vi = vol(boo.boolean(a, b, ISECT))
     assert vol(boo.boolean(a, b, U)) == pytest.approx(vol(a) + vol(b) - vi, rel=1e-9, abs=1e-12)
     assert vol(boo.boolean(a, b, D)) == pytest.approx(vol(a) - vi, rel=1e-9, abs=1e-12)
     assert -1e-12 <= vi <= min(vol(a), vol(b)) + 1e-12

@@ -11,7 +11,6 @@ from irilike.geom import nurbs as nb
 from irilike.model.geom import Curve, Surface
 
 
-
 def _knots(rng: np.random.Generator, n: int, k: int) -> np.ndarray:
     inner = np.sort(rng.random(n - k))
     if n - k >= 2:

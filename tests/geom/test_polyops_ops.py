@@ -3,9 +3,11 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from irilike.geom import polyops, primitives as prim
+from irilike.geom import polyops
+from irilike.geom import primitives as prim
 from irilike.geom.polyops import GeometryError
 from irilike.model.geom import PolyObj
 from irilike.model.values import Point
@@ -93,6 +95,33 @@ def test_weld_exact_and_with_tolerance():
     assert polyops.edge_stats(polyops.weld(jitter))[0] > 0
     wt = polyops.weld(jitter, 1e-8)
     assert len(wt.verts) == 8 and polyops.edge_stats(wt) == (0, 0)
+
+
+def _brute_components(v: np.ndarray, tol: float) -> np.ndarray:
+    """Per point: the smallest point joined to it by a chain of steps of at most tol."""
+    d = np.linalg.norm(v[:, None] - v[None], axis=2) <= tol
+    label = np.arange(len(v))
+    for _ in range(len(v)):
+        label = np.array([label[row].min() for row in d])
+    return label
+
+
+coords = st.floats(-2, 2, allow_nan=False).map(lambda x: round(x, 2))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(coords, coords, coords), min_size=1, max_size=40),
+       st.lists(st.tuples(st.integers(0, 39), st.floats(-1, 1), st.floats(-1, 1), st.floats(-1, 1)), max_size=30),
+       st.sampled_from([1e-9, 1e-3, 0.015, 0.3]))
+def test_close_pairs_join_what_a_brute_force_search_joins(pts, jitter, tol):
+    v = np.array(pts, float)
+    # near copies of some points, a fraction of tol away (some beyond it)
+    extra = [v[i % len(v)] + 0.9 * tol * np.array([a, b, c]) for i, a, b, c in jitter]
+    v = np.concatenate([v, np.array(extra).reshape(-1, 3)])
+    a, b = polyops.close_pairs(v, tol)
+    assert np.all(np.linalg.norm(v[a] - v[b], axis=1) <= tol)
+    got = polyops.component_labels(len(v), a, b)
+    assert np.array_equal(got, _brute_components(v, tol))
 
 
 def test_weld_drops_collapsed_polygons():

@@ -3,9 +3,11 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings, strategies as st
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
-from irilike.geom import polyops, primitives as prim
+from irilike.geom import polyops
+from irilike.geom import primitives as prim
 from irilike.geom.polyops import GeometryError
 
 

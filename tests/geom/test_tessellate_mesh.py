@@ -198,7 +198,8 @@ def test_open_boundaries_get_caps_out_to_the_true_curve() -> None:
 
     def covers(t: np.ndarray, p: np.ndarray) -> np.ndarray:
         a, b, c = t[:, 0, :2], t[:, 1, :2], t[:, 2, :2]
-        d = lambda u, v, q: (v[:, 0] - u[:, 0]) * (q[1] - u[:, 1]) - (v[:, 1] - u[:, 1]) * (q[0] - u[:, 0])
+        def d(u, v, q):
+            return (v[:, 0] - u[:, 0]) * (q[1] - u[:, 1]) - (v[:, 1] - u[:, 1]) * (q[0] - u[:, 0])
         s1, s2, s3 = d(a, b, p), d(b, c, p), d(c, a, p)
         return ((s1 >= 0) & (s2 >= 0) & (s3 >= 0)) | ((s1 <= 0) & (s2 <= 0) & (s3 <= 0))
 

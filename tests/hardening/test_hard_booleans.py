@@ -5,9 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from irilike.model.geom import PolyObj
-
 from hard_helpers import quiet_interp, run_guarded
+from irilike.model.geom import PolyObj
 
 BOX = "box(point(0, 0, 0), 1, 1, 1)"
 OPERANDS = {

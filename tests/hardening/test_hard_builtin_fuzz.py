@@ -8,10 +8,9 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from hard_helpers import memory_cap, quiet_interp, run_guarded
 from irilike.lang.builtins import REGISTRY
 from irilike.library.setup import load_builtin_modules
-
-from hard_helpers import memory_cap, quiet_interp, run_guarded
 
 load_builtin_modules()
 

@@ -12,9 +12,8 @@ from pathlib import Path
 
 import pytest
 
-from irilike.io.itd import load_itd
-
 from hard_helpers import quiet_interp, run_guarded
+from irilike.io.itd import load_itd
 
 
 def _snapshot(d: Path) -> dict[str, tuple[int, int]]:

@@ -6,12 +6,11 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from hard_helpers import memory_cap
 from irilike.io.itd import read_bytes_itd
 from irilike.lang.errors import IritError
 from irilike.model.values import walk
-
-from conftest import need_shared_data
-from hard_helpers import memory_cap
+from support import need_shared_data
 
 _FILES: dict[str, bytes] = {}
 
@@ -71,6 +70,6 @@ def test_mutated_real_files_load_or_raise_our_error(case):
 
 
 def test_unmutated_files_load():
-    for name, raw in _data().items():
+    for name in _data():
         full = (need_shared_data() / name).read_bytes()
         assert read_bytes_itd(full, name, []), name

@@ -7,10 +7,9 @@ import time
 
 import pytest
 
+from hard_helpers import memory_cap, quiet_interp, run_guarded
 from irilike.lang import limits
 from irilike.lang.interp import MAX_DEPTH, MAX_INCLUDE_DEPTH
-
-from hard_helpers import memory_cap, quiet_interp, run_guarded
 
 
 def _alive(interp) -> None:

@@ -47,3 +47,20 @@ def piece_lengths(points: np.ndarray, offsets: np.ndarray) -> np.ndarray:
     seg = np.linalg.norm(np.diff(points, axis=0), axis=1)
     c = np.concatenate([[0.0], np.cumsum(seg)])
     return c[offsets[1:] - 1] - c[offsets[:-1]]
+
+
+def convex_hull_2d(xy: np.ndarray) -> np.ndarray:
+    """Corners of the convex hull of 2D points, counter-clockwise (Andrew's monotone chain)."""
+    pts = sorted(map(tuple, np.asarray(xy, float)))
+
+    def half(seq: list) -> list:
+        out: list = []
+        for p in seq:
+            while len(out) >= 2 and ((out[-1][0] - out[-2][0]) * (p[1] - out[-2][1])
+                                     - (out[-1][1] - out[-2][1]) * (p[0] - out[-2][0])) <= 0:
+                out.pop()
+            out.append(p)
+        return out
+
+    lower, upper = half(pts), half(pts[::-1])
+    return np.array(lower[:-1] + upper[:-1])

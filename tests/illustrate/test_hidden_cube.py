@@ -2,9 +2,8 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial import ConvexHull
 
-from hidden_helpers import IRIT_VIEW, cube_mesh, quads_to_tris
+from hidden_helpers import IRIT_VIEW, convex_hull_2d, cube_mesh, quads_to_tris
 from irilike.illustrate.hidden import classify_visibility, mesh_edge_owner
 from irilike.model.transform import rot_axis
 
@@ -74,7 +73,7 @@ def test_square_behind_cube_cut_at_the_silhouette():
     # the square's bottom edge: visible, hidden behind the cube, visible
     bottom = np.flatnonzero(vis.record == 12)
     assert list(vis.hidden[bottom]) == [False, True, False]
-    hull = w[ConvexHull(w[:, :2]).vertices, :2]
+    hull = convex_hull_2d(w[:, :2])
     xa, xb = _hull_crossings(hull, y_edge)
     hp = vis.points[vis.offsets[bottom[1]]:vis.offsets[bottom[1] + 1]]
     assert abs(hp[0, 0] - xa) < 1e-9 and abs(hp[-1, 0] - xb) < 1e-9

@@ -7,13 +7,11 @@ from hidden_helpers import IRIT_VIEW, brute_hidden, piece_lengths
 from irilike.geom import freeform as ff
 from irilike.geom import tessellate as ts
 from irilike.geom.primitives import sphere
-from irilike.illustrate.hidden import (classify_visibility, default_tolerance, fan_triangles,
-                                       mesh_edge_owner)
+from irilike.illustrate.hidden import classify_visibility, default_tolerance, fan_triangles, mesh_edge_owner
 from irilike.model.transform import rot_axis, transform, translate
 
 
 def _unique_edges(poly) -> np.ndarray:
-    counts = poly.counts()
     nxt = np.arange(len(poly.index)) + 1
     nxt[poly.offsets[1:] - 1] = poly.offsets[:-1]
     e = np.sort(np.stack([poly.index, poly.index[nxt]], axis=1), axis=1)

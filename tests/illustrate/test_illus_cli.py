@@ -6,14 +6,12 @@ import re
 import sys
 from pathlib import Path
 
-import numpy as np
 import pytest
 
+from illus_raster import rasterize
 from irilike.illustrate import cli
 from irilike.io.itd import save_itd
-
-from conftest import need_gs, need_shared_data
-from illus_raster import rasterize
+from support import need_gs, need_shared_data
 
 
 def _cube_file(tmp_path: Path) -> Path:
@@ -60,7 +58,8 @@ def test_pipe_draws_what_the_one_process_command_draws(tmp_path, monkeypatch, ca
     one_ps = tmp_path / "one.ps"
     assert cli.main_illustrate([str(src), "-o", str(one_ps), "--illustrt", "-s -p -l 0.05 -t 0.04",
                                 "--irit2ps", "-W 0.03 -d -w 0.05 2 -p h 0.03 -u"]) == 0
-    strip = lambda t: re.sub(r"%%(Title|CreationDate).*", "", t)
+    def strip(t):
+        return re.sub(r"%%(Title|CreationDate).*", "", t)
     assert strip(pipe_ps.read_text()) == strip(one_ps.read_text())
 
 

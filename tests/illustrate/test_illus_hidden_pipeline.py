@@ -12,11 +12,10 @@ from irilike.geom.primitives import box, sphere
 from irilike.illustrate import cli
 from irilike.illustrate.options import IllustrtOptions, Irit2psOptions, UsageError, parse_illustrt
 from irilike.illustrate.pipeline import Report, illustrt_stage, render
-from irilike.illustrate.polylines import (FLAG_HIDDEN, FLAG_POINT, FLAG_SILHOUETTE, FLAG_TRIM_END,
-                                          FLAG_TRIM_START)
+from irilike.illustrate.polylines import FLAG_HIDDEN, FLAG_POINT, FLAG_SILHOUETTE, FLAG_TRIM_END, FLAG_TRIM_START
 from irilike.io.itd import load_itd, save_itd
 from irilike.model.geom import POLYLINES, PolyObj
-from irilike.model.transform import rot_axis, scale, translate, transform
+from irilike.model.transform import rot_axis, scale, transform, translate
 from irilike.model.values import IritList, Matrix
 
 # a general direction: no face of an axis-aligned box is seen edge-on
@@ -414,7 +413,7 @@ def test_real_pipe_of_the_two_commands(tmp_path):
 
 
 def test_square_behind_a_general_cube_is_cut_on_the_projected_outline():
-    from scipy.spatial import ConvexHull
+    from hidden_helpers import convex_hull_2d
     cube = transform(box([-0.5, -0.5, -0.5], 1, 1, 1), GENERAL)
     sq = PolyObj("polygons", np.array([[-1.5, -0.07, -2], [1.5, -0.07, -2], [1.5, 2.7, -2],
                                        [-1.5, 2.7, -2.0]]), [0, 4], [0, 1, 2, 3])
@@ -425,7 +424,7 @@ def test_square_behind_a_general_cube_is_cut_on_the_projected_outline():
     ends = h[0][[0, -1], :2]
     # the analytic outline: the convex hull of the cube's projected corners
     xy = cube.verts[:, :2]
-    hull = xy[ConvexHull(xy).vertices]
+    hull = convex_hull_2d(xy)
     a, b = hull, np.roll(hull, -1, axis=0)
     for p in ends:
         t = np.clip(np.einsum("ij,ij->i", p - a, b - a) / np.einsum("ij,ij->i", b - a, b - a), 0, 1)

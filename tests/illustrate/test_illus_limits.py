@@ -13,8 +13,7 @@ from irilike.illustrate.pipeline import render
 from irilike.lang.errors import IritError
 from irilike.model.geom import PolyObj
 from irilike.model.values import IritList, Point
-
-from conftest import run
+from support import run
 
 
 def _line(pts) -> PolyObj:

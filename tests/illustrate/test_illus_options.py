@@ -5,8 +5,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as hst
 
-from irilike.illustrate.options import (DEFAULT_WIDTH, UsageError, parse_illustrt, parse_irit2ps,
-                                        split_flags)
+from irilike.illustrate.options import DEFAULT_WIDTH, UsageError, parse_illustrt, parse_irit2ps, split_flags
 
 
 def test_illustrt_defaults_are_irits():

@@ -21,7 +21,8 @@ def _segments(ps):
 
 
 def _edge_set(a, b):
-    key = lambda p: tuple(np.round(p, 6))
+    def key(p):
+        return tuple(np.round(p, 6))
     return {tuple(sorted((key(p), key(q)))) for p, q in zip(a, b)}
 
 

@@ -10,19 +10,17 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from illus_raster import ink, rasterize, to_pixel
 from irilike.geom.primitives import box, sphere
 from irilike.illustrate.options import parse_illustrt, parse_irit2ps
-from irilike.illustrate.pipeline import Drawing, illustrt_stage, irit2ps_stage, render
-from irilike.illustrate.polylines import PolylineSet
+from irilike.illustrate.pipeline import illustrt_stage, render
 from irilike.illustrate.postscript import postscript_text
 from irilike.illustrate.style import style_drawing
-from irilike.illustrate.styletable import ObjStyle, StyleTable, parse_dash
+from irilike.illustrate.styletable import parse_dash
 from irilike.illustrate.svg import svg_text
 from irilike.lang.errors import IritError
 from irilike.model.values import IritList
-
-from conftest import need_gs
-from illus_raster import ink, rasterize, to_pixel
+from support import need_gs, need_tool
 
 I4 = np.eye(4)
 
@@ -207,11 +205,8 @@ def test_constant_width_paths_are_compact():
 
 
 def test_svg_renders_like_the_postscript(tmp_path: Path):
-    import shutil
     import subprocess
-    rsvg = shutil.which("rsvg-convert")
-    if rsvg is None:
-        pytest.skip("rsvg-convert (Debian librsvg2-bin) not installed")
+    rsvg = need_tool("rsvg-convert", "librsvg2-bin")
     gs = need_gs()
     st, _, _ = _styled(box([0, 0, 0], 1, 1, 1), "-s -l 0.05 -t 0.05 -p", "-W 0.03 -d -p h 0.04")
     svg = tmp_path / "c.svg"
@@ -299,7 +294,7 @@ def test_text_made_in_chunks_equals_one_pass_with_tubes(monkeypatch, tmp_path):
         objs.append(p)
     scene = IritList(objs)
     for flags in ("-W 0.01", "-W 0.01 -d"):
-        def text():
+        def text(flags=flags):
             out = tmp_path / "t.ps"
             render(scene, str(out), parse_illustrt([])[0], parse_irit2ps(flags.split())[0])
             return re.sub(r"%%CreationDate.*", "", out.read_text())

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st_
+from hypothesis import given, settings
+from hypothesis import strategies as st_
 
 from irilike.illustrate.itdio import drawing_to_objects, dumps_objects
 from irilike.illustrate.options import parse_illustrt, parse_irit2ps

@@ -11,8 +11,7 @@ from hypothesis import strategies as hst
 from hidden_helpers import IRIT_VIEW, cube_mesh
 from irilike.geom import freeform as ff
 from irilike.geom.primitives import sphere
-from irilike.illustrate.silhouette import (chain_edges, polygon_silhouette, surface_silhouette,
-                                           view_direction)
+from irilike.illustrate.silhouette import chain_edges, polygon_silhouette, surface_silhouette, view_direction
 from irilike.model.geom import PolyObj
 from irilike.model.transform import rot_axis, transform, translate
 
@@ -129,9 +128,11 @@ def test_chain_edges_rebuilds_loops_and_paths(sizes, seed):
     for k in sizes:
         loop = bool(rng.integers(0, 2))
         ids = base + np.arange(k)
-        a.extend(ids[:-1]); b.extend(ids[1:])
+        a.extend(ids[:-1])
+        b.extend(ids[1:])
         if loop:
-            a.append(ids[-1]); b.append(ids[0])
+            a.append(ids[-1])
+            b.append(ids[0])
         closed.append(loop)
         base += k
     perm = rng.permutation(len(a))

@@ -173,3 +173,16 @@ def test_strings_and_comments_match_a_regular_expression(text, pos):
     got = [(a - pos, b - pos) for a, b in _strings_and_comments(data, min(pos, len(data)))]
     if pos <= len(data):
         assert got == ref
+
+
+def test_lowest_flag_byte_without_popcount_agrees():
+    # numpy < 2.0 takes the frexp path; every flag pattern of a word's 8 bytes
+    from irilike.io import itd_numbers as nb
+    pats = np.arange(256, dtype=np.uint64)
+    z = np.zeros(256, np.uint64)
+    for k in range(8):
+        z |= ((pats >> np.uint64(k)) & np.uint64(1)) << np.uint64(8 * k + 7)
+    want = np.array([next((k for k in range(8) if p >> k & 1), 8) for p in range(256)])
+    assert np.array_equal(nb._lowest_flag_byte_frexp(z), want)
+    if hasattr(np, "bitwise_count"):
+        assert np.array_equal(nb._lowest_flag_byte_popcount(z), want)

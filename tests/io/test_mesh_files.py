@@ -3,7 +3,9 @@ import os
 
 import pytest
 
-from irilike.geom import booleans as boo, polyops, primitives as prim
+from irilike.geom import booleans as boo
+from irilike.geom import polyops
+from irilike.geom import primitives as prim
 from irilike.io.mesh import load_mesh, save_mesh
 from irilike.lang.errors import IritError
 from irilike.model.values import IritList

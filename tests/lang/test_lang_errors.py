@@ -5,9 +5,9 @@ import subprocess
 import sys
 
 import pytest
+from tests.conftest import run
 
 from irilike.lang.errors import IritError
-from tests.conftest import run
 
 
 def irilike(*args: str, cwd=None, input: str | None = None) -> subprocess.CompletedProcess:

@@ -5,11 +5,11 @@ import subprocess
 import sys
 
 import pytest
+from tests.conftest import run
 
 from irilike.lang.builtins import REGISTRY
 from irilike.lang.errors import IritError
 from irilike.library.setup import load_builtin_modules
-from tests.conftest import run
 
 
 def test_every_builtin_has_help_naming_it():

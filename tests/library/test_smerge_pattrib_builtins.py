@@ -7,7 +7,6 @@ from irilike.lang.errors import IritError
 from irilike.model.geom import PolyObj, Surface
 from irilike.model.values import UNDEF, CtlPt
 
-
 PATCHES = """
 s1 = sbezier(list(list(ctlpt(E3, 0, 0, 0), ctlpt(E3, 1, 0, 0.5), ctlpt(E3, 2, 0, 0)),
                   list(ctlpt(E3, 0, 1, 0), ctlpt(E3, 1, 1, 1), ctlpt(E3, 2, 1, 0.2))));

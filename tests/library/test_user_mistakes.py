@@ -5,9 +5,9 @@ import subprocess
 import sys
 
 import pytest
+from tests.conftest import run
 
 from irilike.lang.errors import IritError
-from tests.conftest import run
 
 
 def test_pdf_output_name_is_refused_and_nothing_written(tmp_path, monkeypatch):

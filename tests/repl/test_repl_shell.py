@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import io
-import os
 import signal
 import subprocess
 import sys
@@ -161,3 +160,13 @@ def test_the_text_width_cache_stays_bounded(monkeypatch):
     status, _, err, interp = drive(lines)
     assert status == 0 and err == "" and interp.state.get("a149") == 149.0
     assert len(_CHAR_SIZES_CACHE) < 400   # emptied on the way
+
+
+def test_history_file_follows_the_environment(monkeypatch, tmp_path):
+    from irilike.repl import shell
+    monkeypatch.delenv("IRILIKE_HISTORY", raising=False)
+    assert shell.history_path() == shell.HISTORY
+    monkeypatch.setenv("IRILIKE_HISTORY", str(tmp_path / "h"))
+    assert shell.history_path() == str(tmp_path / "h")
+    monkeypatch.setenv("IRILIKE_HISTORY", "")
+    assert shell.history_path() is None
