@@ -101,6 +101,7 @@ def main(argv: list[str] | None = None) -> int:
     from irilike.lang.state import State
     from irilike.library.setup import new_interpreter
     from irilike.repl.shell import run_repl
+    from irilike.session import Session
 
     set_recursion_limit()
     os.chdir(tempfile.mkdtemp(prefix="irilike-soak-"))
@@ -129,7 +130,7 @@ def main(argv: list[str] | None = None) -> int:
             inp.send_text("exit();\r")
 
         def repl() -> None:
-            status.append(run_repl(interp, input=inp, output=DummyOutput(), history=False))
+            status.append(run_repl(Session(interp=interp), input=inp, output=DummyOutput(), history=False))
 
         th = threading.Thread(target=repl, daemon=True)
         th.start()

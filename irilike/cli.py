@@ -10,6 +10,7 @@ import traceback
 from typing import Sequence
 
 from . import __version__
+from .session import Session, report_error
 
 SUBCOMMANDS = ("illustrt", "irit2ps", "illustrate")
 
@@ -67,64 +68,17 @@ class _Timeout:
             signal.signal(signal.SIGALRM, self._old)
 
 
-def report_error(e: BaseException, debug: bool, stream=None) -> None:
-    """Print an error for a user; tracebacks only for internal errors under --debug."""
-    from .lang.errors import IritError
-    stream = stream or sys.stderr
-    if isinstance(e, IritError):
-        print(e.format(), file=stream)
-        if debug and e.__cause__ is not None:
-            traceback.print_exception(e.__cause__, file=stream)
-        elif e.__cause__ is not None:
-            print("  (run with --debug for the internal traceback)", file=stream)
-    else:
-        print(f"internal error: {type(e).__name__}: {e}", file=stream)
-        if debug:
-            traceback.print_exc(file=stream)
-        else:
-            print("  (run with --debug for the internal traceback)", file=stream)
+def run_source(session: Session, text: str, name: str, timeout: float | None = None) -> int:
+    """Run one script text and its deferred work; 0 on success, 1 after a reported error.
 
-
-def flush_pending(state, debug: bool = False, stream=None) -> int:
-    """Do the session's deferred work (the view preview); 1 if it failed (reported), else 0."""
-    try:
-        state.flush()
-    except Exception as e:  # IritError or internal: report it like a statement's error
-        report_error(e, debug, stream)
-        return 1
-    return 0
-
-
-def run_source(interp, text: str, name: str, debug: bool, timeout: float | None = None) -> int:
-    """Run one script text, then its deferred work; 0 on success, 1 on error (exit() raises)."""
-    try:
-        status = _run_source(interp, text, name, debug, timeout)
-    finally:
-        # also after an error or exit(): what the script showed so far reaches the preview
-        flushed = flush_pending(interp.state, debug)
-    return status or flushed
-
-
-def _run_source(interp, text: str, name: str, debug: bool, timeout: float | None) -> int:
-    from .lang.errors import ExitRequest, Interrupt, IritError
-    try:
-        with _Timeout(timeout):
-            interp.run_text(text, name)
-    except ExitRequest:
-        raise
-    except IritError as e:
-        report_error(e, debug)
-        return 1
-    except Interrupt as e:
-        print(f"{name}: error: {e.why}", file=sys.stderr)
-        return 1
-    except KeyboardInterrupt:
-        print(f"{name}: interrupted", file=sys.stderr)
-        return 1
-    except Exception as e:  # an internal failure must not crash with a raw traceback
-        report_error(e, debug)
-        return 1
-    return 0
+    exit() raises ExitRequest for the caller, which ends the command.
+    """
+    from .lang.errors import ExitRequest
+    with _Timeout(timeout):
+        outcome = session.run(text, name)
+    if outcome.exit_status is not None:
+        raise ExitRequest(outcome.exit_status)
+    return 0 if outcome.ok else 1
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -139,22 +93,22 @@ def main(argv: Sequence[str] | None = None) -> int:
         warnings.filterwarnings("ignore", category=RuntimeWarning)
     from .lang.errors import ExitRequest
     from .lang.interp import set_recursion_limit
-    from .library.setup import new_interpreter
     set_recursion_limit()
     if args.compat_report:
         return _compat_report(args.scripts, args.debug)
     try:
-        interp = new_interpreter(load_init=not args.no_init)
+        session = Session(load_init=not args.no_init, debug=args.debug)
     except Exception as e:
         report_error(e, args.debug)
         return 1
+    interp = session.interp
     interp.irit_echo = args.irit_echo
     interp.echo = not args.no_echo
     if not args.scripts and not args.exprs and not args.interactive and not sys.stdin.isatty():
         args.scripts = ["-"]  # `irilike < script.irs` runs the script (use -i for the shell)
     try:
         for code in args.exprs:
-            status = run_source(interp, code, "<-e>", args.debug, args.timeout)
+            status = run_source(session, code, "<-e>", args.timeout)
             if status:
                 return status
         for path in args.scripts:
@@ -170,14 +124,14 @@ def main(argv: Sequence[str] | None = None) -> int:
                 name = path
             interp.state.include_stack.append(os.path.abspath(path) if path != "-" else os.getcwd())
             try:
-                status = run_source(interp, text, name, args.debug, args.timeout)
+                status = run_source(session, text, name, args.timeout)
             finally:
                 interp.state.include_stack.pop()
             if status:
                 return status
         if args.interactive or (not args.scripts and not args.exprs):
             from .repl.shell import run_repl
-            return run_repl(interp, debug=args.debug, history=not args.no_history)
+            return run_repl(session, history=not args.no_history)
     except ExitRequest as e:
         return e.status
     return 0

@@ -140,6 +140,7 @@ def _mesh_arrays(obj: PolyObj, label: str, i: int) -> tuple[np.ndarray, np.ndarr
                            "or used twice in one direction (inconsistent orientation)", i)
     if welded.n_records == 0:
         raise BooleanError(f"{label} has no area (all its polygons are degenerate)", i)
+    assert welded.source is not None  # welding keeps tri's source
     return welded.verts, welded.index.reshape(-1, 3), welded.source.astype(np.int64)
 
 
@@ -171,6 +172,7 @@ def _mesh_arrays_many(polys: list[PolyObj], labels: list[str]) -> list[tuple[np.
     tri_group = new_group[tris[:, 0]]
     vstart = np.searchsorted(new_group, np.arange(k + 1))
     tstart = np.searchsorted(tri_group, np.arange(k + 1))  # triangles stay in operand order
+    assert welded.source is not None  # welding keeps tri's source
     out = []
     for i in range(k):  # per operand: slicing only
         t = tris[tstart[i]:tstart[i + 1]]

@@ -8,7 +8,7 @@ caller passes it through (see ``irilike.library.freeform``).
 from __future__ import annotations
 
 import math
-from typing import Any, Sequence
+from typing import Any, Sequence, TypeVar, overload
 
 import numpy as np
 
@@ -21,6 +21,8 @@ SQ2 = math.sqrt(0.5)
 MAX_ORDER = 32
 # Directions of surface operations: the parameter they act on.
 DIR_U, DIR_V = "u", "v"
+# A curve or a surface, the same kind in and out (the overloads let a Curve | Surface through).
+FreeformT = TypeVar("FreeformT", Curve, Surface)
 
 
 class FreeformError(ValueError):
@@ -77,7 +79,11 @@ def ctlpts_array(points: Sequence[Any], arg: int | None = None) -> tuple[str, np
     return pt, arr
 
 
-def with_ptype(obj: Curve | Surface, ptype: str) -> Curve | Surface:
+@overload
+def with_ptype(obj: Curve, ptype: str) -> Curve: ...
+@overload
+def with_ptype(obj: Surface, ptype: str) -> Surface: ...
+def with_ptype(obj: FreeformT, ptype: str) -> FreeformT:
     """The same freeform with control points converted to another point type."""
     out = obj.copy()
     out.ptype = ptype
@@ -307,6 +313,7 @@ def crefine(crv: Curve, replace: bool, knots: Any) -> Curve:
     t0, t1 = nb.curve_domain(b)
     if np.any((kn_new < t0) | (kn_new > t1)):
         raise FreeformError(f"knots to insert must lie in the domain [{t0:g}, {t1:g}]", 2)
+    assert b.knots is not None  # to_bspline always gives knots
     b.knots, b.ctlpts = nb.refine(b.knots, b.order, b.ctlpts, kn_new)
     return b
 
@@ -319,6 +326,7 @@ def cregion(crv: Curve, t0: float, t1: float) -> Curve:
     if t1 - t0 <= 0:
         raise FreeformError("the region is empty (t0 = t1)", 2)
     b = to_bspline(crv)
+    assert b.knots is not None
     kn, p = nb.region(b.knots, b.order, b.ctlpts, t0, t1)
     out = b.copy()
     out.knots, out.ctlpts = kn, p
@@ -343,7 +351,7 @@ def creparam(crv: Curve, t0: float, t1: float) -> Curve:
     if crv.is_bezier:
         out.knots = nb.bezier_knots(crv.order)
     k, kn, p = nb.curve_arrays(out)
-    out.knots = nb.reparam_knots(out.knots, k, p.shape[0], t0, t1)
+    out.knots = nb.reparam_knots(kn, k, p.shape[0], t0, t1)
     return out
 
 
@@ -363,6 +371,7 @@ def craise(crv: Curve, order: int) -> Curve:
         out.order, out.ctlpts = int(order), nb.bezier_raise(crv.ctlpts, int(order))
         return out
     b = to_bspline(crv)
+    assert b.knots is not None
     out.knots, out.ctlpts = nb.raise_degree(b.knots, b.order, b.ctlpts, int(order))
     out.order, out.periodic = int(order), False
     return out
@@ -376,6 +385,7 @@ def reverse_curve(crv: Curve) -> Curve:
         return out
     b = to_bspline(crv) if crv.periodic else crv
     kn = b.knots
+    assert kn is not None
     out.knots = (kn[0] + kn[-1]) - kn[::-1]
     out.ctlpts = b.ctlpts[::-1].copy()
     out.periodic = False
@@ -389,6 +399,7 @@ def reverse_surface(srf: Surface) -> Surface:
         out.ctlpts = srf.ctlpts[:, ::-1].copy()
         return out
     b = to_bspline_srf(srf) if srf.periodic_u else srf
+    assert b.knots_u is not None
     out.knots_u = (b.knots_u[0] + b.knots_u[-1]) - b.knots_u[::-1]
     out.ctlpts = b.ctlpts[:, ::-1].copy()
     out.knots_v, out.periodic_v = b.knots_v, b.periodic_v
@@ -413,11 +424,13 @@ def make_compatible(curves: Sequence[Curve]) -> list[Curve]:
     # merge the distinct interior knots with their largest multiplicity
     allk: dict[float, int] = {}
     for b in bs:
+        assert b.knots is not None  # creparam of a B-spline keeps its knots
         vals, cnt = np.unique(np.round(b.knots[k:-k], 12), return_counts=True)
         for v, c in zip(vals, cnt):
             allk[float(v)] = max(allk.get(float(v), 0), int(c))
     out = []
     for b in bs:
+        assert b.knots is not None
         vals, cnt = np.unique(np.round(b.knots[k:-k], 12), return_counts=True)
         have = dict(zip(vals.tolist(), cnt.tolist()))
         ins = [v for v, c in allk.items() for _ in range(c - have.get(v, 0))]
@@ -583,6 +596,7 @@ def sweepsrf(cross: Curve, axis: Curve, frame: Any = None) -> Surface:
     refined first so that the approximation follows curved axes well.
     """
     ax = to_bspline(with_ptype(axis, common_ptype([axis.ptype, "E3"])))
+    assert ax.knots is not None
     if ax.order > 2 and ax.n < 4 * ax.order:
         t0, t1 = nb.curve_domain(ax)
         mids = np.unique(np.concatenate([ax.knots[ax.order:-ax.order], np.linspace(t0, t1, 9)[1:-1]]))
@@ -591,6 +605,7 @@ def sweepsrf(cross: Curve, axis: Curve, frame: Any = None) -> Surface:
         if ins:
             ax = crefine(ax, False, ins)
     kx = ax.order
+    assert ax.knots is not None  # crefine keeps a B-spline's knots
     g = nb.greville(ax.knots, kx, ax.n)
     T, N, B = _frames(ax, g, frame)
     centers = nb.pad3(nb.euclidean_ctlpts(ax.ptype, ax.ctlpts))
@@ -636,6 +651,7 @@ def swpsclsrf(cross: Curve, axis: Curve, scale: float | Curve, frame: Any = None
     zero = Curve(cross.order, cross.ptype, _shrink(cross), cross.knots, cross.periodic)
     centers = sweepsrf(zero, ax, frame).ctlpts
     kv = full.knots_v
+    assert kv is not None  # sweepsrf's v knots are the B-spline axis's
     g = nb.greville(kv, full.orders[1], full.ctlpts.shape[0])
     if isinstance(scale, Curve):
         a0, a1 = float(kv[full.orders[1] - 1]), float(kv[-full.orders[1]])
@@ -701,6 +717,7 @@ def join_ctlpt(a: Curve | CtlPt, b: Curve | CtlPt) -> Curve:
         pt, arr = ctlpts_array([a, b])
         return _line(arr[0], arr[1], pt)
     if isinstance(a, CtlPt):
+        assert isinstance(b, Curve)  # two CtlPts are handled above
         pt = common_ptype([a.ptype, b.ptype])
         start = convert_points(b.ctlpts[:1], b.ptype, pt)[0]
         line = _line(convert_points(a.coords[None], a.ptype, pt)[0], start, pt)
@@ -780,7 +797,7 @@ def _srf_set(b: Surface, direction: str, kn: np.ndarray | None, order: int, pts:
 
 
 def _is_bezier_knots(kn: np.ndarray | None, k: int) -> bool:
-    return kn is None or (kn.shape[0] == 2 * k and np.all(kn[:k] == 0) and np.all(kn[k:] == 1))
+    return kn is None or (kn.shape[0] == 2 * k and bool(np.all(kn[:k] == 0)) and bool(np.all(kn[k:] == 1)))
 
 
 def sregion(srf: Surface, direction: str, t0: float, t1: float) -> Surface:
@@ -872,7 +889,11 @@ def sraise(srf: Surface, direction: str, order: int) -> Surface:
 
 
 # ------------------------------------------------------------- coercion
-def to_bezier(obj: Curve | Surface) -> Curve | Surface:
+@overload
+def to_bezier(obj: Curve) -> Curve: ...
+@overload
+def to_bezier(obj: Surface) -> Surface: ...
+def to_bezier(obj: FreeformT) -> FreeformT:
     """A single-span freeform as a Bezier one (multi-span ones must be divided first)."""
     if isinstance(obj, Curve):
         if obj.is_bezier:
@@ -895,7 +916,11 @@ def to_bezier(obj: Curve | Surface) -> Curve | Surface:
     return out
 
 
-def to_bspline_any(obj: Curve | Surface) -> Curve | Surface:
+@overload
+def to_bspline_any(obj: Curve) -> Curve: ...
+@overload
+def to_bspline_any(obj: Surface) -> Surface: ...
+def to_bspline_any(obj: FreeformT) -> FreeformT:
     """Bezier -> B-spline (knots 0^k 1^k); B-splines returned as open B-splines."""
     if isinstance(obj, Curve):
         out = to_bspline(obj)
@@ -921,6 +946,7 @@ def cderive(crv: Curve) -> Curve:
         kn2, k2, q = nb.hodograph(kn, k, p)
         return Curve(k2, crv.ptype, q, None if crv.is_bezier else kn2)
     b = to_bspline_any(crv)
+    assert b.knots is not None  # to_bspline_any always gives knots
     k = b.order
 
     def piece(kn: np.ndarray, k: int, p: np.ndarray) -> tuple[np.ndarray, int, np.ndarray]:
@@ -983,7 +1009,7 @@ def sderive(srf: Surface, direction: str) -> Surface:
         vals = np.concatenate([w * w, da[..., 1:] * w - a[..., 1:] * dw], axis=2)   # (nv2, nu2, W)
         Bu = nb.basis_matrix(tu2, ku2, nu2, gu)
         Bv = nb.basis_matrix(tv2, kv2, nv2, gv)
-        q = np.linalg.solve(Bv, vals.reshape(nv2, -1)).reshape(vals.shape)
+        q: np.ndarray = np.linalg.solve(Bv, vals.reshape(nv2, -1)).reshape(vals.shape)
         q = np.linalg.solve(Bu, np.moveaxis(q, 1, 0).reshape(nu2, -1)).reshape(nu2, nv2, -1)
         q = np.moveaxis(q, 0, 1)
         return (tu2 if direction == DIR_U else tv2), (ku2 if direction == DIR_U else kv2), q
@@ -1179,6 +1205,7 @@ def _fit_offset_piece(crv: Curve, d: float, tol: float) -> Curve:
     """Fit C + d N by collocation, refining spans whose error exceeds tol."""
     k = crv.order
     kn = crv.knots
+    assert kn is not None  # the pieces of offset_curve are B-splines
     ko = 2 if k == 2 else max(k, 4)       # lines offset to lines; curves get cubics or more
     space = nb.raise_knots(kn, k, ko)
 
@@ -1218,6 +1245,7 @@ def offset_curve(crv: Curve, d: float, tol: float) -> Curve:
     """
     _check_offset_args(d, tol)
     b = to_bspline_any(crv)
+    assert b.knots is not None
     pieces: list[Curve] = []
 
     def one(kn: np.ndarray, k: int, p: np.ndarray) -> tuple[np.ndarray, int, np.ndarray]:
@@ -1310,6 +1338,7 @@ def smerge(s1: Surface, s2: Surface, direction: str, same_edge: bool) -> Surface
             f"along {edge_name}, srf2 has {ne2} (after making their orders equal)", 1)
     ek1 = a.knots_v if direction == DIR_U else a.knots_u
     ek2 = b.knots_v if direction == DIR_U else b.knots_u
+    assert ek1 is not None and ek2 is not None  # to_bspline_any gives both knot vectors
     n1e = nb.reparam_knots(ek1, ke, ne1, 0.0, 1.0)
     n2e = nb.reparam_knots(ek2, ke, ne2, 0.0, 1.0)
     if not np.allclose(n1e, n2e, atol=1e-9, rtol=0):
@@ -1318,6 +1347,7 @@ def smerge(s1: Surface, s2: Surface, direction: str, same_edge: bool) -> Surface
             "first (e.g. with ffcompat or srefine)", 1)
     m1 = a.knots_u if direction == DIR_U else a.knots_v
     m2 = b.knots_u if direction == DIR_U else b.knots_v
+    assert m1 is not None and m2 is not None
     p1 = np.moveaxis(a.ctlpts, ax, 0)
     p2 = np.moveaxis(b.ctlpts, ax, 0)
     n1, n2 = p1.shape[0], p2.shape[0]
@@ -1358,8 +1388,10 @@ def ffcompat(a: Curve | Surface, b: Curve | Surface) -> tuple[Curve | Surface, C
             k = max(s1.orders[i], s2.orders[i])
             s1, s2 = sraise(s1, direction, k), sraise(s2, direction, k)
             s1, s2 = sreparam(s1, direction, 0.0, 1.0), sreparam(s2, direction, 0.0, 1.0)
-            k1 = np.round(s1.knots_u if i == 0 else s1.knots_v, 12)
-            k2 = np.round(s2.knots_u if i == 0 else s2.knots_v, 12)
+            kn1 = s1.knots_u if i == 0 else s1.knots_v
+            kn2 = s2.knots_u if i == 0 else s2.knots_v
+            assert kn1 is not None and kn2 is not None  # sreparam gives both knot vectors
+            k1, k2 = np.round(kn1, 12), np.round(kn2, 12)
             s1 = srefine(s1, direction, False, _missing_knots(k1, k2, k)) if len(_missing_knots(k1, k2, k)) else s1
             s2 = srefine(s2, direction, False, _missing_knots(k2, k1, k)) if len(_missing_knots(k2, k1, k)) else s2
         return s1, s2

@@ -330,11 +330,11 @@ def convex(obj: PolyObj) -> PolyObj:
             # An edge between corners that are not neighbours in the polygon is a new one.
             rec_internal.append(((np.asarray(nxt) - np.asarray(piece)) % n) != 1)
     counts = np.array([len(x) for x in recs], dtype=np.int64)
-    rec_src = np.array(rec_src, dtype=np.int64)
+    src = np.array(rec_src, dtype=np.int64)
     pieces = PolyObj(POLYGONS, obj.verts, np.concatenate([[0], np.cumsum(counts)]), np.concatenate(recs),
                      internal=np.concatenate(rec_internal),
-                     planes=(obj.planes if obj.planes is not None else compute_planes(obj))[rec_src],
-                     source=None if obj.source is None else obj.source[rec_src])
+                     planes=(obj.planes if obj.planes is not None else compute_planes(obj))[src],
+                     source=None if obj.source is None else obj.source[src])
     pieces.copy_attrs_from(obj)
     keep = select_records(obj, ok)
     # Both parts index obj.verts: join the records and keep one shared vertex array.
@@ -363,9 +363,9 @@ def _join_convex(pts2: np.ndarray, tris: np.ndarray) -> list[list[int]]:
     """Hertel-Mehlhorn: join counter-clockwise triangles across diagonals while convex."""
     pieces: dict[int, list[int]] = {i: [int(c) for c in t] for i, t in enumerate(tris)}
     owner: dict[tuple[int, int], int] = {}
-    for i, p in pieces.items():
+    for k, p in pieces.items():
         for a, b in zip(p, p[1:] + p[:1]):
-            owner[(a, b)] = i
+            owner[(a, b)] = k
     for (a, b) in list(owner):
         i, j = owner.get((a, b)), owner.get((b, a))
         if i is None or j is None or i == j:

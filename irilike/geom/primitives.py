@@ -71,6 +71,7 @@ def _csr_polys(verts: np.ndarray, groups: list[np.ndarray],
     index = np.concatenate([groups[i].reshape(-1) for i in keep])
     obj = fill_planes(PolyObj(POLYGONS, verts, offsets, index))
     if smooth is not None:
+        assert obj.planes is not None  # fill_planes of polygons
         rec_normal = np.repeat(obj.planes[:, :3], counts, axis=0)
         parts = []
         for i in keep:

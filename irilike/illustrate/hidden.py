@@ -335,7 +335,10 @@ class _PairRules:
               ) -> tuple[np.ndarray, np.ndarray]:
         """(tolerance, slope cap) of the pairs (segment s, triangle t)."""
         tol, cap = self.seg_tol[s], self.seg_cap[s]
-        mine = None if self.seg_obj is None else self.seg_obj[s] == self.tri_obj[t]
+        mine = None
+        if self.seg_obj is not None:
+            assert self.tri_obj is not None  # the objects of both sides come together
+            mine = self.seg_obj[s] == self.tri_obj[t]
         if self.seg_side is not None:
             ss = self.seg_side[s]
             # a facet on the line's own side of its own surface hides it only when in

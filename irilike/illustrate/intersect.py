@@ -96,7 +96,10 @@ def find_crossings(a: np.ndarray, b: np.ndarray, cell: float | None = None,
     if not np.any(cnt):
         return empty
     geo = (a[:, 0].copy(), a[:, 1].copy(), b[:, 0] - a[:, 0], b[:, 1] - a[:, 1])
-    out_i, out_j, out_ti, out_tj = [], [], [], []
+    out_i: list[np.ndarray] = []
+    out_j: list[np.ndarray] = []
+    out_ti: list[np.ndarray] = []
+    out_tj: list[np.ndarray] = []
     # batch entries so that one batch's candidate pairs stay bounded
     ent = np.flatnonzero(cnt)
     cum = np.cumsum(cnt[ent])

@@ -59,9 +59,9 @@ def drawing_to_objects(d: Drawing) -> list[Any]:
         else:
             fl = ps.flags[r0:r1]
             bits = (np.where(fl & FLAG_TRIM_START, 1, 0) | np.where(fl & FLAG_TRIM_END, 2, 0))
-            ends = ps.ends[r0:r1] if ps.ends is not None else None
+            trim_ends = ps.ends[r0:r1] if ps.ends is not None else None
             rec_attrs = _record_attrs(bits, (fl & FLAG_HIDDEN) != 0, (fl & FLAG_SILHOUETTE) != 0,
-                                      ends)
+                                      trim_ends)
             obj = PolyObj(POLYLINES, verts, offs, np.arange(len(verts)), rec_attrs=rec_attrs)
         obj.name = style.name
         for key, (nm, val) in style.attrs.items():
@@ -115,7 +115,7 @@ def _record_attrs(bits: np.ndarray, hidden: np.ndarray, sil: np.ndarray,
     for c in np.unique(code[marked]).tolist():   # one step per combination (few)
         cols = [i for i in range(5) if c >> i & 1]
         recs = np.flatnonzero(code == c)
-        groups.append((tuple(_REC_NAMES[i] for i in cols), recs, vals[np.ix_(recs, cols)]))
+        groups.append((tuple(_REC_NAMES[i] for i in cols), recs, vals[np.ix_(recs, np.array(cols))]))
     return RecordAttrs(groups)
 
 

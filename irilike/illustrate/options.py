@@ -192,16 +192,16 @@ def _parse(prog: str, argv: list[str], table: dict, opts: Any) -> list[str]:
         elif kind == "iso":
             opts.isolines = _parse_iso(prog, need(1, letter)[0])
         elif kind == "opti":
-            o, v = need(2, letter)
-            opt = _num(prog, letter, o)
-            val = _num(prog, letter, v)
+            so, sv = need(2, letter)
+            opt = _num(prog, letter, so)
+            val = _num(prog, letter, sv)
             if opt not in (0, 1, 2) or val <= 0:
                 raise UsageError(f"{prog}: -f expects 'opt n|tol' with opt 0..2 and n|tol > 0")
             opts.poly_opti, opts.samples = int(opt), val
         elif kind == "skip2":
-            o, v = need(2, letter)
-            _num(prog, letter, o)
-            _num(prog, letter, v)
+            so, sv = need(2, letter)
+            _num(prog, letter, so)
+            _num(prog, letter, sv)
         elif kind == "split":
             v = _num(prog, letter, need(1, letter)[0])
             if v <= 0:

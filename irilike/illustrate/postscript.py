@@ -100,6 +100,11 @@ def postscript_text(st: Styled, title: str = "irilike") -> str:
     return "\n".join(head) + "\n" + body + "\n".join(tail)
 
 
+def _rows_of(rows: list[str]) -> Callable[[np.ndarray], np.ndarray]:
+    """sel -> the text rows of the entries sel (a block's rows for assemble_lines)."""
+    return lambda sel: text_matrix([rows[i] for i in sel.tolist()])
+
+
 def _body(st: Styled) -> str:
     ps = st.ps
     if ps.n_records == 0:
@@ -123,13 +128,12 @@ def _body(st: Styled) -> str:
                             [w, c[:, 0], c[:, 1], c[:, 2], d])
         else:
             rows = fmt_rows("%.6f setlinewidth %.4f setgray %s setdash", [w, c[:, 0], d])
-        blocks.append((lay.state_pos, lambda sel, rows=rows: text_matrix([rows[i] for i in sel.tolist()])))
+        blocks.append((lay.state_pos, _rows_of(rows)))
     r = lay.inner_state_rec
     if len(r):
         w = st.rec_width[r] * tub[ps.obj[r]]
         rows = fmt_rows("%.6f setlinewidth 1 setgray %s setdash", [w, dash[ps.obj[r]]])
-        blocks.append((lay.inner_state_pos,
-                       lambda sel, rows=rows: text_matrix([rows[i] for i in sel.tolist()])))
+        blocks.append((lay.inner_state_pos, _rows_of(rows)))
     # path points: "x y m", "x y l", and "x y s" (stroke) or "x y f" (fill) to close
     if len(lay.path_pt):
         def path_rows(sl: np.ndarray) -> np.ndarray:

@@ -9,7 +9,7 @@ last); ``IllustrtShadeBG`` adds a grey copy drawn behind everything.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -95,8 +95,8 @@ def polygon_boundaries(p: PolyObj, open_polys: bool = False,
     nid = int(all_ids.max()) + 1
     key = lo * nid + hi
     if len(ex):
-        e = all_ids[len(p.verts):].reshape(-1, 2)
-        kept &= ~np.isin(key, np.minimum(e[:, 0], e[:, 1]) * nid + np.maximum(e[:, 0], e[:, 1]))
+        xe = all_ids[len(p.verts):].reshape(-1, 2)  # the excluded edges
+        kept &= ~np.isin(key, np.minimum(xe[:, 0], xe[:, 1]) * nid + np.maximum(xe[:, 0], xe[:, 1]))
     if not show_internal and p.internal is not None and np.any(p.internal):
         # an edge is internal when any of its copies says so
         kept &= ~np.isin(key, key[p.internal])
@@ -376,6 +376,7 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
             sil = _silhouette(leaf, matrix)
             if style.polygonal and len(sil[0]):
                 # the silhouette edges are drawn once, as silhouette records
+                assert isinstance(leaf, PolyObj)  # (style.polygonal)
                 pts, off = polygon_boundaries(leaf, opts.open_polys, opts.show_internal,
                                               _chain_segments(*sil))
         flag: Any = FLAG_POINT if is_pts else 0
@@ -429,8 +430,8 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
                           attrs=wattrs)
             wi = styles.add(ws)
             groups["waves"].append(PolylineSet.from_csr(to_view(matrix, wp), wo, wi, 0))
-    sc = Scene(*(concat(groups[k]) for k in ("pre", "main", "waves", "post")), styles=styles,
-               matrix=matrix, counts=counts)
+    sc = Scene(concat(groups["pre"]), concat(groups["main"]), concat(groups["waves"]), concat(groups["post"]),
+               styles=styles, matrix=matrix, counts=counts)
     return sc
 
 
@@ -462,7 +463,7 @@ def _shade_copy(leaf: Any, style: ObjStyle, styles: StyleTable, vpts: np.ndarray
                 off: np.ndarray, matrix: np.ndarray, opts: Any) -> PolylineSet:
     """The IllustrtShadeBG copy: polygons filled (grey g, colour times g), else grey lines."""
     g = style.shade_bg or 0.0
-    rgb = None if style.rgb is None else tuple(int(min(255, c * g)) for c in style.rgb)
+    rgb = None if style.rgb is None else cast(tuple[int, int, int], tuple(int(min(255, c * g)) for c in style.rgb))
     bg = ObjStyle(name=style.name, width=style.width, gray=g, rgb=rgb, depth_cue=False,
                   attrs={k: v for k, v in style.attrs.items() if k != "illustrtshadebg"})
     bi = styles.add(bg)

@@ -48,12 +48,13 @@ def eye_point(matrix: np.ndarray) -> np.ndarray | None:
     return e[:3] / e[3]
 
 
-def _facing(normals: np.ndarray, where: np.ndarray, view_dir: np.ndarray | None,
+def _facing(normals: np.ndarray, where: np.ndarray | None, view_dir: np.ndarray | None,
             eye: np.ndarray | None) -> np.ndarray:
-    """n . (toward the viewer) at each point: > 0 faces the viewer."""
+    """n . (toward the viewer) at each point: > 0 faces the viewer (``where``: the points, for an eye)."""
     if (view_dir is None) == (eye is None):
         raise ValueError("give exactly one of view_dir and eye")
     if eye is not None:
+        assert where is not None  # the callers give the points with an eye
         to_eye = np.asarray(eye, dtype=np.float64).reshape(3) - where
         return np.einsum("ij,ij->i", normals, to_eye)
     d = np.asarray(view_dir, dtype=np.float64).reshape(3)

@@ -31,7 +31,7 @@ import math
 import re
 import zlib
 from collections.abc import Iterator, Mapping
-from typing import Any
+from typing import Any, NoReturn
 
 import numpy as np
 
@@ -185,7 +185,7 @@ class _Tokens:
         self.kinds = out
         self.nums = vals
         # token -> index into nums
-        self.numidx = np.cumsum(out == NUM, dtype=np.int64 if len(out) >> 31 else np.int32) - 1
+        self.numidx: np.ndarray = np.cumsum(out == NUM, dtype=np.int64 if len(out) >> 31 else np.int32) - 1
         self._brackets()
 
     @staticmethod
@@ -202,7 +202,7 @@ class _Tokens:
         n = len(cls)
         raw = np.frombuffer(data, dtype=np.uint8)[base:]
         # 32-bit positions halve the memory traffic of everything after this
-        pos_t = np.int32 if len(data) < (1 << 31) - 64 else np.int64
+        pos_t: type[np.signedinteger] = np.int32 if len(data) < (1 << 31) - 64 else np.int64
         parts = []
         pos = ntok = 0
         while pos < n:
@@ -239,8 +239,8 @@ class _Tokens:
             ntok += len(st)
             pos = e
         if not parts:
-            z = np.zeros(0, dtype=np.int64)
-            return (z, z, np.zeros(0, dtype=np.uint8), z, z, z, np.zeros(0, dtype=bool),
+            z0 = np.zeros(0, dtype=np.int64)
+            return (z0, z0, np.zeros(0, dtype=np.uint8), z0, z0, z0, np.zeros(0, dtype=bool),
                     np.zeros(0), np.zeros(0, dtype=bool))
         if len(parts) == 1:
             return parts[0]
@@ -294,7 +294,7 @@ class _Tokens:
             return None
         return vals if len(vals) == int(np.count_nonzero(numeric)) else None
 
-    def _bad_number(self, num_tok: np.ndarray) -> None:
+    def _bad_number(self, num_tok: np.ndarray) -> NoReturn:
         for t in num_tok.tolist():
             text = self.text(t)
             try:
@@ -552,7 +552,7 @@ class _Parser:
             self.warn(t, f"{kw.lower()} objects are not supported yet; object skipped")
             return _SKIP
         if kw in ("CURVE", "SURFACE"):
-            parts = []
+            parts: list[Curve | Surface] = []
             for c in kids:
                 w = tk.word(c + 1)
                 if w == "CURVE":
@@ -816,6 +816,7 @@ class _Parser:
             o = int(offsets[r])
             verts[o:o + len(q.verts)] = q.verts
             if q.rec_attrs and 0 in q.rec_attrs:
+                assert isinstance(rec_attrs, dict)  # made a dict above
                 rec_attrs[r] = q.rec_attrs[0]
             for c, ad in (q.corner_attrs or {}).items():
                 corner_attrs[o + c] = ad
@@ -1717,16 +1718,16 @@ class _Writer:
         rec_grp = np.zeros(M, dtype=np.int64)
         if isinstance(p.rec_attrs, RecordAttrs):  # already grouped by names: no loop
             anums = []
-            for names, recs, vals in p.rec_attrs.groups:
+            for names, recs, gvals in p.rec_attrs.groups:
                 keep = (recs >= 0) & (recs < M)
                 rec_grp[recs[keep]] = len(prefixes)
                 prefixes.append(f"{open_}[{_safe_name(names[0])} ")
                 seps = [f"] [{_safe_name(n)} " for n in names[1:]] + ["] " + plane_open]
-                anums.append((recs[keep], vals[keep], seps))
+                anums.append((recs[keep], gvals[keep], seps))
             return prefixes, rec_grp, anums
         groups: dict[Any, int] = {(): 0}
         members: list[list[int]] = [[]]
-        values: list[list[list[float]]] = [[]]
+        values: list[list[tuple[float, ...]]] = [[]]
         for ri, ad in (p.rec_attrs or {}).items():  # one step per record with attributes
             if not ad or not 0 <= ri < M:
                 continue

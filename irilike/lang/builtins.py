@@ -97,6 +97,7 @@ class Builtin:
                             f"got {n}: {self.signature()}")
         for i, a in enumerate(args):
             p = self.params[i] if i < len(self.params) else self.varargs
+            assert p is not None  # extra arguments only with varargs (checked above)
             if p.types[0] is not object and not isinstance(a, p.types):
                 if (float in p.types and type(a) in (int, bool)) or _accepted(a, p.types):
                     continue

@@ -84,7 +84,9 @@ def _guarded(fn: Callable[..., Any], span: Span, *args: Any) -> Any:
         r = fn(*args)
     except IritError as e:
         raise _located(e, span) from None
-    except (ExitRequest, Interrupt, RecursionError):
+    except (Interrupt, KeyboardInterrupt) as e:  # Ctrl-C in a Boolean: located like any other
+        raise _stopped(e, span) from None
+    except (ExitRequest, RecursionError):
         raise
     except Exception as e:
         raise _internal(e, span) from e
@@ -512,6 +514,8 @@ class Compiler:
         end = self.compile(end_n)
         body = self.compile(body_n)
         num = self._number
+        setv: Callable[[list, float], None] | None
+        getv: Callable[[list], Any] | None
         if isinstance(first, ast.Assign):
             start = self.compile(first.value)
             slot = self._slot(first.name)
@@ -550,7 +554,7 @@ class Compiler:
             e = num(end(f), "the end of for", end_n.span)
             if s == 0.0:
                 raise IritError("the step of for is zero", step_n.span)
-            if setv is None:
+            if setv is None or getv is None:  # (both or neither)
                 while (v <= e) if s > 0 else (v >= e):
                     body(f)
                     v += s
@@ -597,7 +601,7 @@ class Interpreter:
         if len(vals) != fn.nparams:
             raise IritError(f"{fn.name} expects {fn.nparams} argument"
                             f"{'s' if fn.nparams != 1 else ''}, got {len(vals)}", span)
-        frame = [None] * fn.nslots
+        frame: list[Any] = [None] * fn.nslots
         for i, v in enumerate(vals):
             frame[i] = v if type(v) is float else _copy(v)
         self.depth += 1
@@ -656,6 +660,8 @@ class Interpreter:
                 result = code([])
             except RecursionError:
                 raise IritError("recursion too deep", node.span) from None
+            except (Interrupt, KeyboardInterrupt) as e:
+                raise _stopped(e, node.span) from None
             if echo and not isinstance(node, ast.Assign) and result is not None \
                     and result is not _UNDEF_REF[0] and not _is_silent(node):
                 self.echo_value(node, result)

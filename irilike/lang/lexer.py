@@ -27,8 +27,20 @@ _ESCAPES = {"n": "\n", "t": "\t", "r": "\r", "\\": "\\", '"': '"'}
 @dataclass(slots=True)
 class Token:
     kind: str
-    value: object
+    value: float | str | None  # float for NUM, str for IDENT, OP and STR, None for EOF
     span: Span
+
+    @property
+    def text(self) -> str:
+        """The value of an IDENT, OP or STR token."""
+        assert isinstance(self.value, str), self.kind
+        return self.value
+
+    @property
+    def number(self) -> float:
+        """The value of a NUM token."""
+        assert isinstance(self.value, float), self.kind
+        return self.value
 
     def describe(self) -> str:
         if self.kind == EOF:

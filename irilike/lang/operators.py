@@ -60,7 +60,7 @@ def unary(op: str, operand: type | tuple[type, ...], fn: Callable[[Any], Any]) -
         _UNARY[(op, t)] = fn
 
 
-def _find_binary(op: str, lt: type, rt: type) -> Callable[[Any, Any], Any] | None:
+def _find_binary(op: str, lt: type, rt: type) -> Callable[..., Any] | None:
     key = (op, lt, rt)
     try:
         return _CACHE[key]

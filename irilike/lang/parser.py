@@ -66,7 +66,7 @@ class Parser:
         left = self.relation()
         while self.at_op("&&", "||"):
             t = self.next()
-            left = ast.Binary(t.span, t.value, left, self.relation())
+            left = ast.Binary(t.span, t.text, left, self.relation())
         return left
 
     def relation(self) -> ast.Node:
@@ -79,28 +79,28 @@ class Parser:
             return ast.Assign(left.span, left.name, self.relation())
         while self.at_op(*_COMPARE):
             t = self.next()
-            left = ast.Binary(t.span, t.value, left, self.additive())
+            left = ast.Binary(t.span, t.text, left, self.additive())
         return left
 
     def additive(self) -> ast.Node:
         left = self.term()
         while self.at_op("+", "-"):
             t = self.next()
-            left = ast.Binary(t.span, t.value, left, self.term())
+            left = ast.Binary(t.span, t.text, left, self.term())
         return left
 
     def term(self) -> ast.Node:
         left = self.power()
         while self.at_op("*", "/"):
             t = self.next()
-            left = ast.Binary(t.span, t.value, left, self.power())
+            left = ast.Binary(t.span, t.text, left, self.power())
         return left
 
     def power(self) -> ast.Node:
         left = self.unary()
         while self.at_op("^"):
             t = self.next()
-            left = ast.Binary(t.span, t.value, left, self.unary())
+            left = ast.Binary(t.span, t.text, left, self.unary())
         return left
 
     def unary(self) -> ast.Node:
@@ -109,7 +109,7 @@ class Parser:
             operand = self.unary()
             if t.value == "-" and isinstance(operand, ast.Num):
                 return ast.Num(t.span, -operand.value)
-            return ast.Unary(t.span, t.value, operand)
+            return ast.Unary(t.span, t.text, operand)
         if self.at_op("+"):  # a harmless unary plus
             self.next()
             return self.unary()
@@ -118,11 +118,11 @@ class Parser:
     def primary(self) -> ast.Node:
         t = self.next()
         if t.kind == NUM:
-            return ast.Num(t.span, t.value)
+            return ast.Num(t.span, t.number)
         if t.kind == STR:
-            return ast.Str(t.span, t.value)
+            return ast.Str(t.span, t.text)
         if t.kind == IDENT:
-            low = t.value.lower()
+            low = t.text.lower()
             if low in ("function", "procedure") and self.at_op("("):
                 return self.funcdef(t, low == "procedure")
             if self.at_op("("):
@@ -134,8 +134,8 @@ class Parser:
                         self.next()
                         args.append(self.sequence())
                 self.expect_op(")", f"to close the arguments of {t.value}")
-                return ast.Call(t.span, t.value, args)
-            return ast.Name(t.span, t.value)
+                return ast.Call(t.span, t.text, args)
+            return ast.Name(t.span, t.text)
         if t.kind == OP and t.value == "(":
             inner = self.sequence()
             self.expect_op(")", "to close '('")
@@ -152,7 +152,7 @@ class Parser:
                 if p.kind != IDENT:
                     raise IritError(f"expected a parameter name, found {p.describe()}", p.span,
                                     kind="syntax error")
-                params.append(p.value)
+                params.append(p.text)
                 if not self.at_op(","):
                     break
                 self.next()
@@ -164,8 +164,8 @@ class Parser:
         # Leading bare names followed by ':' are local variable declarations.
         locals_: list[str] = []
         k = 0
-        while k < len(items) - 1 and isinstance(items[k], ast.Name):
-            locals_.append(items[k].name)
+        while k < len(items) - 1 and isinstance(item := items[k], ast.Name):
+            locals_.append(item.name)
             k += 1
         return ast.FuncDef(kw.span, is_procedure, params, locals_, items[k:])
 

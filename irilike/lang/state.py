@@ -36,7 +36,8 @@ class State:
       ``err``      where warnings go;
       ``rng``      the seeded random generator (``iritstate("RandomInit", n)``);
       ``states``   iritstate values, keyed by lower-case name;
-      ``display``  the display list (objects shown by ``view``);
+      ``display``  the display list (objects shown by ``view``), ``display_version``
+                   a counter its changes increase;
       ``include_dirs`` extra include directories;
       ``warn(msg)`` print a one-line warning;
       ``pending``  deferred work by key, done by ``flush()`` (the command line and the
@@ -51,11 +52,12 @@ class State:
         self.rng = random.Random(0)
         self.states: dict[str, Any] = {}
         self.display: list[Any] = []
+        self.display_version = 0   # changes with every change of the display list
         self.include_dirs: list[str] = []
         self.include_stack: list[str] = []
         self.script_dir: str | None = None
         self.interactive = False
-        self.hooks: dict[str, Callable[..., Any]] = {}
+        self.hooks: dict[str, Any] = {}  # callbacks, and the running Interpreter as "interp"
         # deferred work (e.g. the view preview), done by flush() after each script or REPL input
         self.pending: dict[str, Callable[[], None]] = {}
         self._warned: set[str] = set()

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+from types import ModuleType
 
 import numpy as np
 
@@ -36,6 +37,7 @@ DEFAULT_PRSP = np.array([[1.0, 0, 0, 0], [0, 1.0, 0, 0], [0, 0, 1.0, -0.35], [0,
 
 def freeform_constants() -> dict[str, float]:
     out: dict[str, float] = {}
+    ff: ModuleType | None
     try:
         from . import freeform as ff
     except ImportError:

@@ -310,7 +310,7 @@ def _ceval(st: Any, c: Curve, t: float) -> CtlPt:
 @_wrap("seval")
 def _seval(st: Any, s: Surface, u: float, v: float) -> CtlPt:
     ff.check_srf_param(s, u, v, 1, 2)
-    return _ctlpt_of(s.ptype, nb.surface_grid_raw(s, [u], [v])[0, 0])
+    return _ctlpt_of(s.ptype, nb.surface_grid_raw(s, np.array([u]), np.array([v]))[0, 0])
 
 
 @builtin("cderive", P("curve", Curve), group="freeform",
@@ -378,7 +378,7 @@ def _stangent(st: Any, s: Surface, d: float, u: float, v: float, norm: float) ->
 @_wrap("snormal")
 def _snormal(st: Any, s: Surface, u: float, v: float) -> Vector:
     ff.check_srf_param(s, u, v, 1, 2)
-    return Vector(ts.surface_normals(s, [u], [v])[0])
+    return Vector(ts.surface_normals(s, np.array([u]), np.array([v]))[0])
 
 
 @builtin("csurface", P("surface", Surface), P("dir", NUM), P("t", NUM), group="freeform",

@@ -137,6 +137,7 @@ _DIRTY: "weakref.WeakSet[Any]" = weakref.WeakSet()
 
 def mark_preview_dirty(st) -> None:
     """Note that the display list changed; the preview is drawn at the next flush."""
+    st.display_version += 1
     named = preview_path(st)
     target = (named, os.path.abspath(named))
     old = st.states.get(_TARGET)

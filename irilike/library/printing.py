@@ -82,7 +82,7 @@ def _one(spec: re.Match, v: Any, pos: int) -> str:
                         f"most {MAX_FIELD}")
     pfx = "%" + flags + width + ("." + prec if prec is not None else "")
     if len(conv) == 2 and conv[0] in "pvP":
-        want = {"p": Point, "v": Vector, "P": Plane}[conv[0]]
+        want: type[Point | Vector | Plane] = {"p": Point, "v": Vector, "P": Plane}[conv[0]]
         if not isinstance(v, (want, CtlPt)):
             raise IritError(f"printf: %{conv} (item {pos}) needs a {want.TYPE_NAME}, got {type_name(v)}")
         coords = v.xyz if not isinstance(v, CtlPt) else v.euclidean()

@@ -39,11 +39,16 @@ def _error(st, msg: str) -> None:
               "function, ...), a function defined in the language or a variable; help(\"\") "
               "lists the built-ins.")
 def _help(st, name: str) -> None:
+    show_help(st, name)
+
+
+def show_help(st, name: str) -> None:
+    """Write help(name)'s text to the session's output (an IritError for an unknown name)."""
     out = st.out
     if not name.strip():
         groups: dict[str, list[str]] = {}
-        for b in REGISTRY.values():
-            groups.setdefault(b.group, []).append(b.name)
+        for bi in REGISTRY.values():
+            groups.setdefault(bi.group, []).append(bi.name)
         for g in sorted(groups):
             names = sorted(groups[g], key=str.lower)
             out.write(f"{g}:\n")

@@ -31,6 +31,7 @@ Surface
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -56,7 +57,7 @@ class PolyObj(IObj):
 
     def __init__(self, kind: str, verts: Any, offsets: Any, index: Any, *,
                  planes: Any = None, normals: Any = None, internal: Any = None,
-                 source: Any = None, rec_attrs: dict | None = None,
+                 source: Any = None, rec_attrs: Mapping | None = None,
                  corner_attrs: dict | None = None) -> None:
         super().__init__()
         if kind not in (POLYGONS, POLYLINES, POINTS):

@@ -113,53 +113,53 @@ def transform(obj: Any, mat: Matrix | np.ndarray) -> Any:
         out.xyz = apply_points(m, obj.xyz[None])[0]
         return out
     if isinstance(obj, Vector):
-        out = obj.copy()
-        out.xyz = apply_vectors(m, obj.xyz[None])[0]
-        return out
+        vec = obj.copy()
+        vec.xyz = apply_vectors(m, obj.xyz[None])[0]
+        return vec
     if isinstance(obj, Plane):
-        out = obj.copy()
-        out.xyz = apply_planes(m, obj.xyz[None])[0]
-        return out
+        pln = obj.copy()
+        pln.xyz = apply_planes(m, obj.xyz[None])[0]
+        return pln
     if isinstance(obj, CtlPt):
-        out = obj.copy()
-        out.ptype, c = apply_ctlpts(m, obj.ptype, obj.coords[None])
-        out.coords = c[0]
-        return out
+        cpt = obj.copy()
+        cpt.ptype, c = apply_ctlpts(m, obj.ptype, obj.coords[None])
+        cpt.coords = c[0]
+        return cpt
     if isinstance(obj, Matrix):
-        out = obj.copy()
-        out.m = obj.m @ m
-        return out
+        mx = obj.copy()
+        mx.m = obj.m @ m
+        return mx
     if isinstance(obj, PolyObj):
-        out = obj.copy()
-        out.verts = apply_points(m, obj.verts)
+        poly = obj.copy()
+        poly.verts = apply_points(m, obj.verts)
         if abs(np.linalg.det(m[:3, :3])) < 1e-300:
             # A flattening matrix (IRIT allows it): normals and planes are undefined
             # through it, so they are dropped and recomputed from the flat polygons.
-            out.normals = None
-            out.planes = None
+            poly.normals = None
+            poly.planes = None
         else:
             if obj.normals is not None:
-                out.normals = apply_normals(m, obj.normals)
+                poly.normals = apply_normals(m, obj.normals)
             if obj.planes is not None:
-                out.planes = apply_planes(m, obj.planes)
+                poly.planes = apply_planes(m, obj.planes)
         if np.linalg.det(m[:3, :3]) < 0 and obj.kind == "polygons":
-            out.index, out.normals, out.internal = _reverse_records(out)
-        return out
+            poly.index, poly.normals, poly.internal = _reverse_records(poly)
+        return poly
     if isinstance(obj, Curve):
-        out = obj.copy()
-        out.ptype, out.ctlpts = apply_ctlpts(m, obj.ptype, obj.ctlpts)
-        return out
+        crv = obj.copy()
+        crv.ptype, crv.ctlpts = apply_ctlpts(m, obj.ptype, obj.ctlpts)
+        return crv
     if isinstance(obj, Surface):
-        out = obj.copy()
+        srf = obj.copy()
         nv, nu, _ = obj.ctlpts.shape
-        out.ptype, flat = apply_ctlpts(m, obj.ptype, obj.ctlpts.reshape(nv * nu, -1))
-        out.ctlpts = flat.reshape(nv, nu, -1)
-        return out
+        srf.ptype, flat = apply_ctlpts(m, obj.ptype, obj.ctlpts.reshape(nv * nu, -1))
+        srf.ctlpts = flat.reshape(nv, nu, -1)
+        return srf
     if isinstance(obj, IritList):
-        out = IritList(transform(v, m) for v in obj.items)
-        out.attrs = dict(obj.attrs)
-        out.name = obj.name
-        return out
+        lst = IritList(transform(v, m) for v in obj.items)
+        lst.attrs = dict(obj.attrs)
+        lst.name = obj.name
+        return lst
     raise TypeError(type(obj).__name__)
 
 

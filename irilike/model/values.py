@@ -8,7 +8,7 @@ are never modified in place: algorithms build new arrays, so copying an object
 """
 from __future__ import annotations
 
-from typing import Any, Iterator, Self
+from typing import Any, Iterable, Iterator, Self, overload
 
 import numpy as np
 
@@ -99,7 +99,12 @@ class _Tuple(IObj):
     __slots__ = ("xyz",)
     SIZE = 3
 
-    def __init__(self, *coords: float) -> None:
+    @overload
+    def __init__(self, coords: Iterable[float], /) -> None: ...
+    @overload
+    def __init__(self, *coords: float) -> None: ...
+
+    def __init__(self, *coords: Any) -> None:
         super().__init__()
         if len(coords) == 1:
             coords = tuple(coords[0])

@@ -1,6 +1,8 @@
 """Syntax highlighting of the language for the REPL (a Pygments lexer)."""
 from __future__ import annotations
 
+import re
+
 from pygments.lexer import RegexLexer, words
 from pygments.token import Comment, Keyword, Name, Number, Operator, Punctuation, String, Text
 
@@ -11,7 +13,7 @@ def make_lexer(builtin_names: list[str]) -> type[RegexLexer]:
     class IritLexer(RegexLexer):
         name = "irilike"
         aliases = ["irilike", "irit"]
-        flags = 2  # re.IGNORECASE
+        flags = re.IGNORECASE
         tokens = {
             "root": [
                 (r"\s+", Text),

@@ -6,12 +6,14 @@ import os
 import sys
 from typing import Any, Iterable
 
+from ..completion import complete
 from ..lang.builtins import REGISTRY
-from ..lang.errors import ExitRequest, IritError
+from ..lang.errors import IritError
 from ..lang.parser import is_complete
+from ..session import Session
 
-KEYWORDS = ("function", "procedure", "for", "if", "while", "return", "include", "free", "exit")
 HISTORY = os.path.join(os.path.expanduser("~"), ".irilike_history")
+BANNER = "irilike {version}: an IRIT-style modeling shell. help(\"\") lists the built-ins; exit(); or Ctrl-D leaves."
 
 
 def history_path() -> str | None:
@@ -20,34 +22,20 @@ def history_path() -> str | None:
     if env is None:
         return HISTORY
     return os.path.expanduser(env) if env.strip() else None
-BANNER = "irilike {version}: an IRIT-style modeling shell. help(\"\") lists the built-ins; exit(); or Ctrl-D leaves."
 
 
-def completion_words(state) -> list[str]:
-    """Built-ins, keywords and the session's variables, for Tab completion."""
-    names = {b.name for b in REGISTRY.values()} | set(KEYWORDS)
-    names |= {c.name for c in state.cells.values() if c.value is not None}
-    return sorted(names, key=str.lower)
+def _completer(state: Any) -> Any:
+    """prompt_toolkit's view of irilike.completion: names, attributes or files by context."""
+    from prompt_toolkit.completion import Completer, Completion
 
-
-class _Completer:
-    """Case-insensitive prefix completion of the word before the cursor."""
-
-    def __init__(self, state) -> None:
-        from prompt_toolkit.completion import Completer, Completion
-        outer = self
-
-        class C(Completer):
-            def get_completions(self, document, complete_event) -> Iterable[Any]:
-                word = document.get_word_before_cursor(WORD=False)
-                if not word or not (word[0].isalpha() or word[0] == "_"):
-                    return
-                low = word.lower()
-                for name in completion_words(outer.state):
-                    if name.lower().startswith(low):
-                        yield Completion(name, start_position=-len(word))
-        self.state = state
-        self.impl = C()
+    class C(Completer):
+        def get_completions(self, document, complete_event) -> Iterable[Any]:
+            text = document.text
+            cur = document.cursor_position
+            start, words = complete(state, text, cur)
+            for w in words:
+                yield Completion(w, start_position=start - cur)
+    return C()
 
 
 #: entries of history kept in memory (and recalled with the arrow keys)
@@ -82,7 +70,7 @@ def _bounded(base: type) -> type:
     return Bounded
 
 
-def make_session(interp, input=None, output=None, history: bool = True):
+def make_session(session: Session, input=None, output=None, history: bool = True):
     """A PromptSession wired for the language."""
     from prompt_toolkit import PromptSession
     from prompt_toolkit.history import FileHistory, InMemoryHistory
@@ -114,25 +102,25 @@ def make_session(interp, input=None, output=None, history: bool = True):
     lexer = PygmentsLexer(make_lexer([b.name for b in REGISTRY.values()]))
     return PromptSession(
         message="irilike> ", multiline=True, key_bindings=kb, history=hist, lexer=lexer,
-        completer=_Completer(interp.state).impl, complete_while_typing=False,
+        completer=_completer(session.state), complete_while_typing=False,
         prompt_continuation=lambda width, line_no, soft: "   ...> ".rjust(width),
         input_processors=[HighlightMatchingBracketProcessor()],
         input=input, output=output)
 
 
-def run_repl(interp, debug: bool = False, input=None, output=None, history: bool = True) -> int:
+def run_repl(session: Session, input=None, output=None, history: bool = True) -> int:
     """Read-eval-print until exit() or end of input; returns the exit status."""
     from .. import __version__
-    st = interp.state
+    st = session.state
     st.interactive = True
     if input is None and output is None and sys.stdin is not None and not sys.stdin.isatty():
-        return run_lines(interp, sys.stdin, debug)
-    session = make_session(interp, input=input, output=output, history=history)
+        return run_lines(session, sys.stdin)
+    prompt = make_session(session, input=input, output=output, history=history)
     if input is None:
         print(BANNER.format(version=__version__), file=st.out)
     while True:
         try:
-            text = session.prompt()
+            text = prompt.prompt()
         except KeyboardInterrupt:
             continue  # Ctrl-C drops the current input
         except EOFError:
@@ -140,7 +128,7 @@ def run_repl(interp, debug: bool = False, input=None, output=None, history: bool
         _trim_width_cache()
         if not text.strip():
             continue
-        status = run_input(interp, text, debug)
+        status = run_input(session, text)
         if status is not None:
             return status
 
@@ -164,14 +152,13 @@ def _trim_width_cache() -> None:
         cache.clear()
 
 
-def run_lines(interp, stream, debug: bool = False) -> int:
+def run_lines(session: Session, stream) -> int:
     """The shell on input that is not a terminal (a pipe, a file): no prompts and no line
     editing; each statement runs as soon as it is complete, errors are reported with
     their line in the input and the session carries on.  Blank lines do not cut a
     statement (scripts have them inside function bodies); unfinished input at the end
     runs too, so that its syntax error is reported rather than lost."""
-    st = interp.state
-    st.interactive = True
+    session.state.interactive = True
     buf: list[str] = []
     first = 0
     for line_no, raw in enumerate(stream, 1):
@@ -183,11 +170,11 @@ def run_lines(interp, stream, debug: bool = False) -> int:
         text = "".join(buf)
         if is_complete(text) or (raw.rstrip().endswith(";") and _hopeless(text)):
             buf = []
-            status = run_input(interp, text, debug, first)
+            status = run_input(session, text, first)
             if status is not None:
                 return status
     if buf:
-        status = run_input(interp, "".join(buf), debug, first)
+        status = run_input(session, "".join(buf), first)
         if status is not None:
             return status
     return 0
@@ -208,31 +195,14 @@ def _hopeless(text: str) -> bool:
     return True
 
 
-def run_input(interp, text: str, debug: bool = False, first_line: int = 1) -> int | None:
+def run_input(session: Session, text: str, first_line: int = 1) -> int | None:
     """Run one input of the shell; every error is reported and the session goes on.
 
     Returns exit()'s status when the input asked to leave, else None.
     """
-    from ..cli import flush_pending, report_error
-    st = interp.state
     try:
-        try:
-            interp.run_text(text, "<stdin>", first_line=first_line)
-        finally:
-            flush_pending(st, debug, st.err)  # the preview follows every input
-    except ExitRequest as e:
-        return e.status
-    except IritError as e:
-        report_error(e, debug, st.err)
-    except KeyboardInterrupt:
-        print("interrupted", file=st.err)
-    except RecursionError:
-        print("error: recursion too deep", file=st.err)
-    except Exception as e:  # internal failure: report, keep the session alive
-        report_error(e, debug, st.err)
-    except BaseException as e:  # Interrupt from a timer: back to the prompt
-        if type(e).__name__ == "Interrupt":
-            print(f"error: {getattr(e, 'why', e)}", file=st.err)
-        else:
-            raise
-    return None
+        outcome = session.run(text, "<stdin>", first_line=first_line)
+    except KeyboardInterrupt:  # Ctrl-C between statements, outside the interpreter
+        print("stopped: interrupted", file=session.state.err)
+        return None
+    return outcome.exit_status

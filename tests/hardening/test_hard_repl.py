@@ -18,6 +18,7 @@ from irilike.lang.builtins import REGISTRY, P, builtin
 from irilike.lang.state import State
 from irilike.library.setup import new_interpreter
 from irilike.repl.shell import run_repl
+from irilike.session import Session
 
 
 @pytest.fixture
@@ -35,7 +36,7 @@ def drive(lines: str, debug: bool = False):
     interp = new_interpreter(State(out=out, err=err))
     with create_pipe_input() as inp:
         inp.send_text(lines.replace("\n", "\r"))
-        status = run_repl(interp, debug=debug, input=inp, output=DummyOutput(), history=False)
+        status = run_repl(Session(interp=interp, debug=debug), input=inp, output=DummyOutput(), history=False)
     return status, out.getvalue(), err.getvalue(), interp
 
 

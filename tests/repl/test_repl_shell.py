@@ -10,9 +10,11 @@ import time
 from prompt_toolkit.input import create_pipe_input
 from prompt_toolkit.output import DummyOutput
 
+from irilike.completion import identifier_words
 from irilike.lang.state import State
 from irilike.library.setup import new_interpreter
-from irilike.repl.shell import completion_words, run_repl
+from irilike.repl.shell import run_repl
+from irilike.session import Session
 
 
 def drive(lines: str) -> tuple[int, str, str, object]:
@@ -20,7 +22,7 @@ def drive(lines: str) -> tuple[int, str, str, object]:
     interp = new_interpreter(State(out=out, err=err))
     with create_pipe_input() as inp:
         inp.send_text(lines.replace("\n", "\r"))  # a terminal sends CR for Enter
-        status = run_repl(interp, input=inp, output=DummyOutput(), history=False)
+        status = run_repl(Session(interp=interp), input=inp, output=DummyOutput(), history=False)
     return status, out.getvalue(), err.getvalue(), interp
 
 
@@ -47,10 +49,10 @@ def test_repl_exit_status_and_eof():
     assert status == 0
 
 
-def test_completion_words_case_insensitive_sources():
+def test_identifier_words_case_insensitive_sources():
     interp = new_interpreter(State(out=io.StringIO()))
     interp.run_text("MyThing = 3;", "<t>")
-    words = completion_words(interp.state)
+    words = identifier_words(interp.state)
     assert "MyThing" in words and "printf" in words and "function" in words
 
 
@@ -115,7 +117,7 @@ def test_random_keystrokes_never_break_the_shell(keys):
     with create_pipe_input() as inp:
         # Ctrl-C drops whatever is half typed; then leave cleanly
         inp.send_text("".join(keys) + "\x03" + "exit(3);\r")
-        status = run_repl(interp, input=inp, output=DummyOutput(), history=False)
+        status = run_repl(Session(interp=interp), input=inp, output=DummyOutput(), history=False)
     assert status == 3                      # the keys cannot spell exit: ours ran
     assert interp.state.get("keep") == 7.0  # nor any name but a and b
 
@@ -126,7 +128,8 @@ def test_shell_without_a_terminal_runs_each_statement_as_it_completes():
     interp = new_interpreter(State(out=out, err=err))
     text = ('a = 1;\nb = (2 + ;\nf = function(x):\n\n    return = x + 1;\nc = f(a);\n'
             'd = nope;\nprintf("%d\\n", list(c));\ne = (1 +\n')
-    status = run_lines(interp, io.StringIO(text))
+    session = Session(interp=interp)
+    status = run_lines(session, io.StringIO(text))
     assert status == 0 and "2\n" in out.getvalue()
     e = err.getvalue()
     # each error names its line in the whole input; the rest still ran, and the blank
@@ -136,7 +139,7 @@ def test_shell_without_a_terminal_runs_each_statement_as_it_completes():
     assert "<stdin>:10:1: syntax error" in e          # the unfinished last statement
     assert e.count("error") == 3
     assert interp.state.get("c") == 2.0
-    assert run_lines(interp, io.StringIO("exit(4);\nc = 9;\n")) == 4
+    assert run_lines(session, io.StringIO("exit(4);\nc = 9;\n")) == 4
     assert interp.state.get("c") == 2.0
 
 

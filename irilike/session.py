@@ -1,0 +1,162 @@
+"""One language session for every front end: the command line, the shell, the
+view server and the notebook kernel.
+
+The front ends never reach into the interpreter: they run text, read what it
+printed and whether it failed, ask for completions and help, and watch the
+display list through this class.  It also owns the one way errors are
+reported to a user (located messages; a traceback only for internal errors
+under ``--debug``), so that a script, a shell input and a notebook cell all
+say the same thing for the same mistake.
+"""
+from __future__ import annotations
+
+import sys
+import threading
+import traceback
+from dataclasses import dataclass
+from typing import Any, Callable, TextIO
+
+from .lang.errors import ExitRequest, Interrupt, IritError
+
+
+@dataclass(frozen=True, slots=True)
+class Outcome:
+    """What running a piece of text came to."""
+
+    ok: bool                      # ran to the end without an error
+    exit_status: int | None = None  # exit() was called with this status
+    error: str | None = None      # the error as reported (None when ok)
+
+
+def report_error(e: BaseException, debug: bool, stream: TextIO | None = None) -> str:
+    """Print an error for a user and return the text printed; tracebacks only for
+    internal errors under --debug."""
+    stream = stream or sys.stderr
+    lines: list[str] = []
+    if isinstance(e, IritError):
+        lines.append(e.format())
+        if e.__cause__ is not None and not debug:
+            lines.append("  (run with --debug for the internal traceback)")
+    elif isinstance(e, Interrupt):
+        lines.append(f"stopped: {e.why}")
+    elif isinstance(e, KeyboardInterrupt):
+        lines.append("stopped: interrupted")
+    elif isinstance(e, RecursionError):
+        lines.append("error: recursion too deep")
+    else:
+        lines.append(f"internal error: {type(e).__name__}: {e}")
+        if not debug:
+            lines.append("  (run with --debug for the internal traceback)")
+    text = "\n".join(lines)
+    print(text, file=stream)
+    if debug:
+        cause = e.__cause__ if isinstance(e, IritError) else e
+        if cause is not None and not isinstance(cause, (Interrupt, KeyboardInterrupt)):
+            traceback.print_exception(cause, file=stream)
+    return text
+
+
+class Session:
+    """An interpreter with the whole library, and what front ends may do with it.
+
+    ``run`` executes statements (errors are reported to ``err`` and never raise,
+    except that the caller's own KeyboardInterrupt outside a statement is left
+    alone), then does the session's deferred work (the preview) and tells the
+    display listeners when the display list changed.
+    """
+
+    def __init__(self, *, load_init: bool = True, out: TextIO | None = None,
+                 err: TextIO | None = None, debug: bool = False, interp: Any = None) -> None:
+        if interp is None:
+            from .lang.state import State
+            from .library.setup import new_interpreter
+            interp = new_interpreter(State(out=out, err=err), load_init=load_init)
+        self.interp = interp
+        self.state = interp.state
+        self.debug = debug
+        self._listeners: list[Callable[[int], None]] = []
+        self._seen_display = self.display_version
+        self.lock = threading.RLock()  # held while text runs: other threads wait for a quiet moment
+
+    # running -----------------------------------------------------------------
+    def run(self, text: str, name: str = "<stdin>", first_line: int = 1) -> Outcome:
+        """Run statements; report an error to the session's err stream."""
+        with self.lock:
+            try:
+                try:
+                    self.interp.run_text(text, name, first_line=first_line)
+                finally:
+                    flushed = self.flush()
+            except ExitRequest as e:
+                return Outcome(False, exit_status=e.status)
+            except (IritError, Interrupt, KeyboardInterrupt, RecursionError, Exception) as e:
+                return Outcome(False, error=report_error(e, self.debug, self.state.err))
+            finally:
+                self._notify()
+            return Outcome(flushed is None, error=flushed)
+
+    def flush(self) -> str | None:
+        """Do the deferred work (the view preview); the error reported, if it failed."""
+        try:
+            self.state.flush()
+        except (IritError, Exception) as e:
+            return report_error(e, self.debug, self.state.err)
+        return None
+
+    # display -----------------------------------------------------------------
+    @property
+    def display_version(self) -> int:
+        """A number that changes whenever the display list changes."""
+        return int(self.state.display_version)
+
+    def display_items(self) -> list[Any]:
+        """A snapshot of the display list (model values are never changed in place)."""
+        return list(self.state.display)
+
+    def on_display(self, listener: Callable[[int], None]) -> None:
+        """Call ``listener(version)`` after each run that changed the display list."""
+        self._listeners.append(listener)
+
+    def _notify(self) -> None:
+        v = self.display_version
+        if v == self._seen_display:
+            return
+        self._seen_display = v
+        for fn in list(self._listeners):
+            try:
+                fn(v)
+            except Exception as e:  # a front end's failure must not break the session
+                print(f"warning: display listener failed: {type(e).__name__}: {e}", file=self.state.err)
+
+    # variables ---------------------------------------------------------------
+    def get(self, name: str) -> Any:
+        """The value of a variable (None when undefined)."""
+        return self.state.get(name)
+
+    def set(self, name: str, value: Any) -> None:
+        """Assign a variable as a statement would (from another thread: between statements)."""
+        with self.lock:
+            if self.state.cell(name).const:
+                raise IritError(f"'{name}' is a constant")
+            self.state.set(name, value)
+
+    # help and completion -----------------------------------------------------
+    def completions(self, text: str, cursor: int | None = None) -> tuple[int, list[str]]:
+        """Where the word being typed starts, and the names that complete it."""
+        from .completion import complete
+        return complete(self.state, text, len(text) if cursor is None else cursor)
+
+    def help_text(self, name: str) -> str:
+        """What ``help(name)`` prints."""
+        import io
+        buf = io.StringIO()
+        saved = self.state.out
+        self.state.out = buf
+        try:
+            from .library.session import show_help
+            show_help(self.state, name)
+        except IritError as e:
+            return e.message
+        finally:
+            self.state.out = saved
+        return buf.getvalue()
