@@ -40,6 +40,7 @@ import numpy as np
 
 from ..model.geom import POLYGONS, PolyObj, Surface
 from . import polyops
+from .chains import chain_edges
 
 UNION, INTERSECTION, DIFFERENCE = "union", "intersection", "difference"
 _OPS = (UNION, INTERSECTION, DIFFERENCE)
@@ -423,7 +424,6 @@ def intersection_curves(a: Any, b: Any, op: str = UNION, resolution: int = DEFAU
     """
     import manifold3d as m3d
 
-    from ..illustrate.silhouette import chain_edges  # the shared edge chainer
 
     if op not in _OPS:
         raise ValueError(f"unknown Boolean operation {op!r}")

@@ -14,6 +14,7 @@ import numpy as np
 
 from ..model.geom import POINTS, POLYGONS, POLYLINES, PolyObj
 from ..model.values import Point
+from .chains import chain_edges
 
 
 class GeometryError(ValueError):
@@ -607,7 +608,6 @@ def cap_planar_holes(obj: PolyObj, rel_tol: float = 1e-6,
     boundaries that do not form simple loops, are left open (the Boolean then
     reports them).
     """
-    from ..illustrate.silhouette import chain_edges  # the shared edge chainer
 
     w = weld(obj)
     if w.n_records == 0:

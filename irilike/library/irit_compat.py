@@ -45,7 +45,7 @@ def _polylines(pts: np.ndarray, offs: np.ndarray) -> PolyObj:
     surface of revolution); IRIT gives whole curves, so pieces that meet are
     joined again and curves of no length are dropped.
     """
-    from ..illustrate.silhouette import chain_edges
+    from ..geom.chains import chain_edges
 
     offs = np.asarray(offs, dtype=np.int64)
     if len(pts) == 0:
