@@ -167,7 +167,7 @@ def test_many_record_attributes_keep_names_case_and_order():
 def test_strings_and_comments_match_a_regular_expression(text, pos):
     import re
 
-    from irilike.io.itd import _strings_and_comments
+    from irilike.io.itd_tokens import _strings_and_comments
     data = text.encode()
     ref = [(m.start(), m.end()) for m in re.finditer(rb'"[^"]*"|"[^"]*\Z|#[^\n]*', data[pos:])]
     got = [(a - pos, b - pos) for a, b in _strings_and_comments(data, min(pos, len(data)))]

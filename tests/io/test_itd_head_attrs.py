@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import irilike.io.itd as itd
+import irilike.io.itd_read as itd_read
 from irilike.io.itd import dumps_itd, loads_itd
 from irilike.lang.errors import IritError
 from irilike.model.geom import PolyObj
@@ -59,12 +59,12 @@ def test_head_attrs_round_trip_and_match_general_path(counts, heads, planes):
     want = {r: {k: (n, float(x)) for k, (n, x) in d.items()} for r, d in (p.rec_attrs or {}).items()}
     _same_attrs(want, q.rec_attrs)
     # the general decoder (no plain fast path) reads the very same objects
-    old = itd._PLAIN_MIN
+    old = itd_read._PLAIN_MIN
     try:
-        itd._PLAIN_MIN = 1 << 60
+        itd_read._PLAIN_MIN = 1 << 60
         g = loads_itd(text)[0]
     finally:
-        itd._PLAIN_MIN = old
+        itd_read._PLAIN_MIN = old
     _same_attrs(g.rec_attrs, q.rec_attrs)
     assert np.array_equal(g.verts, q.verts)
 
@@ -114,11 +114,11 @@ def test_duplicate_names_in_one_head_keep_the_last_value():
     text = dumps_itd(_poly([2] * 40, {}))
     dup = text.replace("[POLYLINE 2", "[POLYLINE [Wid 1] [wid 2] 2", 1)
     fast = loads_itd(dup)[0]
-    old = itd._PLAIN_MIN
+    old = itd_read._PLAIN_MIN
     try:
-        itd._PLAIN_MIN = 1 << 60
+        itd_read._PLAIN_MIN = 1 << 60
         slow = loads_itd(dup)[0]
     finally:
-        itd._PLAIN_MIN = old
+        itd_read._PLAIN_MIN = old
     assert fast.rec_attrs == slow.rec_attrs
     assert fast.rec_attrs[0]["wid"][1] == 2.0
