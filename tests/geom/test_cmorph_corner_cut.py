@@ -5,12 +5,15 @@ import numpy as np
 import pytest
 
 from irilike.geom import freeform as ff
+from irilike.geom import nurbs as nb
+from irilike.geom.freeform import morph
 from irilike.model.geom import Curve
+from irilike.model.values import CtlPt
 
 
 def _arches() -> tuple[Curve, Curve]:
     def pts(xy):
-        return [ff.CtlPt("E2", list(p)) for p in xy]
+        return [CtlPt("E2", list(p)) for p in xy]
     a = ff.cbspline(3, pts([(-0.1, 0.0), (-0.4, 0.5), (-0.6, 0.0), (-0.8, 0.3)]), "open")
     b = ff.cbspline(3, pts([(0.1, 0.0), (0.4, -0.5), (0.8, 0.1), (1.0, 0.6)]), "open")
     return a, b
@@ -44,8 +47,8 @@ def test_length_matching_gives_the_middle_line_the_mean_length() -> None:
         u, v = c.ctlpts[1] - c.ctlpts[0], c.ctlpts[-1] - c.ctlpts[0]
         return abs(u[0] * v[1] - u[1] * v[0])
     mid = min(seq, key=bend)
-    cut1 = ff._cut_to_line(ff.nb.pad3(a.ctlpts), 0.01)[-1]
-    cut2 = ff._cut_to_line(ff.nb.pad3(b.ctlpts), 0.01)[-1]
+    cut1 = morph._cut_to_line(nb.pad3(a.ctlpts), 0.01)[-1]
+    cut2 = morph._cut_to_line(nb.pad3(b.ctlpts), 0.01)[-1]
     want = np.sqrt(np.linalg.norm(cut1[-1] - cut1[0]) * np.linalg.norm(cut2[-1] - cut2[0]))
     assert np.linalg.norm(mid.ctlpts[-1] - mid.ctlpts[0]) == pytest.approx(want, rel=0.05)
 

@@ -9,6 +9,7 @@ from hypothesis import strategies as hs
 from irilike.geom import freeform as ff
 from irilike.geom import nurbs as nb
 from irilike.model.geom import Curve, Surface
+from irilike.model.values import CtlPt
 
 
 def _knots(rng: np.random.Generator, n: int, k: int) -> np.ndarray:
@@ -181,7 +182,7 @@ def test_sderive_rational(direction: str) -> None:
 
 
 def test_compatibility_errors() -> None:
-    c = ff.cbspline(3, [ff.CtlPt("E2", [0, 0]), ff.CtlPt("E2", [1, 0]), ff.CtlPt("E2", [1, 1])], "open")
+    c = ff.cbspline(3, [CtlPt("E2", [0, 0]), CtlPt("E2", [1, 0]), CtlPt("E2", [1, 1])], "open")
     with pytest.raises(ff.FreeformError) as e:
         ff.cregion(c, 0.0, 3.0)
     assert e.value.arg == 2
@@ -195,7 +196,7 @@ def test_compatibility_errors() -> None:
 
 def periodic_curve() -> Curve:
     a = np.linspace(0, 2 * np.pi, 7)[:-1]
-    pts = [ff.CtlPt("E3", [2 + 0.5 * np.cos(x), 0, 0.5 * np.sin(x)]) for x in a]
+    pts = [CtlPt("E3", [2 + 0.5 * np.cos(x), 0, 0.5 * np.sin(x)]) for x in a]
     return ff.cbspline(4, pts, nb.KV_PERIODIC)
 
 
@@ -239,7 +240,7 @@ def test_offset_of_a_circle(d: float, tol: float) -> None:
 
 
 def test_offset_of_a_polyline_is_exact_with_bridges() -> None:
-    pts = [ff.CtlPt("E2", p) for p in ([0, 0], [1, 0], [1, 1], [0, 1], [0, 0])]
+    pts = [CtlPt("E2", p) for p in ([0, 0], [1, 0], [1, 1], [0, 1], [0, 0])]
     sq = ff.cbspline(2, pts, nb.KV_OPEN)
     o = ff.offset_curve(sq, -0.1, 1e-6)          # counter-clockwise: negative goes inside
     corners = nb.euclidean_ctlpts(o.ptype, o.ctlpts)[:, :2]
@@ -249,7 +250,7 @@ def test_offset_of_a_polyline_is_exact_with_bridges() -> None:
 
 
 def test_offset_surface_of_a_cylinder() -> None:
-    s = ff.surfrev(ff.join_ctlpt(ff.CtlPt("E3", [1, 0, 0]), ff.CtlPt("E3", [1, 0, 1])))
+    s = ff.surfrev(ff.join_ctlpt(CtlPt("E3", [1, 0, 0]), CtlPt("E3", [1, 0, 1])))
     o = ff.offset_surface(s, 0.25, 1e-4)
     g = nb.surface_grid(o, np.linspace(0, 4, 90), np.linspace(0, 1, 7))
     assert np.abs(np.linalg.norm(g[..., :2], axis=-1) - 1.25).max() < 1e-4
@@ -260,15 +261,15 @@ def test_cmorph_and_ffcompat() -> None:
     m = ff.cmorph(a, b, 0.25)
     p = nb.curve_eval(m, np.linspace(0, 1, 11))
     assert np.allclose(np.linalg.norm(p, axis=1), 1.5)
-    line = ff.join_ctlpt(ff.CtlPt("E2", [0, 0]), ff.CtlPt("E2", [2, 0]))
+    line = ff.join_ctlpt(CtlPt("E2", [0, 0]), CtlPt("E2", [2, 0]))
     x, y = ff.ffcompat(a, line)
     assert x.order == y.order == 3 and x.ptype == y.ptype == "P3"
     assert np.array_equal(x.knots, y.knots)
     t = np.linspace(0, 1, 33)
     assert np.abs(nb.curve_eval(y, t)[:, :2] - np.stack([2 * t, 0 * t], 1)).max() < 1e-12
-    s1 = ff.surfrev(ff.join_ctlpt(ff.CtlPt("E3", [1, 0, 0]), ff.CtlPt("E3", [1, 0, 1])))
-    s2 = ff.sbezier([[ff.CtlPt("E3", [0, 0, 0]), ff.CtlPt("E3", [1, 0, 0]), ff.CtlPt("E3", [2, 0, 1])],
-                     [ff.CtlPt("E3", [0, 1, 0]), ff.CtlPt("E3", [1, 1, 0]), ff.CtlPt("E3", [2, 1, 0])]])
+    s1 = ff.surfrev(ff.join_ctlpt(CtlPt("E3", [1, 0, 0]), CtlPt("E3", [1, 0, 1])))
+    s2 = ff.sbezier([[CtlPt("E3", [0, 0, 0]), CtlPt("E3", [1, 0, 0]), CtlPt("E3", [2, 0, 1])],
+                     [CtlPt("E3", [0, 1, 0]), CtlPt("E3", [1, 1, 0]), CtlPt("E3", [2, 1, 0])]])
     u, v = ff.ffcompat(s1, s2)
     assert u.orders == v.orders and u.ctlpts.shape == v.ctlpts.shape
     assert np.array_equal(u.knots_u, v.knots_u) and np.array_equal(u.knots_v, v.knots_v)
