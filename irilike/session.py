@@ -113,6 +113,15 @@ class Session:
         """A snapshot of the display list (model values are never changed in place)."""
         return list(self.state.display)
 
+    def draw(self, fmt: str = "svg", items: list[Any] | None = None, iflags: str = "-t 0.02",
+             pflags: str = "-d", view: Any = None) -> bytes:
+        """The display list (or ``items``) as a drawing in memory, with the session's view
+        matrix unless ``view`` (a 4x4 array) is given; IritError for bad flags or geometry."""
+        from .library.illustrate import draw_bytes
+        from .model.values import IritList, copy_value
+        objs = self.display_items() if items is None else items
+        return draw_bytes(self.state, IritList([copy_value(v) for v in objs]), fmt, iflags, pflags, view)
+
     def on_display(self, listener: Callable[[int], None]) -> None:
         """Call ``listener(version)`` after each run that changed the display list."""
         self._listeners.append(listener)

@@ -216,6 +216,26 @@ def irit2ps_stage(d: Drawing, opts: Irit2psOptions, out: str | None, title: str,
     return size
 
 
+#: formats ``render_bytes`` writes, by name
+FORMATS = ("svg", "eps")
+
+
+def render_bytes(value: Any, fmt: str, iopts: IllustrtOptions, popts: Irit2psOptions,
+                 default_view: np.ndarray | None = None, title: str = "irilike",
+                 rng: np.random.Generator | None = None) -> bytes:
+    """Both filters in one process into memory: the file ``render`` would write, as bytes."""
+    if fmt not in FORMATS:
+        raise ValueError(f"unknown drawing format {fmt!r} (known: {', '.join(FORMATS)})")
+    d = illustrt_stage(value, iopts, default_view, Report(), rng=rng)
+    check_drawable(d.ps)
+    st = style_drawing(d.ps, d.styles, popts)
+    if fmt == "svg":
+        from .svg import svg_text
+        return svg_text(st, title).encode("utf-8")
+    from .postscript import postscript_text
+    return postscript_text(st, title).encode("ascii")
+
+
 def render(value: Any, out: str | None, iopts: IllustrtOptions, popts: Irit2psOptions,
            default_view: np.ndarray | None = None, title: str = "irilike",
            verbose: bool = False, err: Any = None, rng: np.random.Generator | None = None

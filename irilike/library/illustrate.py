@@ -43,11 +43,10 @@ def _display_value(st) -> IritList:
     return IritList([copy_value(v) for v in st.display])
 
 
-def run_illustration(st, value: Any, out: str, iflags: str = "", pflags: str = "",
-                     flag_args: tuple[int, int] = (2, 3)) -> None:
-    """Parse both flag strings and render ``value`` to ``out`` (PostScript or .svg)."""
+def parse_flags(iflags: str, pflags: str, flag_args: tuple[int, int] = (2, 3)) -> tuple[Any, Any]:
+    """Both flag strings as (IllustrtOptions, Irit2psOptions); an IritError naming the argument."""
     from ..illustrate.options import UsageError, parse_illustrt, parse_irit2ps, split_flags
-    from ..illustrate.pipeline import render
+
     def parse(prog: str, parser: Any, flags: str, arg: int) -> Any:
         try:
             opts, files = parser(split_flags(flags, prog))
@@ -56,8 +55,25 @@ def run_illustration(st, value: Any, out: str, iflags: str = "", pflags: str = "
         except UsageError as e:
             raise IritError(str(e), arg=arg) from None
         return opts
-    iopts = parse("illustrt", parse_illustrt, iflags, flag_args[0])
-    popts = parse("irit2ps", parse_irit2ps, pflags, flag_args[1])
+    return (parse("illustrt", parse_illustrt, iflags, flag_args[0]),
+            parse("irit2ps", parse_irit2ps, pflags, flag_args[1]))
+
+
+def draw_bytes(st, value: Any, fmt: str, iflags: str = "", pflags: str = "",
+               view: Any = None) -> bytes:
+    """``value`` drawn into memory as ``fmt`` ("svg" or "eps") with the session's view
+    (or ``view``, a 4x4 array) and random seed."""
+    from ..illustrate.pipeline import render_bytes
+    iopts, popts = parse_flags(iflags, pflags, (0, 1))
+    return render_bytes(value, fmt, iopts, popts, _default_view(st) if view is None else view,
+                        rng=_rng(st))
+
+
+def run_illustration(st, value: Any, out: str, iflags: str = "", pflags: str = "",
+                     flag_args: tuple[int, int] = (2, 3)) -> None:
+    """Parse both flag strings and render ``value`` to ``out`` (PostScript or .svg)."""
+    from ..illustrate.pipeline import render
+    iopts, popts = parse_flags(iflags, pflags, flag_args)
     try:
         render(value, out, iopts, popts, _default_view(st), title=os.path.basename(out),
                err=st.err, rng=_rng(st))
