@@ -82,16 +82,68 @@ def _boundary_closed(srf: Surface) -> tuple[bool, bool]:
     return cu, cv
 
 
+def c1_breaks(knots: np.ndarray, order: int, n_full: int) -> np.ndarray:
+    """Interior knots of multiplicity at least order - 1 (where the derivative may jump),
+    in increasing order, each once."""
+    t0, t1 = nb.domain(knots, order, n_full)
+    inner = knots[(knots > t0) & (knots < t1)]
+    if len(inner) == 0:
+        return inner
+    vals, counts = np.unique(inner, return_counts=True)
+    return vals[counts >= max(order - 1, 1)]
+
+
+def isoline_params(t0: float, t1: float, breaks: np.ndarray, n: int) -> np.ndarray:
+    """Where IRIT's illustrt puts n isocurves over [t0, t1]: at both ends, and at the
+    discontinuities ``breaks`` first (every one, a subset or more between them).
+
+    With m breaks: m = n - 2 takes them all; m > n - 2 takes breaks[floor(i s)] for
+    i < n - 2, s = (m - 1) / (n - 2) - 1e-10 (so some repeat); m < n - 2 splits the m + 1
+    intervals, each getting q + 1 curves (q = (n - 2 - m) // (m + 1)) and the first
+    (n - 2 - m) - q (m + 1) one more, at its start and at even fractions of it.
+    """
+    if n <= 0:
+        return np.zeros(0)
+    if n == 1:
+        return np.array([t0])
+    c = np.asarray(breaks, dtype=np.float64)
+    m, inner = len(c), n - 2
+    if m == inner:
+        mid = c
+    elif m > inner:
+        s = (m - 1) / inner - 1e-10 if inner > 0 else 0.0
+        mid = c[np.floor(np.arange(inner) * s).astype(np.int64)]
+    else:
+        ends = np.concatenate([[t0], c, [t1]])
+        q, r = divmod(inner - m, m + 1)
+        k = np.full(m + 1, q + 1)
+        k[:r] += 1
+        start = np.repeat(ends[:-1], k)
+        length = np.repeat(np.diff(ends), k)
+        j = np.arange(int(k.sum())) - np.repeat(np.cumsum(k) - k, k)
+        inside = start + length * (j / np.repeat(k, k))
+        return np.concatenate([inside, [t1]])
+    return np.concatenate([[t0], mid, [t1]])
+
+
+def _direction_values(knots: np.ndarray, order: int, n_full: int, n: int, closed: bool) -> np.ndarray:
+    """The distinct isoline parameters of one direction (a closed one's seam once)."""
+    t0, t1 = nb.domain(knots, order, n_full)
+    t = np.unique(isoline_params(t0, t1, c1_breaks(knots, order, n_full), n))
+    if closed and len(t) > 1 and t[0] == t0 and t[-1] == t1:
+        t = t[:-1]   # the seam: the curve at t1 is the one at t0
+    return t
+
+
 def _isocurve_values(srf: Surface, n_u: int, n_v: int, n_samples: int
                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The constant u values, constant v values and the sample values along each."""
+    (ku, kv), tu, tv, p = nb.surface_arrays(srf)
     u0, u1, v0, v1 = nb.surface_domain(srf)
     cu, cv = _boundary_closed(srf)
     ns = max(int(n_samples), 2)
-    uu = (np.linspace(u0, u1, n_u + 1)[:-1] if cu else np.linspace(u0, u1, n_u)) if n_u > 0 \
-        else np.zeros(0)
-    vv = (np.linspace(v0, v1, n_v + 1)[:-1] if cv else np.linspace(v0, v1, n_v)) if n_v > 0 \
-        else np.zeros(0)
+    uu = _direction_values(tu, ku, p.shape[1], n_u, cu)
+    vv = _direction_values(tv, kv, p.shape[0], n_v, cv)
     return uu, vv, np.linspace(u0, u1, ns), np.linspace(v0, v1, ns)
 
 
@@ -99,9 +151,10 @@ def surface_isocurves(srf: Surface, n_u: int, n_v: int, n_samples: int
                       ) -> tuple[np.ndarray, np.ndarray]:
     """n_u curves of constant u and n_v of constant v, each of n_samples points.
 
-    Returns (points (P, 3), offsets (M+1,) int64).  Isocurves are spread evenly
-    over the domain including both ends, but a closed direction does not
-    repeat its seam curve.  ``isocurve_params`` gives the (u, v) of every point.
+    Returns (points (P, 3), offsets (M+1,) int64).  Isocurves go where IRIT puts
+    them (``isoline_params``: both ends, then the C1 discontinuities), coincident
+    ones once, a closed direction's seam once.  ``isocurve_params`` gives the
+    (u, v) of every point.
     """
     uu, vv, su, sv = _isocurve_values(srf, n_u, n_v, n_samples)
     ns = len(su)

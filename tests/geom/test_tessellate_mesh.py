@@ -78,12 +78,15 @@ def test_isocurve_counts_and_seams() -> None:
     # the first constant-u curve is the u = 0 boundary, the last the u = 1 boundary
     assert np.abs(pts[:16] - nb.surface_grid(patch, [0.0], np.linspace(0, 1, 16))[:, 0]).max() < 1e-12
     assert np.abs(pts[4 * 16:5 * 16] - nb.surface_grid(patch, [1.0], np.linspace(0, 1, 16))[:, 0]).max() < 1e-12
-    # a torus is closed both ways: the seam isocurve is not doubled
+    # a torus is closed both ways: IRIT's placement puts u at 0, 1, 1, 4 and v at 0, 1, 4
+    # (the breaks of the rational circles first); coincident curves and the seam once
     pts, off = ts.surface_isocurves(torus(), 4, 3, 12)
     curves = [pts[off[i]:off[i + 1]] for i in range(len(off) - 1)]
-    assert len(curves) == 7
-    firsts = np.array([c[0] for c in curves[:4]])
-    assert len(np.unique(np.round(firsts, 9), axis=0)) == 4
+    assert len(curves) == 4
+    firsts = np.array([c[0] for c in curves[:2]])
+    assert len(np.unique(np.round(firsts, 9), axis=0)) == 2
+    pts, off = ts.surface_isocurves(torus(), 8, 8, 12)
+    assert len(off) - 1 == 14      # 0, 0.5, 1, 1.5, 2, 2.5, 3 and the seam (4) once: 7 a way
 
 
 def test_sample_curve_pads_to_3d() -> None:
@@ -113,7 +116,7 @@ def test_polyline_keeps_corners() -> None:
     assert f.kind == "polylines" and f.n_records == 1
     assert any(np.allclose(q, [1, 0, 0]) for q in f.verts)
     s = ts.freeform_polylines(torus(), 20)
-    assert s.n_records == 20
+    assert s.n_records == 18     # 10 a way, placed as IRIT does: 9 distinct, the seam once
 
 
 def test_million_points_under_a_second() -> None:

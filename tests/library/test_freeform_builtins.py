@@ -156,7 +156,9 @@ def test_gpolygon_gpolyline_and_booleans(interp) -> None:
     assert p.normals is not None and p.normals.shape == (len(p.index), 3)
     pl = ev(interp, "r = gpolyline(list(circle(point(0, 0, 0), 1), "
                     "surfrev(ctlpt(E3, 1, 0, 0) + ctlpt(E3, 1, 0, 1))), 0);")
-    assert pl.kind == "polylines" and pl.n_records == 1 + 20
+    # the circle, and the cylinder's 10 + 10 isocurves placed as IRIT does: around, the
+    # rational circle's breaks first and the seam once (9), along the line 10 evenly
+    assert pl.kind == "polylines" and pl.n_records == 1 + 19
     opt = ev(interp, "r = gpolyline(circle(point(0, 0, 0), 1), 1);")
     assert opt.n_records == 1 and np.abs(np.linalg.norm(opt.verts, axis=1) - 1).max() < 1e-12
     vol = ev(interp, "r = volume(surfrev(ctlpt(E3, 0, 0, -1) + ctlpt(E3, 1, 0, -1) + "

@@ -111,5 +111,6 @@ def test_freeform_surface_from_the_language(interp, tmp_path):
                 'illustrate(list(view_mat, t), "t2.ps", "-s -l 0.02 -t 0 -I 6", "-W 0.02 -D");', "<t>")
     n1 = (tmp_path / "t1.ps").read_text().count(" L\n")
     n2 = (tmp_path / "t2.ps").read_text().count(" L\n")
-    # twice the isocurves of the same length: twice the pieces (no trimming here)
-    assert n1 > 500 and abs(n2 / n1 - 2.0) < 0.1
+    # twice the isocurves asked for: 6 a way put 5 distinct ones on the torus, 12 put 11
+    # (IRIT's placement, the seam once), so 2.2 times the pieces (no trimming here)
+    assert n1 > 500 and abs(n2 / n1 - 2.2) < 0.1
