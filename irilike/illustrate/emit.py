@@ -59,7 +59,9 @@ def layout(st: Styled, tubular: np.ndarray, state_always: bool) -> Layout:
     is_path = (mode == MODE_PATH) | (mode == MODE_FILL)
     prev_same = np.zeros(m, dtype=bool)
     if m > 1:
-        prev_same[1:] = (obj[1:] == obj[:-1]) & (mode[1:] == mode[:-1]) & ~tub[:-1]
+        # a dashed record sets its own dash phase: a state line each
+        dashed = st.dashed()[obj] if st.rec_phase is not None else np.zeros(m, dtype=bool)
+        prev_same[1:] = (obj[1:] == obj[:-1]) & (mode[1:] == mode[:-1]) & ~tub[:-1] & ~dashed[1:]
     if state_always:
         need = is_path | (mode == MODE_SEGMENTS)
     else:

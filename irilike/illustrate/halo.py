@@ -154,7 +154,7 @@ def apply_trims(ps: PolylineSet, rec: np.ndarray, lo: np.ndarray, hi: np.ndarray
     pf = ((ps.flags[p_rec] & FLAG_DTYPE(~(FLAG_TRIM_START | FLAG_TRIM_END) & 0xFFFF))
           | np.where(p_fs, FLAG_TRIM_START, 0).astype(FLAG_DTYPE)
           | np.where(p_fe, FLAG_TRIM_END, 0).astype(FLAG_DTYPE))
-    pieces = pieces.with_flags(pf.astype(FLAG_DTYPE))
+    pieces = pieces.with_flags(pf.astype(FLAG_DTYPE)).with_phase(ps.phases()[p_rec] + p_lo)
     keep = np.ones(ps.n_records, dtype=bool)
     keep[cut] = False
     if stats is not None:

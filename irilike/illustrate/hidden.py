@@ -802,6 +802,17 @@ def apply_to_set(ps: PolylineSet, vis: Visibility) -> PolylineSet:
     flags = np.where(vis.first, flags, flags & ~FLAG_DTYPE(FLAG_TRIM_START)).astype(FLAG_DTYPE)
     flags = np.where(vis.last, flags, flags & ~FLAG_DTYPE(FLAG_TRIM_END)).astype(FLAG_DTYPE)
     out = PolylineSet(vis.points, vis.offsets, ps.obj[vis.record], flags)
+    # the pieces of a record tile it in order: each starts where the ones before it end
+    from .polylines import arc_lengths_2d
+    arc = arc_lengths_2d(out)
+    plen = arc[np.maximum(out.offsets[1:] - 1, 0)] if out.n_points else np.zeros(out.n_records)
+    csum = np.cumsum(plen) - plen
+    first_of_rec = np.zeros(out.n_records, dtype=bool)
+    if out.n_records:
+        first_of_rec[0] = True
+        first_of_rec[1:] = vis.record[1:] != vis.record[:-1]
+    run_base = csum[np.maximum.accumulate(np.where(first_of_rec, np.arange(out.n_records), 0))]
+    out = out.with_phase(ps.phases()[vis.record] + (csum - run_base))
     if ps.ends is not None:
         # a piece keeping one of its record's ends keeps that end's offset
         e = ps.ends[vis.record]

@@ -5,7 +5,8 @@ followed by one object per run of consecutive records of the same source
 object and kind, carrying that object's attributes: polylines (a record
 attribute ``widenend`` = 1 start, 2 end marks trimmed ends, ``trimstart`` /
 ``trimend`` the arc length from a piece to the trimmed end it belongs to, ``hidden`` = 1 a
-hidden piece, ``silhouette`` = 1 a silhouette piece; an object with such
+hidden piece, ``silhouette`` = 1 a silhouette piece, ``dashphase`` how far along its
+polyline a piece drawn dashed starts; an object with such
 records carries the resolved ``hidden`` mode and ``hiddenwidth``), point lists, and
 filled polygons (attribute ``fill``).  irit2ps reads these through the normal
 scene path, so the pipe draws what the one-process command draws.
@@ -60,8 +61,13 @@ def drawing_to_objects(d: Drawing) -> list[Any]:
             fl = ps.flags[r0:r1]
             bits = (np.where(fl & FLAG_TRIM_START, 1, 0) | np.where(fl & FLAG_TRIM_END, 2, 0))
             trim_ends = ps.ends[r0:r1] if ps.ends is not None else None
-            rec_attrs = _record_attrs(bits, (fl & FLAG_HIDDEN) != 0, (fl & FLAG_SILHOUETTE) != 0,
-                                      trim_ends)
+            hid = (fl & FLAG_HIDDEN) != 0
+            phase = None
+            if ps.phase is not None:
+                # pieces drawn dashed: their own dash, or hidden ones of a "dashed" object
+                dashed = np.full(r1 - r0, style.dash is not None) | (hid & (style.hidden == "dashed"))
+                phase = np.where(dashed, ps.phase[r0:r1], 0.0)
+            rec_attrs = _record_attrs(bits, hid, (fl & FLAG_SILHOUETTE) != 0, trim_ends, phase)
             obj = PolyObj(POLYLINES, verts, offs, np.arange(len(verts)), rec_attrs=rec_attrs)
         obj.name = style.name
         for key, (nm, val) in style.attrs.items():
@@ -94,32 +100,34 @@ def _style_groups(styles: list) -> np.ndarray:
 
 
 def _record_attrs(bits: np.ndarray, hidden: np.ndarray, sil: np.ndarray,
-                  ends: np.ndarray | None = None) -> RecordAttrs | None:
+                  ends: np.ndarray | None = None, phase: np.ndarray | None = None) -> RecordAttrs | None:
     """Record attributes of one polyline object: ``widenend`` (trimmed ends), ``trimstart``
     / ``trimend`` (arc length from a piece of a trimmed polyline to its start / end),
-    ``hidden`` (a hidden piece) and ``silhouette`` (a silhouette piece), on the records
-    that have them."""
+    ``hidden`` (a hidden piece), ``silhouette`` (a silhouette piece) and ``dashphase`` (a
+    dashed piece's start along its polyline), on the records that have them."""
     n = len(bits)
     e = np.asarray(ends, dtype=np.float64) if ends is not None else np.zeros((n, 2))
+    ph = np.asarray(phase, dtype=np.float64) if phase is not None else np.zeros(n)
     # which attributes each record carries, in the order they are written; both end
     # offsets go with a trimmed end, whichever it is: together they give the length
     # of the whole trimmed polyline, which shortens the ramp of a short one
     has = np.stack([bits != 0, (bits != 0) & (e[:, 0] > 0), (bits != 0) & (e[:, 1] > 0),
-                    np.asarray(hidden, bool), np.asarray(sil, bool)], axis=1)
-    vals = np.stack([bits.astype(np.float64), e[:, 0], e[:, 1], np.ones(n), np.ones(n)], axis=1)
-    code = has.astype(np.int64) @ (1 << np.arange(5))
+                    np.asarray(hidden, bool), np.asarray(sil, bool), ph > 0], axis=1)
+    vals = np.stack([bits.astype(np.float64), e[:, 0], e[:, 1], np.ones(n), np.ones(n), ph], axis=1)
+    ncol = len(_REC_NAMES)
+    code = has.astype(np.int64) @ (1 << np.arange(ncol))
     marked = np.flatnonzero(code)
     if not len(marked):
         return None
     groups = []
     for c in np.unique(code[marked]).tolist():   # one step per combination (few)
-        cols = [i for i in range(5) if c >> i & 1]
+        cols = [i for i in range(ncol) if c >> i & 1]
         recs = np.flatnonzero(code == c)
         groups.append((tuple(_REC_NAMES[i] for i in cols), recs, vals[np.ix_(recs, np.array(cols))]))
     return RecordAttrs(groups)
 
 
-_REC_NAMES = ("widenend", "trimstart", "trimend", "hidden", "silhouette")
+_REC_NAMES = ("widenend", "trimstart", "trimend", "hidden", "silhouette", "dashphase")
 
 
 def dumps_objects(objs: list[Any]) -> str:

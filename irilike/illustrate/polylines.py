@@ -9,6 +9,10 @@ part of a longer haloed polyline (cut by splitting, sorting or visibility), the
 projected arc length from its first point back to that polyline's start and from
 its last point on to its end, so trimmed-end cues (-w) are measured along the
 whole trimmed polyline; None means zeros (each record is a whole polyline).
+Optional ``phase`` (M,): the projected arc length from the start of the
+polyline the record was cut from (by haloing, visibility or sorting) to its
+first point, so a dash pattern runs on along the whole polyline; None means
+zeros.
 ``FLAG_HIDDEN`` and ``FLAG_SILHOUETTE`` only choose a style; they do not change
 how a record is processed (except that silhouettes are classified as contours by
 the hidden-line stage).  Stages never modify a set in place.
@@ -44,6 +48,11 @@ class PolylineSet:
     obj: np.ndarray      # (M,) int32
     flags: np.ndarray    # (M,) FLAG_DTYPE
     ends: np.ndarray | None = None  # (M, 2) float64 or None (zeros)
+    phase: np.ndarray | None = None  # (M,) float64 or None (zeros)
+
+    def phases(self) -> np.ndarray:
+        """(M,) arc length from the source polyline's start (zeros if none)."""
+        return self.phase if self.phase is not None else np.zeros(self.n_records)
 
     def end_offsets(self) -> np.ndarray:
         """(M, 2) arc length before the first and after the last point (zeros if none)."""
@@ -125,22 +134,23 @@ class PolylineSet:
         starts = self.offsets[:-1][idx]
         pidx = np.repeat(starts - new_off[:-1], counts) + np.arange(new_off[-1])
         ends = self.ends[idx] if self.ends is not None else None
-        return PolylineSet(self.points[pidx], new_off, self.obj[idx], self.flags[idx], ends)
+        phase = self.phase[idx] if self.phase is not None else None
+        return PolylineSet(self.points[pidx], new_off, self.obj[idx], self.flags[idx], ends, phase)
 
     def select(self, mask: np.ndarray) -> "PolylineSet":
         return self.take(np.flatnonzero(mask))
 
     def with_flags(self, flags: np.ndarray) -> "PolylineSet":
         return PolylineSet(self.points, self.offsets, self.obj, np.asarray(flags, FLAG_DTYPE),
-                           self.ends)
+                           self.ends, self.phase)
 
     def with_points(self, points: np.ndarray) -> "PolylineSet":
         return PolylineSet(np.asarray(points, np.float64), self.offsets, self.obj, self.flags,
-                           self.ends)
+                           self.ends, self.phase)
 
     def with_obj(self, obj: np.ndarray) -> "PolylineSet":
         return PolylineSet(self.points, self.offsets, np.asarray(obj, np.int32), self.flags,
-                           self.ends)
+                           self.ends, self.phase)
 
     def with_ends(self, ends: np.ndarray | None) -> "PolylineSet":
         """The same records with new end offsets (None or all zeros: no offsets)."""
@@ -148,7 +158,15 @@ class PolylineSet:
             ends = np.asarray(ends, dtype=np.float64).reshape(self.n_records, 2)
             if not np.any(ends):
                 ends = None
-        return PolylineSet(self.points, self.offsets, self.obj, self.flags, ends)
+        return PolylineSet(self.points, self.offsets, self.obj, self.flags, ends, self.phase)
+
+    def with_phase(self, phase: np.ndarray | None) -> "PolylineSet":
+        """The same records with new phases (None or all zeros: none)."""
+        if phase is not None:
+            phase = np.asarray(phase, dtype=np.float64).reshape(self.n_records)
+            if not np.any(phase):
+                phase = None
+        return PolylineSet(self.points, self.offsets, self.obj, self.flags, self.ends, phase)
 
 
 def concat(sets: list[PolylineSet]) -> PolylineSet:
@@ -164,8 +182,11 @@ def concat(sets: list[PolylineSet]) -> PolylineSet:
     ends = None
     if any(s.ends is not None for s in sets):
         ends = np.concatenate([s.end_offsets() for s in sets])
+    phase = None
+    if any(s.phase is not None for s in sets):
+        phase = np.concatenate([s.phases() for s in sets])
     return PolylineSet(pts, offs.astype(np.int64), np.concatenate([s.obj for s in sets]),
-                       np.concatenate([s.flags for s in sets]), ends)
+                       np.concatenate([s.flags for s in sets]), ends, phase)
 
 
 def arc_lengths_2d(ps: PolylineSet) -> np.ndarray:

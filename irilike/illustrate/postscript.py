@@ -14,6 +14,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from .dashes import per_item
 from .emit import assemble_lines, drawn_extent, fmt_rows, layout, row_matrix, text_matrix
 from .output import write_output
 from .style import Styled
@@ -24,6 +25,8 @@ _PROCS = """/m {moveto} bind def
 /f {lineto closepath fill} bind def
 /L {setgray setlinewidth 4 2 roll moveto lineto stroke} bind def
 /K {setrgbcolor setlinewidth 4 2 roll moveto lineto stroke} bind def
+/LD {setdash L} bind def
+/KD {setdash K} bind def
 /F {setgray newpath 0 360 arc fill} bind def
 /FK {setrgbcolor newpath 0 360 arc fill} bind def
 /H {setgray [] 0 setdash dup 0.25 mul setlinewidth newpath 0 360 arc gsave 1 setgray fill grestore stroke} bind def
@@ -39,13 +42,6 @@ _PROCS = """/m {moveto} bind def
 
 def _clean_title(t: str) -> str:
     return "".join(ch if 32 <= ord(ch) < 127 else "?" for ch in t)[:200]
-
-
-def _dash_text(d) -> str:
-    if d is None:
-        return "[] 0"
-    arr, off = d
-    return "[" + " ".join(f"{x:.6g}" for x in arr) + f"] {off:.6g}"
 
 
 def page_transform(size: float) -> tuple[float, float, float]:
@@ -116,13 +112,13 @@ def _body(st: Styled) -> str:
     # assemble_lines asks for a cache-sized run of lines at a time
     blocks: list[tuple[np.ndarray, Callable[[np.ndarray], np.ndarray]]] = []
     color = st.color
-    dash = np.array([_dash_text(s.dash) for s in styles] or ["[] 0"], dtype=object)
+    phase = st.rec_phase if st.rec_phase is not None else np.zeros(ps.n_records)
     # state lines (few): width, colour, dash of the record's object
     r = lay.state_rec
     if len(r):
         w = st.rec_width[r]
         c = st.rec_color[r]
-        d = dash[st.ps.obj[r]]
+        d = per_item(styles, st.ps.obj[r], w, phase[r], "ps")
         if color:
             rows = fmt_rows("%.6f setlinewidth %.4f %.4f %.4f setrgbcolor %s setdash",
                             [w, c[:, 0], c[:, 1], c[:, 2], d])
@@ -132,7 +128,7 @@ def _body(st: Styled) -> str:
     r = lay.inner_state_rec
     if len(r):
         w = st.rec_width[r] * tub[ps.obj[r]]
-        rows = fmt_rows("%.6f setlinewidth 1 setgray %s setdash", [w, dash[ps.obj[r]]])
+        rows = fmt_rows("%.6f setlinewidth 1 setgray %s setdash", [w, per_item(styles, ps.obj[r], w, phase[r], "ps")])
         blocks.append((lay.inner_state_pos, _rows_of(rows)))
     # path points: "x y m", "x y l", and "x y s" (stroke) or "x y f" (fill) to close
     if len(lay.path_pt):
@@ -145,9 +141,32 @@ def _body(st: Styled) -> str:
                                                                np.where(fill, ord("f"), ord("s"))))
             return m
         blocks.append((lay.path_pos, path_rows))
-    # depth-cued segments: "x0 y0 x1 y1 width grey L" (or "... r g b K")
-    if len(lay.seg_idx):
+    # depth-cued segments: "x0 y0 x1 y1 width grey L" (or "... r g b K"); a dashed one
+    # carries its dash, phase and all: "... [on off] offset LD"
+    seg_dashed = st.dashed()[ps.obj[st.seg_rec[lay.seg_idx]]] if st.seg_phase is not None and len(lay.seg_idx) \
+        else np.zeros(len(lay.seg_idx), dtype=bool)
+    if seg_dashed.any():
+        ds = np.flatnonzero(seg_dashed)
+        i = lay.seg_idx[ds]
+        p0 = ps.points[st.seg_start[i], :2]
+        p1 = ps.points[st.seg_start[i] + 1, :2]
+        inner = lay.seg_inner[ds]
+        so = ps.obj[st.seg_rec[i]]
+        w = np.where(inner, st.seg_width[i] * tub[so], st.seg_width[i])
+        c = np.where(inner[:, None], 1.0, st.seg_color[i])
+        assert st.seg_phase is not None
+        d = per_item(styles, so, w, st.seg_phase[i], "ps")
+        if color:
+            drows = fmt_rows("%.4f %.4f %.4f %.4f %.5f %.4f %.4f %.4f %s KD",
+                             [p0[:, 0], p0[:, 1], p1[:, 0], p1[:, 1], w, c[:, 0], c[:, 1], c[:, 2], d])
+        else:
+            drows = fmt_rows("%.4f %.4f %.4f %.4f %.5f %.4f %s LD",
+                             [p0[:, 0], p0[:, 1], p1[:, 0], p1[:, 1], w, c[:, 0], d])
+        blocks.append((lay.seg_pos[ds], _rows_of(drows)))
+    plain_seg = np.flatnonzero(~seg_dashed)
+    if len(plain_seg):
         def seg_rows(sl: np.ndarray) -> np.ndarray:
+            sl = plain_seg[sl]
             i = lay.seg_idx[sl]
             p0 = ps.points[st.seg_start[i], :2]
             p1 = ps.points[st.seg_start[i] + 1, :2]
@@ -158,7 +177,7 @@ def _body(st: Styled) -> str:
             if color:
                 return row_matrix(xy + [(c[:, 0], 4), (c[:, 1], 4), (c[:, 2], 4)], " K")
             return row_matrix(xy + [(c[:, 0], 4)], " L")
-        blocks.append((lay.seg_pos, seg_rows))
+        blocks.append((lay.seg_pos[plain_seg], seg_rows))
     # points: "x y radius grey F|H|X" (K variants in colour)
     if len(lay.pt_rec):
         op = {"f": "F", "h": "H", "c": "X"}[st.opts.point_type]

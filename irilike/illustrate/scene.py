@@ -334,6 +334,17 @@ def _trim_distances(leaf: PolyObj) -> np.ndarray | None:
     return ends
 
 
+def _dash_phases(leaf: PolyObj) -> np.ndarray | None:
+    """Dash phases of polylines read back from a data file (illustrt's ``dashphase``)."""
+    r, v = column_or_dicts(leaf.rec_attrs, "dashphase")
+    ok = (r >= 0) & (r < leaf.n_records) & np.isfinite(v) & (v > 0)
+    if not ok.any():
+        return None
+    phase = np.zeros(leaf.n_records)
+    phase[r[ok]] = v[ok]
+    return phase
+
+
 def _vertex_points(leaf: Any) -> np.ndarray:
     """Distinct vertices of a polygonal or polyline object (for -p)."""
     if not isinstance(leaf, PolyObj) or len(leaf.index) == 0:
@@ -386,15 +397,18 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
         if isinstance(leaf, PolyObj) and leaf.kind == POLYGONS and "fill" in attrs:
             # a filled polygon object (IRIT's IllustrtShadeBG output) stays filled
             pts, off, flag = leaf.verts[leaf.index], leaf.offsets, FLAG_FILL
-        ends = None
+        ends = phase = None
         if not is_pts and isinstance(leaf, PolyObj) and leaf.kind == POLYLINES and leaf.rec_attrs:
             flag = _widen_flags(leaf)
             ends = _trim_distances(leaf)
+            phase = _dash_phases(leaf)
         vpts = to_view(matrix, pts)
         nop = attrs.get("illustrtnoprocess") if act else None
         ps = PolylineSet.from_csr(vpts, off, oi, flag)
         if ends is not None:
             ps = ps.with_ends(ends)
+        if phase is not None:
+            ps = ps.with_phase(phase)
         ps = ps.select(ps.counts() >= (1 if is_pts else 2))
         if nop is not None:
             try:

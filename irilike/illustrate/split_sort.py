@@ -37,7 +37,7 @@ def split_long(ps: PolylineSet, tau: float) -> PolylineSet:
     nxt = np.minimum(src + 1, ps.n_points - 1)
     pts = ps.points[src] + frac * (ps.points[nxt] - ps.points[src])
     cum = np.concatenate([[0], np.cumsum(e)]).astype(np.int64)
-    return PolylineSet(pts, cum[ps.offsets], ps.obj, ps.flags, ps.ends)
+    return PolylineSet(pts, cum[ps.offsets], ps.obj, ps.flags, ps.ends, ps.phase)
 
 
 def sort_by_depth(ps: PolylineSet) -> PolylineSet:
@@ -88,6 +88,14 @@ def sort_by_depth(ps: PolylineSet) -> PolylineSet:
     po = prec[order[run_first[pr]] - ns]
     obj[pr] = ps.obj[po]
     flags[pr] = ps.flags[po]
+    phase = None
+    if ps.phase is not None or np.any(run_len[sr] < ps.counts()[srec[so]] - 1):
+        # a run that starts inside its record carries on the record's dash pattern
+        arc = arc_lengths_2d(ps)
+        phase = np.zeros(n_runs)
+        phase[sr] = ps.phases()[srec[so]] + arc[starts[so]]
+        phase[pr] = ps.phases()[po]
+        phase = np.round(phase, 7)
     ends = None
     trimmed = (sflags & (FLAG_TRIM_START | FLAG_TRIM_END)) != 0
     if np.any(trimmed) or ps.ends is not None:
@@ -110,7 +118,8 @@ def sort_by_depth(ps: PolylineSet) -> PolylineSet:
         far_e = (ends[:, 1] > TRIM_CARRY) & ((flags & FLAG_TRIM_END) != 0)
         flags = np.where(far_s, flags & ~FLAG_DTYPE(FLAG_TRIM_START), flags).astype(FLAG_DTYPE)
         flags = np.where(far_e, flags & ~FLAG_DTYPE(FLAG_TRIM_END), flags).astype(FLAG_DTYPE)
-    out = PolylineSet(pts, off, obj, flags, ends if ends is not None and np.any(ends) else None)
+    out = PolylineSet(pts, off, obj, flags, ends if ends is not None and np.any(ends) else None,
+                      phase if phase is not None and np.any(phase) else None)
     if len(frec):
         from .polylines import concat
         out = concat([ps.take(frec), out])

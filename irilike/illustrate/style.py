@@ -37,6 +37,12 @@ class Styled:
     color: bool               # colour output (-c)
     styles: StyleTable
     opts: Irit2psOptions
+    rec_phase: np.ndarray | None = None   # (M,) dash phase at each record's start (dashed objects)
+    seg_phase: np.ndarray | None = None   # (S,) ... at each segment's start
+
+    def dashed(self) -> np.ndarray:
+        """Per object: drawn with a dash pattern."""
+        return np.array([s.dash is not None and len(s.dash[0]) > 0 for s in self.styles.styles] or [False])
 
     def stats(self) -> dict:
         return {"records": self.ps.n_records, "segments": int(self.ps.n_segments()),
@@ -158,5 +164,9 @@ def style_drawing(ps: PolylineSet, styles: StyleTable, opts: Irit2psOptions) -> 
             else:
                 val = np.repeat(((1.0 - obj_g[po]) * (1.0 - tp))[:, None], 3, axis=1)
             rec_color[pr] = np.where(cue_rec[pr][:, None], val, rec_color[pr])
+    rec_phase = seg_phase = None
+    if any(s.dash is not None for s in styles.styles):
+        rec_phase = ps.phases()
+        seg_phase = rec_phase[seg_rec] + arc_lengths_2d(ps)[seg_start] if len(seg_rec) else np.zeros(0)
     return Styled(ps, mode, rec_width, rec_color, seg_start, seg_rec, seg_width, seg_color,
-                  pt_radius, zr, color, styles, opts)
+                  pt_radius, zr, color, styles, opts, rec_phase, seg_phase)

@@ -6,17 +6,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from .dashes import per_item
 from .emit import drawn_extent, fmt_rows, layout
 from .output import write_output
 from .style import MODE_FILL, MODE_SEGMENTS, Styled
-
-
-def _dash_attr(d) -> str:
-    if d is None or not d[0]:
-        return ""
-    arr, off = d
-    return (' stroke-dasharray="' + " ".join(f"{x:.6g}" for x in arr)
-            + f'" stroke-dashoffset="{off:.6g}"')
 
 
 def _rgb_cols(c: np.ndarray) -> list[np.ndarray]:
@@ -67,7 +60,7 @@ def _body(st: Styled) -> str:
         return ""
     styles = st.styles.styles
     tub = np.array([s.tubular for s in styles] or [0.0])
-    dash = np.array([_dash_attr(s.dash) for s in styles] or [""], dtype=object)
+    phase = st.rec_phase if st.rec_phase is not None else np.zeros(ps.n_records)
     lay = layout(st, tub, state_always=True)
     out = np.full(lay.n_lines, "", dtype=object)
     obj = ps.obj
@@ -77,15 +70,17 @@ def _body(st: Styled) -> str:
         is_seg = st.mode[r] == MODE_SEGMENTS
         c = _rgb_cols(st.rec_color[r])
         lines = np.array(fmt_rows('<path stroke="rgb(%d,%d,%d)" stroke-width="%.6f"%s d="',
-                                  [*c, st.rec_width[r], dash[obj[r]]]), dtype=object)
+                                  [*c, st.rec_width[r], per_item(styles, obj[r], st.rec_width[r], phase[r], "svg")]),
+                         dtype=object)
         fills = np.array(fmt_rows('<path fill="rgb(%d,%d,%d)" stroke="none" d="', c), dtype=object)
         lines = np.where(is_fill, fills, lines)
         lines = np.where(is_seg, "", lines)
         out[lay.state_pos] = lines
     r = lay.inner_state_rec
     if len(r):
+        w = st.rec_width[r] * tub[obj[r]]
         out[lay.inner_state_pos] = fmt_rows('<path stroke="rgb(255,255,255)" stroke-width="%.6f"%s d="',
-                                            [st.rec_width[r] * tub[obj[r]], dash[obj[r]]])
+                                            [w, per_item(styles, obj[r], w, phase[r], "svg")])
     if len(lay.path_pt):
         xy = ps.points[lay.path_pt, :2]
         fill = st.mode[lay.path_rec] == MODE_FILL
@@ -100,9 +95,11 @@ def _body(st: Styled) -> str:
         so = obj[st.seg_rec[i]]
         w = np.where(inner, st.seg_width[i] * tub[so], st.seg_width[i])
         c = _rgb_cols(np.where(inner[:, None], 1.0, st.seg_color[i]))
+        sph = st.seg_phase[i] if st.seg_phase is not None else np.zeros(len(i))
         out[lay.seg_pos] = fmt_rows('<line x1="%.5f" y1="%.5f" x2="%.5f" y2="%.5f" '
                                     'stroke="rgb(%d,%d,%d)" stroke-width="%.6f"%s/>',
-                                    [p0[:, 0], p0[:, 1], p1[:, 0], p1[:, 1], *c, w, dash[so]])
+                                    [p0[:, 0], p0[:, 1], p1[:, 0], p1[:, 1], *c, w,
+                                     per_item(styles, so, w, sph, "svg")])
     if len(lay.pt_rec):
         r = lay.pt_rec
         p = ps.points[ps.offsets[:-1][r]]

@@ -7,7 +7,9 @@ writers (which switch state per object) need to know nothing about them:
 - hidden, "thin": width = the object's ``hiddenwidth`` (or -h), else
   ``HIDDEN_THIN_FACTOR`` times the object's width; no width cue (a thin line
   stays thin);
-- hidden, "dashed": the object's width with the dash ``HIDDEN_DASH``;
+- hidden, "dashed": the object's width with the dash ``HIDDEN_DASH``, scaled up
+  with lines wider than ``DEFAULT_WIDTH`` so the gaps stay as open as on a
+  thin line (the writers also allow for the round caps, see ``dashes``);
 - hidden, "gray": grey ``HIDDEN_GRAY`` (flat: no depth cue);
 - silhouette (visible): width = the object's ``silwidth``, else
   ``SIL_WIDTH_FACTOR`` times the object's width; cued like the object.
@@ -41,7 +43,9 @@ def hidden_variant(s: ObjStyle, opts: Irit2psOptions) -> ObjStyle:
     """The style hidden pieces of an object with style ``s`` are drawn in."""
     mode = s.hidden if s.hidden in ("thin", "dashed", "gray") else "thin"
     if mode == "dashed":
-        return replace(s, dash=HIDDEN_DASH)
+        drawn = opts.line_width() if s.width is None else s.width * (-opts.width if opts.width < 0 else 1.0)
+        k = max(1.0, drawn / DEFAULT_WIDTH)
+        return replace(s, dash=(tuple(k * x for x in HIDDEN_DASH[0]), HIDDEN_DASH[1]))
     if mode == "gray":
         return replace(s, gray=HIDDEN_GRAY, rgb=None, depth_cue=False)
     w = s.hidden_width

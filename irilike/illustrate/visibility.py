@@ -179,7 +179,7 @@ def rejoin(ps: PolylineSet, src: np.ndarray, mask: np.ndarray) -> tuple[Polyline
     joined = np.bincount(group, minlength=group[-1] + 1) > 1
     flags = (f_first & ~FLAG_DTYPE(FLAG_TRIM_END)) | (f_last & FLAG_DTYPE(FLAG_TRIM_END))
     flags = np.where(joined, flags & ~side_bits, flags).astype(FLAG_DTYPE)
-    out = PolylineSet(pts, new_off, ps.obj[first], flags)
+    out = PolylineSet(pts, new_off, ps.obj[first], flags, phase=ps.phase[first] if ps.phase is not None else None)
     if ps.ends is not None:
         out = out.with_ends(np.stack([ends[first, 0], ends[last, 1]], axis=1))
     return out, np.asarray(src)[first]
@@ -211,4 +211,5 @@ def split_edges(ps: PolylineSet, mask: np.ndarray) -> tuple[PolylineSet, np.ndar
     d0 = np.where(split, e[:, 0] + arc[first], e[:, 0])
     d1 = np.where(split, e[:, 1] + total - arc[np.minimum(first + 1, len(arc) - 1)], e[:, 1])
     out = PolylineSet(ps.points[pidx], off, ps.obj[src], ps.flags[src].copy())
+    out = out.with_phase(ps.phases()[src] + np.where(split, arc[first], 0.0))
     return out.with_ends(np.stack([d0, d1], axis=1)), src

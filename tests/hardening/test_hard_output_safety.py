@@ -23,7 +23,7 @@ HOSTILE = [
 ]
 
 # Tokens a drawing EPS may hold: numbers, our procedure names, paint operators.
-_PS_OPS = set("""m l s f L K F FK H HK X XK moveto lineto stroke fill closepath newpath arc
+_PS_OPS = set("""m l s f L K LD KD F FK H HK X XK moveto lineto stroke fill closepath newpath arc
 setgray setrgbcolor setlinewidth setdash setlinecap setlinejoin gsave grestore showpage
 bind def save restore translate scale dup mul exch sub add begin end dict r x y roll
 clip rectclip rectfill rectstroke concat""".split())

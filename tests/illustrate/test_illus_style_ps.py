@@ -94,7 +94,14 @@ def test_dash_is_validated_and_written_from_numbers():
     b = box([0, 0, 0], 1, 1, 1)
     b.set_attr("dash", "[0.01 0.02] 0")
     st, _, _ = _styled(b, "-t 0", "")
-    assert "[0.01 0.02] 0 setdash" in postscript_text(st)
+    # drawn from numbers; the dashes shortened by the line width (round caps add it back)
+    # and the gaps lengthened, the period kept
+    import re
+    m = re.search(r"([0-9.]+) setlinewidth [0-9.]+ setgray \[([0-9.]+) ([0-9.]+)\] ([0-9.]+) setdash",
+                  postscript_text(st))
+    assert m is not None
+    w, on, off, _ = (float(x) for x in m.groups())
+    assert on == pytest.approx(max(0.01 - w, 0.0)) and on + off == pytest.approx(0.03)
     b.set_attr("dash", "] 0 setdash (x) show")
     with pytest.raises(IritError, match="dash"):
         _styled(b, "-t 0", "")

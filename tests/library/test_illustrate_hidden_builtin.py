@@ -64,11 +64,15 @@ def test_hidden_attribute_per_object(interp, tmp_path):
                 'attrib(d, "hidden", "dashed");\n'
                 'illustrate(list(view_mat, c, d), "dash.ps", "-t 0", "");', "<t>")
     text = (tmp_path / "dash.ps").read_text()
-    # the small box inside the cube: all 12 edges hidden, drawn dashed; the cube untouched
-    dashed = re.findall(r"setlinewidth [\d.]+ setgray \[0\.02 0\.015\] 0 setdash", text)
-    assert dashed
-    body = text.split("[0.02 0.015] 0 setdash", 1)[1]
-    assert sum(1 for ln in body.splitlines() if ln.endswith(" s")) == 12
+    # the small box inside the cube: all 12 edges hidden, drawn dashed (each edge its own
+    # record with its own phase; the dash shortened by the width, the period 0.035 kept);
+    # the cube untouched
+    lines = text.splitlines()
+    dashed = [i for i, ln in enumerate(lines)
+              if re.search(r"setgray \[([\d.]+) ([\d.]+)\] [\d.]+ setdash", ln)
+              and abs(sum(map(float, re.search(r"\[([\d.]+) ([\d.]+)\]", ln).groups())) - 0.035) < 1e-6]
+    assert len(dashed) == 12
+    assert all(lines[i + 2].endswith(" s") for i in dashed)
 
 
 def test_S_adds_a_wide_sphere_silhouette(interp, tmp_path):
