@@ -16,7 +16,8 @@ import time
 import numpy as np
 
 from irilike.geom.primitives import sphere
-from irilike.illustrate.hidden import classify_visibility, fan_triangles, mesh_edge_owner
+from irilike.illustrate.hidden import classify_visibility
+from irilike.illustrate.occluders import fan_triangles, mesh_edge_owner
 
 
 def scene(n_tris: int, seed: int = 1, size: float = 1.2) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

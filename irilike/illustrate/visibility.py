@@ -22,7 +22,8 @@ from typing import Any
 
 import numpy as np
 
-from .hidden import apply_to_set, classify_visibility, mesh_edge_owner, scene_occluders
+from .hidden import apply_to_set, classify_visibility
+from .occluders import mesh_edge_owner, scene_occluders
 from .polylines import (
     FLAG_BACKFACE,
     FLAG_DTYPE,

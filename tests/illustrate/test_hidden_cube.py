@@ -4,7 +4,8 @@ from __future__ import annotations
 import numpy as np
 
 from hidden_helpers import IRIT_VIEW, convex_hull_2d, cube_mesh, quads_to_tris
-from irilike.illustrate.hidden import classify_visibility, mesh_edge_owner
+from irilike.illustrate.hidden import classify_visibility
+from irilike.illustrate.occluders import mesh_edge_owner
 from irilike.model.transform import rot_axis
 
 

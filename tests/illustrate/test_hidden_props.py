@@ -7,7 +7,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as hst
 
 from hidden_helpers import brute_hidden, piece_lengths
-from irilike.illustrate.hidden import Visibility, apply_to_set, classify_visibility, fan_triangles, mesh_edge_owner
+from irilike.illustrate.hidden import Visibility, apply_to_set, classify_visibility
+from irilike.illustrate.occluders import fan_triangles, mesh_edge_owner
 from irilike.illustrate.polylines import FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet
 
 
@@ -187,7 +188,8 @@ def test_classify_set_keeps_order_and_passes_fills():
 def test_scene_occluders_from_a_value_tree():
     from hidden_helpers import IRIT_VIEW
     from irilike.geom.primitives import box, sphere
-    from irilike.illustrate.hidden import classify_set, leaf_triangles, scene_occluders
+    from irilike.illustrate.hidden import classify_set
+    from irilike.illustrate.occluders import leaf_triangles, scene_occluders
     from irilike.model.values import IritList
     b = box([0.0, 0.0, 0.0], 1.0, 1.0, 1.0)
     s = sphere([3.0, 0, 0], 0.5, 8)

@@ -6,7 +6,8 @@ import io
 import numpy as np
 
 from hidden_helpers import IRIT_VIEW
-from irilike.illustrate.hidden import classify_set, scene_occluders
+from irilike.illustrate.hidden import classify_set
+from irilike.illustrate.occluders import scene_occluders
 from irilike.illustrate.polylines import PolylineSet
 from irilike.illustrate.silhouette import leaf_silhouette, view_direction
 

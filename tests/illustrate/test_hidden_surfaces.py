@@ -7,7 +7,8 @@ from hidden_helpers import IRIT_VIEW, brute_hidden, piece_lengths
 from irilike.geom import freeform as ff
 from irilike.geom import tessellate as ts
 from irilike.geom.primitives import sphere
-from irilike.illustrate.hidden import classify_visibility, default_tolerance, fan_triangles, mesh_edge_owner
+from irilike.illustrate.hidden import classify_visibility, default_tolerance
+from irilike.illustrate.occluders import fan_triangles, mesh_edge_owner
 from irilike.model.transform import rot_axis, transform, translate
 
 

@@ -13,7 +13,7 @@ import trimesh
 from irilike.geom import nurbs as nb
 from irilike.geom import tessellate as ts
 from irilike.illustrate.facing import split_at_contour, view_facing
-from irilike.illustrate.hidden import fan_triangles
+from irilike.illustrate.occluders import fan_triangles
 from irilike.illustrate.options import IllustrtOptions
 from irilike.illustrate.pipeline import illustrt_stage
 from irilike.illustrate.polylines import FLAG_HIDDEN
