@@ -47,7 +47,8 @@ def chain_edges(a: np.ndarray, b: np.ndarray, coords: np.ndarray) -> tuple[np.nd
     b = np.asarray(b, dtype=np.int64)
     e = len(a)
     if e == 0:
-        return np.zeros((0, 3)), np.zeros(1, dtype=np.int64)
+        width = np.asarray(coords).shape[1] if np.ndim(coords) == 2 else 3
+        return np.zeros((0, width)), np.zeros(1, dtype=np.int64)
     nv = int(max(a.max(), b.max())) + 1
     outdeg = np.bincount(a, minlength=nv)
     indeg = np.bincount(b, minlength=nv)

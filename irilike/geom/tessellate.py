@@ -217,6 +217,8 @@ class _Mesh(NamedTuple):
     u: np.ndarray           # the grid's parameters and points (len(v), len(u), 3)
     v: np.ndarray
     grid: np.ndarray
+    boxes: np.ndarray       # (F, 4) the parameter cell of every face: u0, u1, v0, v1
+    free: np.ndarray        # (F, 2) the cell touches a pole: its u (column 0), v (1) is any
 
 
 def _surface_mesh(srf: Surface, resolution: int, flatness: float | None = None) -> _Mesh:
@@ -243,6 +245,13 @@ def _surface_mesh(srf: Surface, resolution: int, flatness: float | None = None) 
                           np.stack([a, c, d], -1).reshape(-1, 3)])
     ok = (tri[:, 0] != tri[:, 1]) & (tri[:, 1] != tri[:, 2]) & (tri[:, 0] != tri[:, 2])
     tri = tri[ok]
+    # each face's parameter cell (both faces of a cell share it), and whether it meets a pole
+    ci, cj = np.meshgrid(np.arange(nu - 1), np.arange(nv - 1))
+    cell = np.stack([u[ci], u[ci + 1], v[cj], v[cj + 1]], axis=-1).reshape(-1, 4)
+    pole = np.stack([(row_pole[cj] | row_pole[cj + 1]), (col_pole[ci] | col_pole[ci + 1])],
+                    axis=-1).reshape(-1, 2)
+    boxes = np.concatenate([cell, cell])[ok]
+    free = np.concatenate([pole, pole])[ok]
     # face centres from the grid itself (welded seam vertices carry the other seam's u):
     # the (a, b, c) faces' centres form one grid, the (a, c, d) faces' another
     centre = ((u[:-1] + 2 * u[1:]) / 3, (2 * v[:-1] + v[1:]) / 3,
@@ -256,7 +265,7 @@ def _surface_mesh(srf: Surface, resolution: int, flatness: float | None = None) 
     flip = bool(_is_closed_mesh(faces) and _signed_volume(verts, faces) < 0)
     if flip:
         faces = faces[:, ::-1]
-    return _Mesh(verts, faces, params, flip, centre, u, v, P)
+    return _Mesh(verts, faces, params, flip, centre, u, v, P, boxes, free)
 
 
 def surface_triangles(srf: Surface, resolution: int, normals: bool = False) -> PolyObj:
@@ -284,9 +293,17 @@ def surface_orientation(srf: Surface) -> tuple[bool, int]:
     return flip or _is_closed_mesh(faces), -1 if flip else 1
 
 
+class FacetParams(NamedTuple):
+    """Where each facet of ``surface_facets`` lies in the surface's parameters."""
+
+    boxes: np.ndarray       # (T, 4) u0, u1, v0, v1 of its parameter cell
+    free: np.ndarray        # (T, 2) bool: the cell meets a pole, so its u (0) / v (1) is any
+    period: tuple[float, float]   # the length of a closed direction's domain, 0 when open
+
+
 def surface_facets(srf: Surface, resolution: int, flatness: float | None = None,
                    facing: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None,
-                   refine: int = 4) -> tuple[np.ndarray, np.ndarray, bool]:
+                   refine: int = 4, params: bool = False) -> tuple:
     """The triangles of ``surface_triangles`` (finer where the surface bends, with a
     ``flatness`` distance) as corners (T, 3, 3), the surface point at each one's
     centre in the parameter grid (T, 3: how far the facet strays from the surface),
@@ -298,7 +315,8 @@ def surface_facets(srf: Surface, resolution: int, flatness: float | None = None,
     one closely (the coarse cells stay: no cracks open).  Along the open boundary a
     thin triangle per edge reaches out to the true boundary curve at the edge's
     middle, so that two surfaces meeting there leave no crack between their facets
-    however differently they are tessellated."""
+    however differently they are tessellated.  With ``params`` a fourth result, the
+    facets' ``FacetParams``."""
     mesh = _surface_mesh(srf, resolution, flatness)
     verts, faces, flip = mesh.verts, mesh.faces, mesh.flip
     u1, v1, u2, v2, kept = mesh.centre
@@ -306,26 +324,37 @@ def surface_facets(srf: Surface, resolution: int, flatness: float | None = None,
                            nb.pad3(nb.surface_grid(srf, u2, v2)).reshape(-1, 3)])[kept]
     tris = verts[faces]
     closed = flip or _is_closed_mesh(faces)
-    caps = _boundary_caps(srf, mesh)
+    boxes, free = [mesh.boxes], [mesh.free]
+    caps, cap_boxes = _boundary_caps(srf, mesh)
     if len(caps):
         tris = np.concatenate([tris, caps])
         mids = np.concatenate([mids, caps.mean(axis=1)])
+        boxes.append(cap_boxes)
+        free.append(np.zeros((len(caps), 2), dtype=bool))
     if facing is not None and refine > 1:
-        extra, extra_mids = _contour_cells(srf, mesh, facing, int(refine))
+        extra, extra_mids, extra_boxes, extra_free = _contour_cells(srf, mesh, facing, int(refine))
         if len(extra):
             tris = np.concatenate([tris, extra])
             mids = np.concatenate([mids, extra_mids])
-    return tris, mids, closed
+            boxes.append(extra_boxes)
+            free.append(extra_free)
+    if not params:
+        return tris, mids, closed
+    u0, u1, v0, v1 = nb.surface_domain(srf)
+    cu, cv = _boundary_closed(srf)
+    fp = FacetParams(np.concatenate(boxes), np.concatenate(free),
+                     (u1 - u0 if cu else 0.0, v1 - v0 if cv else 0.0))
+    return tris, mids, closed, fp
 
 
-def _boundary_caps(srf: Surface, mesh: _Mesh) -> np.ndarray:
+def _boundary_caps(srf: Surface, mesh: _Mesh) -> tuple[np.ndarray, np.ndarray]:
     """(C, 3, 3) triangles from each open boundary edge of the sample grid to the
     surface point at the edge's middle parameter, wound like the facet beside them;
     only where the boundary bulges out of its chord (where it bends inward the facet
-    already reaches past it)."""
+    already reaches past it); and (C, 4) the parameter cell each one borders."""
     u, v, P = mesh.u, mesh.v, mesh.grid
     cu, cv = _boundary_closed(srf)
-    caps, sides = [], []
+    caps, sides, cells = [], [], []
     um, vm = 0.5 * (u[:-1] + u[1:]), 0.5 * (v[:-1] + v[1:])
 
     def ev(uu: np.ndarray, vv: np.ndarray) -> np.ndarray:
@@ -336,25 +365,34 @@ def _boundary_caps(srf: Surface, mesh: _Mesh) -> np.ndarray:
         caps.append(np.stack([q, p, mid], axis=1))
         sides.append(np.stack([p, q, inner], axis=1))
 
+    def box(a0: np.ndarray, a1: np.ndarray, b0: np.ndarray, b1: np.ndarray) -> np.ndarray:
+        return np.stack(np.broadcast_arrays(a0, a1, b0, b1), axis=1).astype(np.float64)
+
     if not cv:
         add(P[0, :-1], P[0, 1:], ev(um, np.full(len(um), v[0])), P[1, 1:])
+        cells.append(box(u[:-1], u[1:], v[0], v[1]))
         add(P[-1, 1:], P[-1, :-1], ev(um, np.full(len(um), v[-1])), P[-2, :-1])
+        cells.append(box(u[:-1], u[1:], v[-2], v[-1]))
     if not cu:
         add(P[1:, 0], P[:-1, 0], ev(np.full(len(vm), u[0]), vm), P[:-1, 1])
+        cells.append(box(u[0], u[1], v[:-1], v[1:]))
         add(P[:-1, -1], P[1:, -1], ev(np.full(len(vm), u[-1]), vm), P[1:, -2])
+        cells.append(box(u[-2], u[-1], v[:-1], v[1:]))
     if not caps:
-        return np.zeros((0, 3, 3))
-    c, f = np.concatenate(caps), np.concatenate(sides)
+        return np.zeros((0, 3, 3)), np.zeros((0, 4))
+    c, f, b = np.concatenate(caps), np.concatenate(sides), np.concatenate(cells)
     nc = np.cross(c[:, 1] - c[:, 0], c[:, 2] - c[:, 0])
     nf = np.cross(f[:, 1] - f[:, 0], f[:, 2] - f[:, 0])
-    c = c[np.einsum("ij,ij->i", nc, nf) > 0]
-    return c[:, ::-1] if mesh.flip else c
+    keep = np.einsum("ij,ij->i", nc, nf) > 0
+    c, b = c[keep], b[keep]
+    return (c[:, ::-1] if mesh.flip else c), b
 
 
 def _contour_cells(srf: Surface, mesh: _Mesh,
                    facing: Callable[[np.ndarray, np.ndarray], np.ndarray], k: int
-                   ) -> tuple[np.ndarray, np.ndarray]:
-    """Triangles (and centre points) of the grid cells a contour crosses, k x k finer."""
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Triangles, centre points, parameter cells and pole marks (see ``FacetParams``) of
+    the grid cells a contour crosses, k x k finer."""
     u, v, flip = mesh.u, mesh.v, mesh.flip
     nv, nu = len(v), len(u)
     P = mesh.grid.reshape(-1, 3)
@@ -363,7 +401,7 @@ def _contour_cells(srf: Surface, mesh: _Mesh,
     c = np.stack([f[:-1, :-1], f[:-1, 1:], f[1:, 1:], f[1:, :-1]], axis=-1)
     jj, ii = np.nonzero((c.min(axis=-1) < 0) & (c.max(axis=-1) > 0))
     if len(jj) == 0:
-        return np.zeros((0, 3, 3)), np.zeros((0, 3))
+        return np.zeros((0, 3, 3)), np.zeros((0, 3)), np.zeros((0, 4)), np.zeros((0, 2), dtype=bool)
     s = np.linspace(0.0, 1.0, k + 1)
     cu = u[ii, None] + (u[ii + 1] - u[ii])[:, None] * s        # (C, k + 1)
     cv = v[jj, None] + (v[jj + 1] - v[jj])[:, None] * s
@@ -383,7 +421,14 @@ def _contour_cells(srf: Surface, mesh: _Mesh,
     cen = np.concatenate([np.stack([(mu0 + 2 * mu1) / 3, (2 * mv0 + mv1) / 3], -1).reshape(-1, 2),
                           np.stack([(2 * mu0 + mu1) / 3, (mv0 + 2 * mv1) / 3], -1).reshape(-1, 2)])
     mids = nb.pad3(nb.surface_eval(srf, cen[:, 0], cen[:, 1])).reshape(-1, 3)
-    return tri, mids
+    sub_box = np.stack([mu0, mu1, mv0, mv1], axis=-1).reshape(-1, 4)
+    # a sub-cell meets a pole where its coarse cell does (the pole row or column itself)
+    P0 = mesh.grid
+    tol = 1e-9 * max(1.0, float(np.abs(P0).max()))
+    rp = np.all(np.linalg.norm(P0 - P0[:, :1], axis=-1) < tol, axis=1)
+    cp = np.all(np.linalg.norm(P0 - P0[:1, :], axis=-1) < tol, axis=0)
+    f1 = np.repeat(np.stack([rp[jj] | rp[jj + 1], cp[ii] | cp[ii + 1]], axis=1), k * k, axis=0)
+    return tri, mids, np.concatenate([sub_box, sub_box]), np.concatenate([f1, f1])
 
 
 def _is_closed_mesh(faces: np.ndarray) -> bool:
@@ -487,6 +532,26 @@ def isocurve_normals(srf: Surface, n_u: int, n_v: int, n_samples: int) -> np.nda
     if len(vv):
         chunks.append(surface_grid_normals(srf, su, vv).reshape(-1, 3))
     return np.concatenate(chunks) if chunks else np.zeros((0, 3))
+
+
+def isocurve_side_normals(srf: Surface, n_u: int, n_v: int, n_samples: int
+                          ) -> tuple[np.ndarray, np.ndarray]:
+    """``isocurve_normals`` a hair before and after each isocurve's constant parameter:
+    on a crease (a C0 knot line) the two sides' normals, elsewhere twice the same."""
+    uu, vv, su, sv = _isocurve_values(srf, n_u, n_v, n_samples)
+    u0, u1, v0, v1 = nb.surface_domain(srf)
+    du, dv = 1e-7 * (u1 - u0), 1e-7 * (v1 - v0)
+    out = []
+    for s in (-1.0, 1.0):
+        chunks = []
+        if len(uu):
+            cu = np.clip(uu + s * du, u0, u1)
+            chunks.append(np.swapaxes(surface_grid_normals(srf, cu, sv), 0, 1).reshape(-1, 3))
+        if len(vv):
+            cv = np.clip(vv + s * dv, v0, v1)
+            chunks.append(surface_grid_normals(srf, su, cv).reshape(-1, 3))
+        out.append(np.concatenate(chunks) if chunks else np.zeros((0, 3)))
+    return out[0], out[1]
 
 
 def surface_normals(srf: Surface, u: np.ndarray, v: np.ndarray) -> np.ndarray:

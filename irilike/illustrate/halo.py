@@ -184,7 +184,7 @@ def _extract(ps: PolylineSet, arc: np.ndarray, total: np.ndarray, closed: np.nda
     c_r = cnt[wr]
     src_local = np.where(local < c_r, local, local - c_r + 1)
     src = ps.offsets[:-1][ur][wr] + src_local
-    wpts = ps.points[src]
+    wpts = ps.points[src] if ps.uv is None else np.concatenate([ps.points[src], ps.uv[src]], axis=1)
     warc = arc[src] + np.where(local < c_r, 0.0, total[ur][wr])
     # global monotone arc: records laid end to end with a gap
     base = np.concatenate([[0.0], np.cumsum(total[ur] * 2 + 1.0)])[:-1]
@@ -198,7 +198,7 @@ def _extract(ps: PolylineSet, arc: np.ndarray, total: np.ndarray, closed: np.nda
     n_in = iv - iu - 1                                 # vertices strictly inside
     npts = n_in + 2
     off = np.concatenate([[0], np.cumsum(npts)]).astype(np.int64)
-    out = np.empty((off[-1], 3))
+    out = np.empty((off[-1], wpts.shape[1]))
 
     def interp(k: np.ndarray, x: np.ndarray) -> np.ndarray:
         s0, s1 = g[k], g[k + 1]
@@ -212,7 +212,8 @@ def _extract(ps: PolylineSet, arc: np.ndarray, total: np.ndarray, closed: np.nda
     pr = np.repeat(np.arange(len(rec)), n_in)
     loc = np.arange(int(n_in.sum())) - np.repeat(np.cumsum(n_in) - n_in, n_in)
     out[off[:-1][pr] + 1 + loc] = wpts[iu[pr] + 1 + loc]
-    return PolylineSet(out, off, ps.obj[rec], ps.flags[rec])
+    uv = out[:, 3:] if ps.uv is not None else None
+    return PolylineSet(np.ascontiguousarray(out[:, :3]), off, ps.obj[rec], ps.flags[rec], uv=uv)
 
 
 def halo(ps: PolylineSet, delta: float, angular: bool = True, same_z: float = 0.03,

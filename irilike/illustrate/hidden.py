@@ -70,6 +70,14 @@ _FIT_FACTOR = 3.0
 #: a line along its own contour is not hidden by its own object's facets in front by less
 #: than this many times their size
 _CONTOUR_REACH = 1.0
+#: a facet of a line's own surface is of its own sheet when its parameter cell lies within
+#: this many cell widths of the line's parameters (the facets rising beside a contour are
+#: the next row; another wall of the surface is farther round it)
+_NEAR_CELLS = 1.0
+#: ... and for a line along its contour, the facets rising beside its chords: several
+#: rows, provided they face the way the surface does at the line (within 60 degrees)
+_CONTOUR_CELLS = 4.0
+_CONTOUR_COS = 0.5
 #: how far past a contour (in typical facet sizes) the occluders may start late
 _FOLD_REACH = 2.0
 
@@ -326,15 +334,55 @@ class _PairRules:
     tri_obj: np.ndarray | None = None
     tri_tol: np.ndarray | None = None
     tri_size: np.ndarray | None = None
+    seg_uv: np.ndarray | None = None      # (S, 4) u at both ends, v at both ends (NaN: none)
+    tri_uv: np.ndarray | None = None      # (T', 4) parameter cell, (T', 2) pole marks and
+    tri_free: np.ndarray | None = None    # periods of the prepared triangles
+    tri_period: np.ndarray | None = None
+    seg_normal: np.ndarray | None = None  # (S, 3) unit surface normal at the segment (NaN: none)
+    tri_normal: np.ndarray | None = None  # (T', 3) unit facet normals, wound like the surfaces
+
+    def near(self, s: np.ndarray, t: np.ndarray, cells: float = _NEAR_CELLS) -> np.ndarray:
+        """Per pair: the triangle's parameter cell lies next to the segment's parameters
+        (within ``cells`` of its width), so it is the segment's own sheet rather than another part of the surface
+        folded over it; wrapping round closed directions, any u or v at a pole."""
+        assert self.seg_uv is not None and self.tri_uv is not None
+        assert self.tri_free is not None and self.tri_period is not None
+        ok = np.ones(len(s), dtype=bool)
+        for k in range(2):                      # u, then v
+            a, b = self.seg_uv[s, 2 * k], self.seg_uv[s, 2 * k + 1]
+            lo, hi = np.minimum(a, b), np.maximum(a, b)
+            c0, c1 = self.tri_uv[t, 2 * k], self.tri_uv[t, 2 * k + 1]
+            per = self.tri_period[t, k]
+            # a segment crossing a closed seam runs the short way round
+            wrap = (per > 0) & (hi - lo > 0.5 * per)
+            lo, hi = np.where(wrap, hi, lo), np.where(wrap, lo + per, hi)
+            gap = np.maximum(np.maximum(c0 - hi, lo - c1), 0.0)
+            for shift in (-1.0, 1.0):
+                g = np.maximum(np.maximum(c0 + shift * per - hi, lo - c1 - shift * per), 0.0)
+                gap = np.where(per > 0, np.minimum(gap, g), gap)
+            reach = cells * (c1 - c0) + 1e-9 * np.maximum(np.abs(c0), np.abs(c1))
+            ok &= self.tri_free[t, k] | (gap <= reach)
+        return ok
 
     def pairs(self, s: np.ndarray, t: np.ndarray, tri_side: np.ndarray
               ) -> tuple[np.ndarray, np.ndarray]:
         """(tolerance, slope cap) of the pairs (segment s, triangle t)."""
         tol, cap = self.seg_tol[s], self.seg_cap[s]
-        mine = None
+        mine = beside = None
         if self.seg_obj is not None:
             assert self.tri_obj is not None  # the objects of both sides come together
             mine = self.seg_obj[s] == self.tri_obj[t]
+            beside = mine.copy()
+            if self.seg_uv is not None and mine.any():
+                # of its own object, only the facets of its own sheet are the line's own
+                m = np.flatnonzero(mine)
+                mine[m] = self.near(s[m], t[m])
+                beside[m] = mine[m]
+                if self.seg_along is not None and self.seg_normal is not None and self.tri_normal is not None:
+                    a = m[self.seg_along[s[m]]]
+                    if len(a):
+                        same_way = np.einsum("ij,ij->i", self.seg_normal[s[a]], self.tri_normal[t[a]]) > _CONTOUR_COS
+                        beside[a] = same_way & self.near(s[a], t[a], _CONTOUR_CELLS)
         if self.seg_side is not None:
             ss = self.seg_side[s]
             # a facet on the line's own side of its own surface hides it only when in
@@ -345,10 +393,10 @@ class _PairRules:
             cap = np.where(ss * tri_side[t] < 0, _OPPOSITE_CAP, np.where(own, _OWN_CAP, cap))
             if self.tri_tol is not None:
                 tol = tol + np.where(ss != 0, self.tri_tol[t], 0.0)
-        if self.seg_along is not None and mine is not None and self.tri_size is not None:
+        if self.seg_along is not None and beside is not None and self.tri_size is not None:
             # a line along its own contour lies on the outline, which its sampled chords
             # cut inside: the facets rising next to it there are its own, however high
-            tol = np.where(self.seg_along[s] & mine,
+            tol = np.where(self.seg_along[s] & beside,
                            np.maximum(tol, _CONTOUR_REACH * self.tri_size[t]), tol)
         return tol, cap
 
@@ -648,7 +696,12 @@ def classify_visibility(points: np.ndarray, offsets: np.ndarray, tris: np.ndarra
                         line_obj: np.ndarray | None = None,
                         tri_obj: np.ndarray | None = None,
                         tri_dev: np.ndarray | None = None,
-                        edge_on: np.ndarray | None = None) -> Visibility:
+                        edge_on: np.ndarray | None = None,
+                        line_uv: np.ndarray | None = None,
+                        tri_uv: np.ndarray | None = None,
+                        tri_free: np.ndarray | None = None,
+                        tri_period: np.ndarray | None = None,
+                        line_normal: np.ndarray | None = None) -> Visibility:
     """Split polylines where they pass behind triangles; mark each piece hidden or visible.
 
     ``points`` (N, 3) and ``offsets`` (M + 1,) are the polylines (CSR, view space);
@@ -695,6 +748,17 @@ def classify_visibility(points: np.ndarray, offsets: np.ndarray, tris: np.ndarra
     seen edge-on), is not hidden by curved facets (``tri_dev`` above rounding) of its
     own object in front of it by less than ``_CONTOUR_REACH`` times their size: its
     chords cut inside the outline, under the facets rising there.
+
+    "Own" means more with surface parameters: ``line_uv`` (N, 2) per point (NaN off
+    surfaces) and, per triangle, ``tri_uv`` (T, 4) its parameter cell, ``tri_free``
+    (T, 2) whether the cell meets a pole (any u / v there) and ``tri_period`` (T, 2)
+    the period of a closed direction (0 open).  Then a facet of the line's own object
+    counts as its own only if its cell touches the line's parameters: another sheet of
+    the same surface (the outer wall of a cup over its inner wall) hides the line as
+    any other object would.  A line along its contour, whose chords the facets beside
+    it rise over, has those of a few rows round as its own, and with ``line_normal``
+    (N, 3, the surface's view-space normals wound as the triangles are; NaN off
+    surfaces) only those facing the way its surface does there.
     """
     pts = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 3)
     off = np.asarray(offsets, dtype=np.int64).reshape(-1)
@@ -760,8 +824,27 @@ def classify_visibility(points: np.ndarray, offsets: np.ndarray, tris: np.ndarra
                 # only facets of curved surfaces rise beside a chord cut inside the outline
                 dev_t = np.asarray(tri_dev, dtype=np.float64).reshape(-1)[tr.ids]
                 tri_size = np.where(dev_t > 1e-9 * scale, _longest_edges(tri[tr.ids]), 0.0)
+            seg_uv = t_uv = t_free = t_per = None
+            if line_uv is not None and tri_uv is not None and tri_free is not None \
+                    and tri_period is not None and seg_obj is not None:
+                luv = np.asarray(line_uv, dtype=np.float64).reshape(-1, 2)
+                if luv.shape != (len(pts), 2):
+                    raise ValueError(f"line_uv must be ({len(pts)}, 2), got {luv.shape}")
+                a_uv, b_uv = luv[seg_start], luv[seg_start + real]
+                seg_uv = np.stack([a_uv[:, 0], b_uv[:, 0], a_uv[:, 1], b_uv[:, 1]], axis=1)
+                t_uv = np.asarray(tri_uv, dtype=np.float64).reshape(-1, 4)[tr.ids]
+                t_free = np.asarray(tri_free, dtype=bool).reshape(-1, 2)[tr.ids]
+                t_per = np.asarray(tri_period, dtype=np.float64).reshape(-1, 2)[tr.ids]
+            seg_n = tri_n = None
+            if line_normal is not None and seg_uv is not None:
+                ln_ = np.asarray(line_normal, dtype=np.float64).reshape(-1, 3)
+                seg_n = ln_[seg_start] + ln_[seg_start + real]
+                seg_n /= np.linalg.norm(seg_n, axis=1, keepdims=True) + 1e-300
+                tt = tri[tr.ids]
+                tri_n = np.cross(tt[:, 1] - tt[:, 0], tt[:, 2] - tt[:, 0])
+                tri_n /= np.linalg.norm(tri_n, axis=1, keepdims=True) + 1e-300
             rules = _PairRules(seg_tol, seg_cap, seg_side, seg_obj, seg_along, tri_ids, tri_tol,
-                               tri_size)
+                               tri_size, seg_uv, t_uv, t_free, t_per, seg_n, tri_n)
             s, a, b = _hidden_intervals(pts, seg_start, real, seg_owner, tr, rules, eps_xy,
                                         eps_z)
             seglen = np.hypot(*(pts[seg_start + real, :2] - pts[seg_start, :2]).T)

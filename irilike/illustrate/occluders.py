@@ -119,6 +119,32 @@ def _extent(leaf: object) -> np.ndarray | None:
     return np.stack([p.min(axis=0), p.max(axis=0)]) if len(p) else None
 
 
+def leaf_params(leaf: object, resolution: int, matrix: np.ndarray | None = None,
+                flatness: float | None = None
+                ) -> tuple[np.ndarray, bool, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``leaf_triangles`` with each triangle's parameter cell (T, 4: u0, u1, v0, v1; NaN
+    for polygons), pole marks (T, 2) and the periods of closed directions (T, 2)."""
+    from ..model.geom import POLYGONS, PolyObj, Surface
+    if isinstance(leaf, Surface):
+        from ..geom.tessellate import surface_facets
+        facing = None
+        if matrix is not None:
+            from .facing import view_facing
+            facing = lambda p, n: view_facing(p, n, matrix)  # noqa: E731
+        tris, mids, closed, fp = surface_facets(leaf, max(int(resolution), 4),
+                                                flatness if flatness and flatness > 0 else None,
+                                                facing, _CONTOUR_REFINE, params=True)
+        return (tris, closed, mids, fp.boxes, fp.free,
+                np.broadcast_to(np.asarray(fp.period, dtype=np.float64), (len(tris), 2)))
+    if isinstance(leaf, PolyObj) and leaf.kind == POLYGONS and leaf.n_records:
+        tris, _ = fan_triangles(leaf.verts, leaf.offsets, leaf.index)
+        closed, mids = _closed_mesh(leaf.verts, leaf.offsets, leaf.index), tris.mean(axis=1)
+    else:
+        tris, closed, mids = np.zeros((0, 3, 3)), False, np.zeros((0, 3))
+    n = len(tris)
+    return tris, closed, mids, np.full((n, 4), np.nan), np.zeros((n, 2), bool), np.zeros((n, 2))
+
+
 def leaf_triangles(leaf: object, resolution: int, matrix: np.ndarray | None = None,
                    flatness: float | None = None) -> tuple[np.ndarray, bool, np.ndarray]:
     """Opaque triangles of one scene leaf in its own space: polygon objects by fans,
@@ -127,21 +153,8 @@ def leaf_triangles(leaf: object, resolution: int, matrix: np.ndarray | None = No
     curves, polylines and points occlude nothing.  Returns (tris (T, 3, 3), whether
     they form a closed solid, the true surface point at each triangle's centre
     (T, 3): a polygon's own centroid)."""
-    from ..model.geom import POLYGONS, PolyObj, Surface
-    if isinstance(leaf, Surface):
-        from ..geom.tessellate import surface_facets
-        facing = None
-        if matrix is not None:
-            from .facing import view_facing
-            facing = lambda p, n: view_facing(p, n, matrix)  # noqa: E731
-        tris, mids, closed = surface_facets(leaf, max(int(resolution), 4),
-                                            flatness if flatness and flatness > 0 else None,
-                                            facing, _CONTOUR_REFINE)
-        return tris, closed, mids
-    if isinstance(leaf, PolyObj) and leaf.kind == POLYGONS and leaf.n_records:
-        tris, _ = fan_triangles(leaf.verts, leaf.offsets, leaf.index)
-        return tris, _closed_mesh(leaf.verts, leaf.offsets, leaf.index), tris.mean(axis=1)
-    return np.zeros((0, 3, 3)), False, np.zeros((0, 3))
+    tris, closed, mids = leaf_params(leaf, resolution, matrix, flatness)[:3]
+    return tris, closed, mids
 
 
 @dataclass(frozen=True, slots=True)
@@ -152,6 +165,9 @@ class Occluders:
     closed: np.ndarray     # (T,) bool: part of a closed solid
     leaf: np.ndarray       # (T,) position of the triangle's leaf in walk order
     deviation: np.ndarray  # (T,) distance of the true surface from the facet at its centre
+    uv: np.ndarray | None = None      # (T, 4) parameter cell of a surface's facet (NaN: polygons)
+    free: np.ndarray | None = None    # (T, 2) the cell meets a pole: any u (0) / v (1)
+    period: np.ndarray | None = None  # (T, 2) period of a closed u / v, 0 when open
 
 
 def facet_deviation(tris: np.ndarray, mids: np.ndarray) -> np.ndarray:
@@ -173,7 +189,7 @@ def scene_occluders(value: object, matrix: np.ndarray, resolution: int = 20) -> 
     from .view import mirrors, to_view
     m = np.asarray(matrix, dtype=np.float64)
     keep_closed = not mirrors(m)
-    tris, closed, leaves, dev = [], [], [], []
+    tris, closed, leaves, dev, uvs, frees, periods = [], [], [], [], [], [], []
     items = [(k, leaf) for k, (leaf, attrs) in enumerate(walk(value))
              if "illustrtnoprocess" not in attrs]
     # surfaces are tessellated to stray a share of the whole scene's size at most: the
@@ -181,15 +197,19 @@ def scene_occluders(value: object, matrix: np.ndarray, resolution: int = 20) -> 
     boxes = [b for b in (_extent(leaf) for _, leaf in items) if b is not None]
     size = float(np.linalg.norm(np.ptp(np.concatenate(boxes), axis=0))) if boxes else 0.0
     for k, leaf in items:
-        t, c, mids = leaf_triangles(leaf, resolution, m, _FLATNESS * size)
+        t, c, mids, uv, fr, per = leaf_params(leaf, resolution, m, _FLATNESS * size)
         if len(t):
             tv = to_view(m, t.reshape(-1, 3)).reshape(-1, 3, 3)
             tris.append(tv)
             closed.append(np.full(len(t), c and keep_closed))
             leaves.append(np.full(len(t), k, dtype=np.int64))
             dev.append(facet_deviation(tv, to_view(m, mids)))
+            uvs.append(uv)
+            frees.append(fr)
+            periods.append(per)
     if not tris:
         return Occluders(np.zeros((0, 3, 3)), np.zeros(0, dtype=bool), np.zeros(0, dtype=np.int64),
-                         np.zeros(0))
+                         np.zeros(0), np.zeros((0, 4)), np.zeros((0, 2), bool), np.zeros((0, 2)))
     return Occluders(np.concatenate(tris), np.concatenate(closed), np.concatenate(leaves),
-                     np.concatenate(dev))
+                     np.concatenate(dev), np.concatenate(uvs), np.concatenate(frees),
+                     np.concatenate(periods))

@@ -12,14 +12,16 @@ whole trimmed polyline; None means zeros (each record is a whole polyline).
 Optional ``phase`` (M,): the projected arc length from the start of the
 polyline the record was cut from (by haloing, visibility or sorting) to its
 first point, so a dash pattern runs on along the whole polyline; None means
-zeros.
+zeros.  Optional ``uv`` (N, 2): for points lying on a surface, its parameters
+(NaN for the others), kept up to the hidden-line stage, which tells a line's
+own sheet from other sheets by them.
 ``FLAG_HIDDEN`` and ``FLAG_SILHOUETTE`` only choose a style; they do not change
 how a record is processed (except that silhouettes are classified as contours by
 the hidden-line stage).  Stages never modify a set in place.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -49,6 +51,7 @@ class PolylineSet:
     flags: np.ndarray    # (M,) FLAG_DTYPE
     ends: np.ndarray | None = None  # (M, 2) float64 or None (zeros)
     phase: np.ndarray | None = None  # (M,) float64 or None (zeros)
+    uv: np.ndarray | None = None     # (N, 2) surface parameters of points on surfaces (NaN elsewhere)
 
     def phases(self) -> np.ndarray:
         """(M,) arc length from the source polyline's start (zeros if none)."""
@@ -135,22 +138,20 @@ class PolylineSet:
         pidx = np.repeat(starts - new_off[:-1], counts) + np.arange(new_off[-1])
         ends = self.ends[idx] if self.ends is not None else None
         phase = self.phase[idx] if self.phase is not None else None
-        return PolylineSet(self.points[pidx], new_off, self.obj[idx], self.flags[idx], ends, phase)
+        uv = self.uv[pidx] if self.uv is not None else None
+        return PolylineSet(self.points[pidx], new_off, self.obj[idx], self.flags[idx], ends, phase, uv)
 
     def select(self, mask: np.ndarray) -> "PolylineSet":
         return self.take(np.flatnonzero(mask))
 
     def with_flags(self, flags: np.ndarray) -> "PolylineSet":
-        return PolylineSet(self.points, self.offsets, self.obj, np.asarray(flags, FLAG_DTYPE),
-                           self.ends, self.phase)
+        return replace(self, flags=np.asarray(flags, FLAG_DTYPE))
 
     def with_points(self, points: np.ndarray) -> "PolylineSet":
-        return PolylineSet(np.asarray(points, np.float64), self.offsets, self.obj, self.flags,
-                           self.ends, self.phase)
+        return replace(self, points=np.asarray(points, np.float64))
 
     def with_obj(self, obj: np.ndarray) -> "PolylineSet":
-        return PolylineSet(self.points, self.offsets, np.asarray(obj, np.int32), self.flags,
-                           self.ends, self.phase)
+        return replace(self, obj=np.asarray(obj, np.int32))
 
     def with_ends(self, ends: np.ndarray | None) -> "PolylineSet":
         """The same records with new end offsets (None or all zeros: no offsets)."""
@@ -158,7 +159,7 @@ class PolylineSet:
             ends = np.asarray(ends, dtype=np.float64).reshape(self.n_records, 2)
             if not np.any(ends):
                 ends = None
-        return PolylineSet(self.points, self.offsets, self.obj, self.flags, ends, self.phase)
+        return replace(self, ends=ends)
 
     def with_phase(self, phase: np.ndarray | None) -> "PolylineSet":
         """The same records with new phases (None or all zeros: none)."""
@@ -166,7 +167,17 @@ class PolylineSet:
             phase = np.asarray(phase, dtype=np.float64).reshape(self.n_records)
             if not np.any(phase):
                 phase = None
-        return PolylineSet(self.points, self.offsets, self.obj, self.flags, self.ends, phase)
+        return replace(self, phase=phase)
+
+    def with_uv(self, uv: np.ndarray | None) -> "PolylineSet":
+        """The same points with surface parameters (None: none)."""
+        if uv is not None:
+            uv = np.asarray(uv, dtype=np.float64).reshape(self.n_points, 2)
+        return replace(self, uv=uv)
+
+    def uvs(self) -> np.ndarray:
+        """(N, 2) surface parameters (NaN where none)."""
+        return self.uv if self.uv is not None else np.full((self.n_points, 2), np.nan)
 
 
 def concat(sets: list[PolylineSet]) -> PolylineSet:
@@ -185,8 +196,11 @@ def concat(sets: list[PolylineSet]) -> PolylineSet:
     phase = None
     if any(s.phase is not None for s in sets):
         phase = np.concatenate([s.phases() for s in sets])
+    uv = None
+    if any(s.uv is not None for s in sets):
+        uv = np.concatenate([s.uvs() for s in sets])
     return PolylineSet(pts, offs.astype(np.int64), np.concatenate([s.obj for s in sets]),
-                       np.concatenate([s.flags for s in sets]), ends, phase)
+                       np.concatenate([s.flags for s in sets]), ends, phase, uv)
 
 
 def arc_lengths_2d(ps: PolylineSet) -> np.ndarray:

@@ -212,7 +212,7 @@ OFF_SURFACE = 2
 
 def surface_polylines(srf: Surface, opts: Any, attrs: dict,
                       facing: tuple[np.ndarray, int] | None = None
-                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Isocurves in both directions (-I, scaled by num_of_isolines); control mesh on -M.
 
     With ``facing`` (a view matrix, and -1 where the occluders' winding turns the
@@ -220,8 +220,10 @@ def surface_polylines(srf: Surface, opts: Any, attrs: dict,
     the surface turns away from that view (``facing.split_at_contour``); the third
     result gives, per record, the side it shows: +1 near, -1 far, 0 edge-on (all +1
     without it), and ``OFF_SURFACE`` for the control mesh, which is not on the surface.
+    An isocurve along a crease shows the side of the nearer of its two faces.  The
+    fourth result holds the surface parameters of every point (NaN on the mesh).
     """
-    pts_list, off_list, side_list = [], [], []
+    pts_list, off_list, side_list, uv_list = [], [], [], []
     if opts.draw_surface:
         rel = _relative(attrs, "num_of_isolines") or 1.0
         res = _relative(attrs, "crv_resolution") or 1.0
@@ -232,12 +234,14 @@ def surface_polylines(srf: Surface, opts: Any, attrs: dict,
                        f"-f {ns} samples on a surface")
         pts, off = _tess().surface_isocurves(srf, nu, nv, ns)
         pts = np.asarray(pts, float).reshape(-1, 3)
+        uv = _tess().isocurve_params(srf, nu, nv, ns)
         side = np.ones(len(off) - 1, dtype=np.int8)
         if facing is not None:
-            pts, off, side = _cut_at_contour(srf, (nu, nv, ns), pts, off, *facing)
+            pts, off, side, uv = _cut_at_contour(srf, (nu, nv, ns), pts, off, uv, *facing)
         pts_list.append(pts)
         off_list.append(np.asarray(off, np.int64))
         side_list.append(side)
+        uv_list.append(uv)
     if opts.draw_mesh:
         nv_, nu_, _ = srf.ctlpts.shape
         grid = _euclid(srf.ptype, srf.ctlpts).reshape(nv_, nu_, 3)
@@ -246,17 +250,24 @@ def surface_polylines(srf: Surface, opts: Any, attrs: dict,
         pts_list.append(p)
         off_list.append(o)
         side_list.append(np.full(len(o) - 1, OFF_SURFACE, dtype=np.int8))
+        uv_list.append(np.full((len(p), 2), np.nan))
     pts, off = _merge_csr(pts_list, off_list)
-    return pts, off, np.concatenate(side_list) if side_list else np.zeros(0, dtype=np.int8)
+    return (pts, off, np.concatenate(side_list) if side_list else np.zeros(0, dtype=np.int8),
+            np.concatenate(uv_list) if uv_list else np.zeros((0, 2)))
 
 
 def _cut_at_contour(srf: Surface, grid: tuple[int, int, int], pts: np.ndarray, off: np.ndarray,
-                    matrix: np.ndarray, sign: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                    uv: np.ndarray, matrix: np.ndarray, sign: int
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Isocurves cut where the surface turns away from the view, with the side each
-    piece shows, in the sense of the occluders' winding (``leaf_triangles``)."""
+    piece shows, in the sense of the occluders' winding (``leaf_triangles``), and the
+    parameters of the points.  On a crease the nearer face decides (a crease between a
+    face turned to the viewer and one turned away is an outline, seen)."""
     from .facing import split_at_contour, view_facing
-    normals = _tess().isocurve_normals(srf, *grid) * sign
-    return split_at_contour(pts, off, view_facing(pts, normals, matrix))
+    n_lo, n_hi = _tess().isocurve_side_normals(srf, *grid)
+    f = np.maximum(view_facing(pts, n_lo * sign, matrix), view_facing(pts, n_hi * sign, matrix))
+    x, o, side = split_at_contour(np.concatenate([pts, uv], axis=1), off, f)
+    return np.ascontiguousarray(x[:, :3]), o, side, np.ascontiguousarray(x[:, 3:])
 
 
 def _stack(recs: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
@@ -278,28 +289,28 @@ def _merge_csr(pts: list[np.ndarray], offs: list[np.ndarray]) -> tuple[np.ndarra
 # the scene --------------------------------------------------------------------------
 def leaf_polylines(leaf: Any, attrs: dict, opts: Any,
                    facing: tuple[np.ndarray, int] | None = None
-                   ) -> tuple[np.ndarray, np.ndarray, bool, np.ndarray | None]:
-    """(points, offsets, is_points, side per record) of one leaf in object space; None
-    for non-geometry.  Only surfaces given ``facing`` give sides (see
-    ``surface_polylines``)."""
+                   ) -> tuple[np.ndarray, np.ndarray, bool, np.ndarray | None, np.ndarray | None]:
+    """(points, offsets, is_points, side per record, surface parameters per point) of
+    one leaf in object space; None for non-geometry.  Only surfaces given ``facing``
+    give sides and parameters (see ``surface_polylines``)."""
     if isinstance(leaf, PolyObj):
         if leaf.kind == POLYGONS:
             p, o = polygon_boundaries(leaf, opts.open_polys, opts.show_internal)
-            return p, o, False, None
+            return p, o, False, None, None
         if leaf.kind == POINTS:
             v = leaf.verts[leaf.index]
-            return v, np.arange(len(v) + 1, dtype=np.int64), True, None
-        return leaf.verts[leaf.index], leaf.offsets.copy(), False, None
+            return v, np.arange(len(v) + 1, dtype=np.int64), True, None, None
+        return leaf.verts[leaf.index], leaf.offsets.copy(), False, None, None
     if isinstance(leaf, Curve):
         p, o = curve_polylines(leaf, opts, attrs)
-        return p, o, False, None
+        return p, o, False, None, None
     if isinstance(leaf, Surface):
-        p, o, side = surface_polylines(leaf, opts, attrs, facing)
-        return p, o, False, side if facing is not None else None
+        p, o, side, uv = surface_polylines(leaf, opts, attrs, facing)
+        return (p, o, False, side, uv) if facing is not None else (p, o, False, None, None)
     if isinstance(leaf, (Point, Vector)):
-        return leaf.xyz[None].copy(), np.array([0, 1], np.int64), True, None
+        return leaf.xyz[None].copy(), np.array([0, 1], np.int64), True, None, None
     if isinstance(leaf, CtlPt):
-        return _euclid(leaf.ptype, leaf.coords[None]), np.array([0, 1], np.int64), True, None
+        return _euclid(leaf.ptype, leaf.coords[None]), np.array([0, 1], np.int64), True, None, None
     return None  # type: ignore[return-value]
 
 
@@ -378,18 +389,18 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
         if style.faced:
             style.closed_surface, sign = _tess().surface_orientation(leaf)
             facing = (matrix, sign)
-        pts, off, is_pts, side = leaf_polylines(leaf, attrs, opts, facing)
+        pts, off, is_pts, side, uv = leaf_polylines(leaf, attrs, opts, facing)
         oi = styles.add(style)
         counts["objects"] += 1
         sil = None
         if act and "illustrtnoprocess" not in attrs and "fill" not in attrs and \
                 _wants_silhouette(leaf, style, opts):
-            sil = _silhouette(leaf, matrix)
+            sil = _silhouette(leaf, matrix, with_uv=style.faced)
             if style.polygonal and len(sil[0]):
                 # the silhouette edges are drawn once, as silhouette records
                 assert isinstance(leaf, PolyObj)  # (style.polygonal)
                 pts, off = polygon_boundaries(leaf, opts.open_polys, opts.show_internal,
-                                              _chain_segments(*sil))
+                                              _chain_segments(*sil[:2]))
         flag: Any = FLAG_POINT if is_pts else 0
         if side is not None:
             flag = np.select([side == OFF_SURFACE, side < 0, side == 0],
@@ -405,6 +416,8 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
         vpts = to_view(matrix, pts)
         nop = attrs.get("illustrtnoprocess") if act else None
         ps = PolylineSet.from_csr(vpts, off, oi, flag)
+        if uv is not None:
+            ps = ps.with_uv(uv)
         if ends is not None:
             ps = ps.with_ends(ends)
         if phase is not None:
@@ -420,8 +433,8 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
         else:
             groups["main"].append(ps)
             if sil is not None and len(sil[0]):
-                groups["main"].append(PolylineSet.from_csr(to_view(matrix, sil[0]), sil[1], oi,
-                                                           FLAG_SILHOUETTE))
+                sps = PolylineSet.from_csr(to_view(matrix, sil[0]), sil[1], oi, FLAG_SILHOUETTE)
+                groups["main"].append(sps.with_uv(sil[2]) if sil[2] is not None else sps)
             if opts.vertex_points and not is_pts:
                 vp = to_view(matrix, _vertex_points(leaf))
                 if len(vp):
@@ -456,14 +469,20 @@ def _wants_silhouette(leaf: Any, style: ObjStyle, opts: Any) -> bool:
                          (isinstance(leaf, PolyObj) and leaf.kind == POLYGONS))
 
 
-def _silhouette(leaf: Any, matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _silhouette(leaf: Any, matrix: np.ndarray, with_uv: bool = False
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     """Object-space silhouette polylines of a leaf for the scene matrix (perspective: from
-    the eye point, else along the view direction)."""
+    the eye point, else along the view direction), and with ``with_uv`` the surface
+    parameters of their points (None for polygons)."""
     from .silhouette import eye_point, leaf_silhouette, view_direction
     eye = eye_point(matrix)
-    if eye is not None:
-        return leaf_silhouette(leaf, eye=eye)
-    return leaf_silhouette(leaf, view_direction(matrix))
+    vd = view_direction(matrix) if eye is None else None
+    if with_uv and isinstance(leaf, Surface):
+        from .silhouette import surface_silhouette
+        pts, off = surface_silhouette(leaf, vd, eye, with_uv=True)
+        return np.ascontiguousarray(pts[:, :3]), off, np.ascontiguousarray(pts[:, 3:])
+    pts, off = leaf_silhouette(leaf, vd, eye)
+    return pts, off, None
 
 
 def _chain_segments(pts: np.ndarray, off: np.ndarray) -> np.ndarray:

@@ -160,15 +160,16 @@ _CASES = {c: [i for i in range(4) if ((c >> i) & 1) != ((c >> ((i + 1) % 4)) & 1
 
 
 def surface_silhouette(srf: Surface, view_dir: np.ndarray | None = None,
-                       eye: np.ndarray | None = None, *, samples: int = 64
-                       ) -> tuple[np.ndarray, np.ndarray]:
+                       eye: np.ndarray | None = None, *, samples: int = 64,
+                       with_uv: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """Contour of a surface for a view: where normal . view = 0 (object space).
 
     The sign of n . view is sampled on a grid of about ``samples`` parameters per
     direction (plus every knot); each grid edge with a sign change gets a point,
     refined on the surface by regula falsi, and the points of each cell are
     joined as in marching squares (saddles decided by the cell centre).  Chains
-    cross closed seams.  Returns (points, offsets).
+    cross closed seams.  Returns (points, offsets); with ``with_uv`` the points carry
+    their (u, v) as two more columns.
     """
     if not isinstance(srf, Surface):
         raise ValueError("surface_silhouette needs a Surface")
@@ -235,7 +236,7 @@ def surface_silhouette(srf: Surface, view_dir: np.ndarray | None = None,
                 seg_cell.append(cs)
                 seg_corner.append(np.full(len(cs), e1))
     if not seg_a:
-        return np.zeros((0, 3)), np.zeros(1, dtype=np.int64)
+        return np.zeros((0, 5 if with_uv else 3)), np.zeros(1, dtype=np.int64)
     sa = pt_of_edge[np.concatenate(seg_a)]
     sb = pt_of_edge[np.concatenate(seg_b)]
     scell = np.concatenate(seg_cell)
@@ -252,7 +253,7 @@ def surface_silhouette(srf: Surface, view_dir: np.ndarray | None = None,
     sa, sb = np.where(flip, sb, sa), np.where(flip, sa, sb)
     xyz = nb.pad3(nb.surface_eval(srf, uv[:, 0], uv[:, 1]))
     sa, sb = _weld_seams(xyz, sa, sb)
-    return chain_edges(sa, sb, xyz)
+    return chain_edges(sa, sb, np.concatenate([xyz, uv], axis=1) if with_uv else xyz)
 
 
 def _weld_seams(xyz: np.ndarray, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -109,7 +109,9 @@ def hidden_stage(ps: PolylineSet, value: Any, matrix: np.ndarray, styles: StyleT
                               behind=faced & far & solid,
                               line_obj=styles.array("leaf", -1.0).astype(np.int64)[sub.obj],
                               tri_obj=occ.leaf, tri_dev=occ.deviation,
-                              edge_on=(sub.flags & (FLAG_EDGEON | FLAG_SILHOUETTE)) != 0)
+                              edge_on=(sub.flags & (FLAG_EDGEON | FLAG_SILHOUETTE)) != 0,
+                              line_uv=sub.uv, tri_uv=occ.uv, tri_free=occ.free, tri_period=occ.period,
+                              line_normal=_line_normals(sub, value, matrix, styles) if sub.uv is not None else None)
     pieces = apply_to_set(sub, vis)
     flags = np.where(vis.hidden, pieces.flags | FLAG_DTYPE(FLAG_HIDDEN), pieces.flags)
     pieces = pieces.with_flags(flags.astype(FLAG_DTYPE))
@@ -132,10 +134,42 @@ def hidden_stage(ps: PolylineSet, value: Any, matrix: np.ndarray, styles: StyleT
     rest = np.flatnonzero(~work)
     if len(rest) == 0:
         return pieces
-    # back into place: pieces take the position of their record (stable, so in order)
-    both = concat([pieces, ps.take(rest)])
+    # back into place: pieces take the position of their record (stable, so in order);
+    # the surface parameters have done their work
+    both = concat([pieces, ps.take(rest).with_uv(None)])
     order = np.argsort(np.concatenate([src, rest]), kind="stable")
     return both.take(order)
+
+
+def _line_normals(ps: PolylineSet, value: Any, matrix: np.ndarray, styles: StyleTable) -> np.ndarray:
+    """(N, 3) unit view-space normals of the surfaces at the points of ``ps`` that carry
+    parameters (NaN at the others), wound as the occluders are (``surface_orientation``):
+    the tangents at (u, v), mapped to view space, crossed."""
+    from ..geom import nurbs as nb
+    from ..geom import tessellate as ts
+    from ..model.geom import Surface
+    from ..model.values import walk
+    from .view import to_view
+    out = np.full((ps.n_points, 3), np.nan)
+    uv = ps.uvs()
+    leaf_of = styles.array("leaf", -1.0).astype(np.int64)
+    pt_leaf = np.repeat(leaf_of[ps.obj], ps.counts())
+    has = np.all(np.isfinite(uv), axis=1)
+    wanted = set(np.unique(pt_leaf[has]).tolist())
+    for k, (leaf, _) in enumerate(walk(value)):          # one step per leaf with lines
+        if k not in wanted or not isinstance(leaf, Surface):
+            continue
+        sel = np.flatnonzero(has & (pt_leaf == k))
+        u0, u1, v0, v1 = nb.surface_domain(leaf)
+        du, dv = 1e-6 * (u1 - u0), 1e-6 * (v1 - v0)
+        u = np.clip(uv[sel, 0], u0, u1 - du)
+        v = np.clip(uv[sel, 1], v0, v1 - dv)
+        p0 = to_view(matrix, nb.pad3(nb.surface_eval(leaf, u, v)))
+        pu = to_view(matrix, nb.pad3(nb.surface_eval(leaf, u + du, v)))
+        pv = to_view(matrix, nb.pad3(nb.surface_eval(leaf, u, v + dv)))
+        n = np.cross(pu - p0, pv - p0) * ts.surface_orientation(leaf)[1]
+        out[sel] = n / (np.linalg.norm(n, axis=1, keepdims=True) + 1e-300)
+    return out
 
 
 def rejoin(ps: PolylineSet, src: np.ndarray, mask: np.ndarray) -> tuple[PolylineSet, np.ndarray]:
