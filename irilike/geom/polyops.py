@@ -726,3 +726,48 @@ def reverse_records(obj: PolyObj) -> PolyObj:
         # New corner j starts the edge rev[j] -> rev[j+1], the old edge owned by corner rev[nxt[j]].
         out.internal = obj.internal[rev[nxt]]
     return out
+
+
+def smooth_edges(obj: PolyObj, crease_degrees: float, vertex_ids: np.ndarray | None = None) -> np.ndarray:
+    """Per corner: the edge to the next corner joins two polygons smoothly, so a line
+    drawing leaves it out: the polygons turn by less than ``crease_degrees`` across it,
+    or both carry the same normals at its two ends (a smooth primitive's facets).
+    Boundary edges and edges of more than two polygons are never smooth.
+
+    Edges are matched by ``vertex_ids`` (per vertex, equal for coincident ones; by
+    default the vertex indices).
+    """
+    n = len(obj.index)
+    if obj.kind != POLYGONS or n == 0:
+        return np.zeros(n, dtype=bool)
+    rec, _, nxt = corner_layout(obj)
+    vid = np.arange(len(obj.verts)) if vertex_ids is None else np.asarray(vertex_ids, np.int64)
+    a, b = vid[obj.index], vid[obj.index[nxt]]
+    nv = int(vid.max()) + 1 if len(vid) else 1
+    lo, hi = np.minimum(a, b), np.maximum(a, b)
+    und = lo * nv + hi
+    order = np.argsort(und, kind="stable")
+    su = und[order]
+    start = np.ones(n, dtype=bool)
+    start[1:] = su[1:] != su[:-1]
+    gid = np.cumsum(start) - 1
+    size = np.bincount(gid)
+    pair = np.flatnonzero(start & (size[gid] == 2))      # groups of exactly two uses
+    c1, c2 = order[pair], order[pair + 1]
+    ok = (a[c1] != b[c1]) & (a[c1] == b[c2]) & (b[c1] == a[c2])   # used both ways
+    c1, c2 = c1[ok], c2[ok]
+    planes = obj.planes if obj.planes is not None else compute_planes(obj)
+    n1, n2 = planes[rec[c1], :3], planes[rec[c2], :3]
+    cosang = np.einsum("ij,ij->i", n1, n2) / np.maximum(
+        np.linalg.norm(n1, axis=1) * np.linalg.norm(n2, axis=1), 1e-300)
+    smooth = cosang > math.cos(math.radians(max(float(crease_degrees), 0.0)))
+    if obj.normals is not None:
+        # the corners at the edge's ends in both polygons: c1 runs a -> b, c2 runs b -> a
+        nm = obj.normals / np.maximum(np.linalg.norm(obj.normals, axis=1, keepdims=True), 1e-300)
+        same = ((np.einsum("ij,ij->i", nm[c1], nm[nxt[c2]]) > 0.9998)
+                & (np.einsum("ij,ij->i", nm[nxt[c1]], nm[c2]) > 0.9998))
+        smooth |= same
+    out = np.zeros(n, dtype=bool)
+    out[c1[smooth]] = True
+    out[c2[smooth]] = True
+    return out

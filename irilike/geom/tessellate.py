@@ -219,6 +219,7 @@ class _Mesh(NamedTuple):
     grid: np.ndarray
     boxes: np.ndarray       # (F, 4) the parameter cell of every face: u0, u1, v0, v1
     free: np.ndarray        # (F, 2) the cell touches a pole: its u (column 0), v (1) is any
+    diagonal: np.ndarray    # (F, 2) vertex ids of the diagonal splitting the face's cell (-1: none)
 
 
 def _surface_mesh(srf: Surface, resolution: int, flatness: float | None = None) -> _Mesh:
@@ -252,6 +253,12 @@ def _surface_mesh(srf: Surface, resolution: int, flatness: float | None = None) 
                     axis=-1).reshape(-1, 2)
     boxes = np.concatenate([cell, cell])[ok]
     free = np.concatenate([pole, pole])[ok]
+    # the diagonal a-c only splits a cell whose two triangles both survived (at a pole the
+    # one left is a sector, its a-c edge a real one)
+    both = (ok[:len(ok) // 2] & ok[len(ok) // 2:])
+    dg = np.stack([a.reshape(-1), c.reshape(-1)], axis=1)
+    dg = np.where(both[:, None], dg, -1)
+    diag_ids = np.concatenate([dg, dg])[ok]
     # face centres from the grid itself (welded seam vertices carry the other seam's u):
     # the (a, b, c) faces' centres form one grid, the (a, c, d) faces' another
     centre = ((u[:-1] + 2 * u[1:]) / 3, (2 * v[:-1] + v[1:]) / 3,
@@ -260,12 +267,15 @@ def _surface_mesh(srf: Surface, resolution: int, flatness: float | None = None) 
     used, inv = np.unique(tri.reshape(-1), return_inverse=True)
     faces = inv.reshape(-1, 3)
     verts = flat[used]
+    remap = np.full(nv * nu, -1, dtype=np.int64)
+    remap[used] = np.arange(len(used))
+    diagonal = np.where(diag_ids >= 0, remap[np.maximum(diag_ids, 0)], -1)
     uu, vv = np.meshgrid(u, v)
     params = np.stack([uu.reshape(-1)[used], vv.reshape(-1)[used]], axis=1)
     flip = bool(_is_closed_mesh(faces) and _signed_volume(verts, faces) < 0)
     if flip:
         faces = faces[:, ::-1]
-    return _Mesh(verts, faces, params, flip, centre, u, v, P, boxes, free)
+    return _Mesh(verts, faces, params, flip, centre, u, v, P, boxes, free, diagonal)
 
 
 def surface_triangles(srf: Surface, resolution: int, normals: bool = False) -> PolyObj:
@@ -275,14 +285,21 @@ def surface_triangles(srf: Surface, resolution: int, normals: bool = False) -> P
     outward (positive volume) so it is usable as a Boolean operand
     (``surface_orientation`` tells which).
     """
-    verts, faces, params, flip = _surface_mesh(srf, resolution)[:4]
+    mesh = _surface_mesh(srf, resolution)
+    verts, faces, params, flip = mesh.verts, mesh.faces, mesh.params, mesh.flip
     out_normals = None
     if normals:
         vn = _param_normals(srf, params)
         if flip:
             vn = -vn
         out_normals = vn[faces.reshape(-1)]
-    return PolyObj.from_triangles(verts, faces, normals=out_normals)
+    # the diagonal of each sample cell only splits a quad of the surface: internal
+    # (not drawn without illustrt -i), as Boolean splits are
+    nxt = faces[:, [1, 2, 0]]
+    d = mesh.diagonal
+    internal = (((faces == d[:, :1]) & (nxt == d[:, 1:])) | ((faces == d[:, 1:]) & (nxt == d[:, :1]))) \
+        & (d[:, :1] >= 0)
+    return PolyObj.from_triangles(verts, faces, normals=out_normals, internal=internal.reshape(-1))
 
 
 def surface_orientation(srf: Surface) -> tuple[bool, int]:

@@ -25,7 +25,7 @@ from .polylines import FLAG_FILL, FLAG_HIDDEN, FLAG_POINT, FLAG_SILHOUETTE, FLAG
 
 # attributes consumed by illustrt itself: not passed on to irit2ps
 _CONSUMED = {"illustrtshadebg", "speedwave", "heatwave", "illustrtnoprocess", "speed", "halo",
-             "num_of_isolines", "crv_resolution", "silhouette", "hidden", "hiddenwidth"}
+             "num_of_isolines", "crv_resolution", "silhouette", "hidden", "hiddenwidth", "crease"}
 
 
 def drawing_to_objects(d: Drawing) -> list[Any]:

@@ -5,7 +5,9 @@ and the list of file arguments; a bad flag raises :class:`UsageError` (one
 line).  Boolean flags follow IRIT's convention: ``-x`` turns the option on and
 ``-x-`` turns it off.  illustrt also takes three flags of our own (IRIT has
 them in a separate tool, poly3d-h): ``-H`` remove hidden lines, ``-h width``
-keep them drawn thin with that width, ``-S`` add silhouette curves.
+keep them drawn thin with that width, ``-S`` add silhouette curves, ``-C angle``
+draw polygonal objects by their creases (edges turning by that many degrees or
+more), boundaries and smooth outlines only.
 """
 from __future__ import annotations
 
@@ -51,6 +53,7 @@ class IllustrtOptions:
     hidden: str | None = None                       # -H "remove"; -h w "thin"
     hidden_width: float | None = None               # -h width of hidden pieces
     silhouettes: bool = False                       # -S
+    crease: float | None = None                     # -C degrees: draw creases, boundaries, outlines only
     occluder_resolution: int | None = None          # occluding surfaces' facets (None: auto)
 
 
@@ -108,7 +111,7 @@ _ILLUSTRT = {
     "z": ("print_defaults", "bool", 0),
     # ours, not IRIT's
     "H": ("hidden", "hremove", 0), "h": ("hidden_width", "hthin", 1),
-    "S": ("silhouettes", "bool", 0),
+    "S": ("silhouettes", "bool", 0), "C": ("crease", "nonneg", 1),
 }
 _IRIT2PS = {
     "s": ("size", "pos", 1), "I": ("isolines", "iso", 1), "f": ("poly_opti", "opti", 2),
@@ -307,6 +310,8 @@ _LIST_ILLUSTRT = [
     ("-h width", "ours: draw hidden lines thin, with this width",
      lambda o: f"{o.hidden_width:g}" if o.hidden == "thin" and o.hidden_width else "off"),
     ("-S", "ours: add silhouette curves", lambda o: _onoff(o.silhouettes)),
+    ("-C angle", "ours: polygons by creases of angle degrees, boundaries and outlines only",
+     lambda o: "off" if o.crease is None else f"{o.crease:g}"),
 ]
 _LIST_IRIT2PS = [
     ("-s size", "printed size of the [-1, 1] square, in inches", lambda o: f"{o.size:g}"),

@@ -62,12 +62,14 @@ def _vertex_ids(verts: np.ndarray) -> np.ndarray:
 
 
 def polygon_boundaries(p: PolyObj, open_polys: bool = False,
-                       show_internal: bool = False, exclude: np.ndarray | None = None
-                       ) -> tuple[np.ndarray, np.ndarray]:
+                       show_internal: bool = False, exclude: np.ndarray | None = None,
+                       crease: float | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Boundaries of a polygonal object as polylines, shared edges once.
 
     ``exclude`` (E, 2, 3): edges (by end positions) left out, e.g. the silhouette
-    edges drawn as silhouette records instead.
+    edges drawn as silhouette records instead.  With ``crease`` (degrees) only the
+    edges that carry shape are kept: boundaries and creases, not the edges between
+    polygons turning by less than that or sharing their normals (``smooth_edges``).
     Runs of consecutive kept edges of a polygon become one polyline (closed when
     the whole boundary is kept).  Returns (points (P, 3), offsets (R + 1,)).
     """
@@ -100,6 +102,9 @@ def polygon_boundaries(p: PolyObj, open_polys: bool = False,
     if not show_internal and p.internal is not None and np.any(p.internal):
         # an edge is internal when any of its copies says so
         kept &= ~np.isin(key, key[p.internal])
+    if crease is not None:
+        from ..geom.polyops import smooth_edges
+        kept &= ~smooth_edges(p, crease, all_ids[:len(p.verts)])
     if not open_polys:
         _, first = np.unique(np.where(kept, key, -1 - np.arange(k)), return_index=True)
         once = np.zeros(k, dtype=bool)
@@ -390,10 +395,19 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
             style.closed_surface, sign = _tess().surface_orientation(leaf)
             facing = (matrix, sign)
         pts, off, is_pts, side, uv = leaf_polylines(leaf, attrs, opts, facing)
+        crease = _crease(style, opts) if style.polygonal else None
+        if crease is not None:
+            assert isinstance(leaf, PolyObj)  # (style.polygonal)
+            pts, off = polygon_boundaries(leaf, opts.open_polys, opts.show_internal, crease=crease)
         oi = styles.add(style)
         counts["objects"] += 1
-        sil = None
-        if act and "illustrtnoprocess" not in attrs and "fill" not in attrs and \
+        sil: tuple[np.ndarray, np.ndarray, np.ndarray | None] | None = None
+        if act and "illustrtnoprocess" not in attrs and "fill" not in attrs and crease is not None \
+                and style.silhouette is not False:
+            # drawn by its creases, a faceted smooth solid needs its outline where the
+            # smooth surface its normals describe turns away
+            sil = _smooth_outline(leaf, matrix)
+        elif act and "illustrtnoprocess" not in attrs and "fill" not in attrs and \
                 _wants_silhouette(leaf, style, opts):
             sil = _silhouette(leaf, matrix, with_uv=style.faced)
             if style.polygonal and len(sil[0]):
@@ -460,6 +474,20 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
     sc = Scene(concat(groups["pre"]), concat(groups["main"]), concat(groups["waves"]), concat(groups["post"]),
                styles=styles, matrix=matrix, counts=counts)
     return sc
+
+
+def _crease(style: ObjStyle, opts: Any) -> float | None:
+    """The crease angle of a polygonal object (its attribute, else -C); None: every edge."""
+    c = style.crease if style.crease is not None else getattr(opts, "crease", None)
+    return None if c is None or c < 0 else float(c)
+
+
+def _smooth_outline(leaf: Any, matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """The outline of a faceted solid from its corner normals (``smooth_silhouette``)."""
+    from .silhouette import eye_point, smooth_silhouette, view_direction
+    eye = eye_point(matrix)
+    pts, off = smooth_silhouette(leaf, view_direction(matrix) if eye is None else None, eye)
+    return pts, off, None
 
 
 def _wants_silhouette(leaf: Any, style: ObjStyle, opts: Any) -> bool:

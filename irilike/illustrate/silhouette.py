@@ -139,6 +139,70 @@ def polygon_silhouette(poly: PolyObj, view_dir: np.ndarray | None = None,
     return chain_edges(ea, eb, coords)
 
 
+def smooth_silhouette(poly: PolyObj, view_dir: np.ndarray | None = None,
+                      eye: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Where the smooth surface a faceted solid stands for turns away: the zero of
+    n . view interpolated from the corners' normals over every facet (fan triangles),
+    a point on each edge whose ends face differently, joined across each triangle
+    and chained (object space).  The curve lies on the facets, cutting across them,
+    instead of zig-zagging along their edges as ``polygon_silhouette`` does.  Needs
+    per-corner normals; without them it is ``polygon_silhouette``."""
+    if poly.kind != POLYGONS:
+        raise ValueError("silhouettes need a polygonal object")
+    if poly.normals is None:
+        return polygon_silhouette(poly, view_dir, eye)
+    counts = poly.counts()
+    ntri = np.maximum(counts - 2, 0)
+    prec = np.repeat(np.arange(len(counts)), ntri)
+    k = np.arange(len(prec)) - np.repeat(np.cumsum(ntri) - ntri, ntri)
+    base = poly.offsets[:-1][prec]
+    corners = np.stack([base, base + k + 1, base + k + 2], axis=1)       # (T, 3) corner indices
+    if len(corners) == 0:
+        return np.zeros((0, 3)), np.zeros(1, dtype=np.int64)
+    wid = _weld(poly.verts)
+    vid = wid[poly.index[corners]]                                        # (T, 3) position ids
+    pts = poly.verts[poly.index[corners]]                                 # (T, 3, 3)
+    g = _facing(poly.normals[corners].reshape(-1, 3), pts.reshape(-1, 3), view_dir, eye).reshape(-1, 3)
+    pos = g > 0
+    # the triangles' edges i -> i + 1 that change sign, each named by its two position
+    # ids in increasing order, so both triangles beside it find the same point
+    ea, eb = np.array([0, 1, 2]), np.array([1, 2, 0])
+    cross = pos[:, ea] != pos[:, eb]                                      # (T, 3)
+    two = cross.sum(axis=1) == 2
+    t_idx = np.flatnonzero(two)
+    if len(t_idx) == 0:
+        return np.zeros((0, 3)), np.zeros(1, dtype=np.int64)
+    c = cross[t_idx]
+    first = np.argmax(c, axis=1)
+    second = 2 - np.argmax(c[:, ::-1], axis=1)
+
+    def edge_point(ti: np.ndarray, e: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        i, j = ea[e], eb[e]
+        va, vb = vid[ti, i], vid[ti, j]
+        swap = va > vb
+        i, j = np.where(swap, j, i), np.where(swap, i, j)
+        ga, gb = g[ti, i], g[ti, j]
+        t = ga / (ga - gb)
+        p = pts[ti, i] + t[:, None] * (pts[ti, j] - pts[ti, i])
+        key = np.minimum(va, vb) * (int(wid.max()) + 1) + np.maximum(va, vb)
+        return p, key
+
+    p1, k1 = edge_point(t_idx, first)
+    p2, k2 = edge_point(t_idx, second)
+    # direct every piece with the facing side on its left, seen from the outside
+    tri = pts[t_idx]
+    fn = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    cpos = tri[np.arange(len(t_idx)), np.argmax(np.where(pos[t_idx], g[t_idx], -np.inf), axis=1)]
+    flip = np.einsum("ij,ij->i", np.cross(p2 - p1, cpos - p1), fn) < 0
+    keys = np.concatenate([k1, k2])
+    ukey, inv = np.unique(keys, return_inverse=True)
+    coords = np.zeros((len(ukey), 3))
+    coords[inv] = np.concatenate([p1, p2])
+    a, b = inv[:len(t_idx)], inv[len(t_idx):]
+    a, b = np.where(flip, b, a), np.where(flip, a, b)
+    return chain_edges(a, b, coords)
+
+
 # --------------------------------------------------------------------------- surfaces
 def _params(knots: np.ndarray, order: int, n: int, samples: int) -> np.ndarray:
     t0, t1 = nb.domain(knots, order, n)

@@ -104,6 +104,7 @@ class ObjStyle:
     hidden_width: float | None = None    # width of thin hidden pieces (attribute hiddenwidth / -h)
     silhouette: bool | None = None       # draw silhouettes of this object (None: as -S says)
     sil_width: float | None = None       # width of silhouette lines (attribute silwidth)
+    crease: float | None = None          # crease angle in degrees (attribute crease; < 0: every edge)
     polygonal: bool = False              # a polygonal solid's boundary (set by the scene)
     faced: bool = False                  # isocurves cut at contours, FLAG_BACKFACE set (scene)
     closed_surface: bool = False         # ... of a closed surface: its far side is hidden
@@ -149,6 +150,8 @@ def style_from_attrs(attrs: dict[str, tuple[str, Any]], name: str | None) -> Obj
         s.silhouette = _truthy(v)
     if (v := get("silwidth")) is not None:
         s.sil_width = _number(v, "silwidth", name, 0.0, 10.0)
+    if (v := get("crease")) is not None:
+        s.crease = _number(v, "crease", name, -1.0, 180.0)
     if (v := get("illustrtshadebg")) is not None:
         s.shade_bg = _number(v, "IllustrtShadeBG", name, 0.0, 1.0)
     return s
