@@ -20,8 +20,10 @@ USAGE_ILLUSTRT = ("usage: irilike illustrt [-I u[:v]] [-f opt n|tol] [-s] [-M] [
                   "(-H remove hidden lines, -h draw them thin, -S silhouettes: irilike's own, not IRIT's)")
 USAGE_IRIT2PS = ("usage: irilike irit2ps [-s size] [-I u[:v]] [-f opt n] [-M] [-W width] "
                  "[-w len width] [-b r g b] [-B x1 y1 x2 y2] [-c] [-i] [-o out] [-d [zmin zmax]] "
-                 "[-D [zmin zmax]] [-p h|f|c size] [-u] [-z] file.itd|-")
-USAGE_ILLUSTRATE = ('usage: irilike illustrate file.itd ... -o out.ps|out.svg '
+                 "[-D [zmin zmax]] [-p h|f|c size] [-u] [-z] [-O eps|pdf|svg|png] [-L page] [-r dpi] "
+                 "file.itd|- (-o names .pdf .svg .png write those; -O picks the format for stdout; "
+                 "-L page writes pen-plotter SVG; -r is the PNG resolution: irilike's own, not IRIT's)")
+USAGE_ILLUSTRATE = ('usage: irilike illustrate file.itd ... -o out.ps|out.eps|out.pdf|out.svg|out.png '
                     '[--illustrt "flags"] [--irit2ps "flags"] [-m]')
 
 
@@ -77,6 +79,8 @@ def _filter_main(prog: str, argv: list[str], parse: Callable, usage: str,
         return _fail(prog, e)
     if opts.verbose:
         print(rep.text(), file=sys.stderr)
+    elif rep.notes:
+        print("\n".join(rep.notes), file=sys.stderr)
     return 0
 
 
@@ -92,7 +96,8 @@ def main_illustrt(argv: list[str]) -> int:
 
 
 def main_irit2ps(argv: list[str]) -> int:
-    """irilike irit2ps: data files (or '-') in, PostScript (or SVG by -o name) out."""
+    """irilike irit2ps: data files (or '-') in, PostScript out (PDF, SVG, PNG or plotter SVG
+    by -o name, -O or -L)."""
     from .pipeline import irit2ps_scene, irit2ps_stage
 
     def work(opts: Any, files: list[str], rep: Any) -> None:

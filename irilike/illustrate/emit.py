@@ -198,6 +198,37 @@ def row_matrix(cols: list[tuple[np.ndarray, int]], suffix: str) -> np.ndarray:
     return np.concatenate(parts, axis=1)
 
 
+def text_cols(parts: list[tuple[np.ndarray, int] | str], n: int,
+              spans: list[tuple[int, int]] | None = None) -> np.ndarray:
+    """(n, W) uint8 rows: numbers in fixed point, (array, decimals), each after a space
+    (assemble squeezes repeated spaces), and literal text; written into one matrix.
+    ``spans`` (when given) receives the columns each part took."""
+    mats: list[np.ndarray | bytes] = []
+    col = 0
+    for p in parts:
+        if isinstance(p, str):
+            mats.append(p.encode("ascii"))
+        else:
+            mats.append(b" ")
+            mats.append(fixed_matrix(p[0], p[1]))
+        if spans is not None:
+            w = sum(len(m) if isinstance(m, bytes) else m.shape[1] for m in mats[-2:]) \
+                if not isinstance(p, str) else len(mats[-1])
+            spans.append((col, col + w))
+            col += w
+    width = sum(len(m) if isinstance(m, bytes) else m.shape[1] for m in mats)
+    out = np.empty((n, width), dtype=np.uint8)
+    c = 0
+    for m in mats:
+        if isinstance(m, bytes):
+            out[:, c:c + len(m)] = np.frombuffer(m, dtype=np.uint8)
+            c += len(m)
+        else:
+            out[:, c:c + m.shape[1]] = m
+            c += m.shape[1]
+    return out
+
+
 def assemble(n_lines: int, blocks: list[tuple[np.ndarray, np.ndarray]]) -> bytes:
     """Lines from (positions, row matrix) blocks, joined in position order with newlines.
 

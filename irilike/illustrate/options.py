@@ -16,6 +16,14 @@ from typing import Any
 DEFAULT_WIDTH = 0.004      # irit2ps line width in view units when no -W is given
 DEFAULT_SIZE = 7.0         # irit2ps printed size (inches) of the [-1, 1] square
 DEFAULT_POINT_SIZE = 0.02  # point radius in view units when -p gives none
+DEFAULT_DPI = 150.0        # irit2ps -r: PNG resolution
+MAX_DPI = 2400.0
+#: output formats of irit2ps -O
+FORMATS = ("eps", "pdf", "svg", "png")
+#: paper sizes of irit2ps -L, in millimetres (portrait; "WxH" gives any other)
+PAGES = {"a5": (148.0, 210.0), "a4": (210.0, 297.0), "a3": (297.0, 420.0), "a2": (420.0, 594.0),
+         "a1": (594.0, 841.0), "letter": (215.9, 279.4), "legal": (215.9, 355.6),
+         "tabloid": (279.4, 431.8)}
 
 
 class UsageError(Exception):
@@ -88,6 +96,10 @@ class Irit2psOptions:
     unit_matrix: bool = False                       # -u
     print_defaults: bool = False                    # -z
     verbose: bool = False
+    # ours, not IRIT's: output format, pen-plotter SVG, PNG resolution
+    fmt: str | None = None                          # -O eps|pdf|svg|png (else by file name)
+    plotter: str | None = None                      # -L page: plotter-ready SVG on that page
+    dpi: float = DEFAULT_DPI                        # -r dpi of PNG output
 
     @property
     def depth_cue(self) -> bool:
@@ -118,7 +130,29 @@ _IRIT2PS = {
     "d": ("depth_width", "depth", 0), "D": ("depth_gray", "depth", 0),
     "p": ("point_type", "point", 2), "u": ("unit_matrix", "bool", 0),
     "z": ("print_defaults", "bool", 0), "m": ("verbose", "bool", 0),
+    # ours, not IRIT's
+    "O": ("fmt", "fmt", 1), "L": ("plotter", "page", 1), "r": ("dpi", "dpi", 1),
 }
+
+
+def page_size(spec: str) -> tuple[float, float] | None:
+    """Millimetres (width, height) of an -L page: a paper name or 'WxH'; None for 'tight'
+    (the page is the drawing's own box).  ValueError for anything else."""
+    s = spec.strip().lower()
+    if s == "tight":
+        return None
+    if s in PAGES:
+        return PAGES[s]
+    parts = s.split("x")
+    if len(parts) == 2:
+        try:
+            w, h = float(parts[0]), float(parts[1])
+        except ValueError:
+            w = h = float("nan")
+        if 1.0 <= w <= 10000.0 and 1.0 <= h <= 10000.0:
+            return (w, h)
+    raise ValueError(f"-L expects a page: {', '.join(PAGES)}, WxH in mm (e.g. 297x210) or tight; "
+                     f"got {spec!r}")
 
 
 def _num(prog: str, flag: str, s: str) -> float:
@@ -217,6 +251,24 @@ def _parse(prog: str, argv: list[str], table: dict, opts: Any) -> list[str]:
             setattr(opts, name, v)
         elif kind == "str":
             setattr(opts, name, need(1, letter)[0])
+        elif kind == "fmt":
+            fv = need(1, letter)[0].lower()
+            fv = "eps" if fv == "ps" else fv
+            if fv not in FORMATS:
+                raise UsageError(f"{prog}: -O expects one of {', '.join(FORMATS)}, got {fv!r}")
+            opts.fmt = fv
+        elif kind == "page":
+            pv = need(1, letter)[0]
+            try:
+                page_size(pv)
+            except ValueError as e:
+                raise UsageError(f"{prog}: {e}") from None
+            opts.plotter = pv.strip().lower()
+        elif kind == "dpi":
+            v = _num(prog, letter, need(1, letter)[0])
+            if not 1.0 <= v <= MAX_DPI:
+                raise UsageError(f"{prog}: -r expects a resolution of 1 to {MAX_DPI:g} dpi")
+            opts.dpi = v
         elif kind == "widen":
             ln, w = (_num(prog, letter, s) for s in need(2, letter))
             if ln <= 0 or w <= 0:
@@ -265,6 +317,8 @@ def parse_irit2ps(argv: list[str]) -> tuple[Irit2psOptions, list[str]]:
         raise UsageError("irit2ps: only one of -d or -D at once")
     if opts.widen is not None and not opts.depth_cue:
         raise UsageError("irit2ps: -w needs -d or -D as well")
+    if opts.plotter is not None and opts.fmt not in (None, "svg"):
+        raise UsageError(f"irit2ps: -L writes plotter SVG, not {opts.fmt} (-O {opts.fmt})")
     return opts, files
 
 
@@ -326,9 +380,15 @@ _LIST_IRIT2PS = [
     ("-D [zmin zmax]", "depth cue of the grey level", lambda o: _onoff(o.depth_gray)),
     ("-p h|f|c size", "points: hollow, full or cross, of this radius", lambda o: f"{o.point_type} {o.point_size:g}"),
     ("-u", "unit matrix: the data is already in view space", lambda o: _onoff(o.unit_matrix)),
-    ("-o file", "output file (default stdout)", lambda o: o.out or "stdout"),
+    ("-o file", "output file (default stdout); .pdf, .svg, .png by name, else EPS",
+     lambda o: o.out or "stdout"),
     ("-m", "per-stage times and counts on stderr", lambda o: _onoff(o.verbose)),
     ("-z", "print this list", lambda o: ""),
+    ("-O eps|pdf|svg|png", "ours: output format (default: by the file name, EPS to stdout)",
+     lambda o: o.fmt or "by name"),
+    ("-L page", "ours: pen-plotter SVG on a page (a4, a3, letter, WxH mm, tight): a layer per pen, "
+     "paths joined and ordered", lambda o: o.plotter or "off"),
+    ("-r dpi", "ours: resolution of PNG output (needs Ghostscript)", lambda o: f"{o.dpi:g}"),
 ]
 
 

@@ -41,6 +41,7 @@ class Report:
     progress: Any = None        # a terminal stream: a stage bar once a run passes 2 s
     started: float = field(default_factory=time.perf_counter)
     _shown: bool = False
+    notes: list[str] = field(default_factory=list)   # lines for the user (plotter travel)
 
     STAGES = ("scene", "halo", "hidden", "split", "sort", "style", "write")
 
@@ -66,6 +67,7 @@ class Report:
         total = sum(s for _, s in self.times)
         lines.append(f"  {'total':10s} {total * 1000:9.1f} ms")
         lines.append("  " + ", ".join(f"{k} {v}" for k, v in self.counts.items()))
+        lines.extend("  " + n for n in self.notes)
         return "\n".join(lines)
 
 
@@ -184,40 +186,74 @@ def check_drawable(ps: PolylineSet) -> None:
                         % (worst[0], worst[1], worst[2], MAX_DRAW_XY))
 
 
-_NOT_WRITTEN = (".pdf", ".png", ".jpg", ".jpeg", ".gif", ".tif", ".tiff", ".bmp", ".webp")
+_NOT_WRITTEN = (".jpg", ".jpeg", ".gif", ".tif", ".tiff", ".bmp", ".webp")
+_BY_NAME = {".svg": "svg", ".pdf": "pdf", ".png": "png", ".ps": "eps", ".eps": "eps", ".epsf": "eps"}
 
 
 def check_output_name(out: str | None) -> None:
     """Refuse a file name promising a format we do not write (rather than EPS inside it)."""
     if out is not None and out.lower().endswith(_NOT_WRITTEN):
         ext = os.path.splitext(out)[1]
-        raise IritError(f"cannot write {ext} files: the output is PostScript (.ps, .eps) or SVG "
-                        f"(.svg); convert with Ghostscript, e.g. gs -dSAFER -dEPSCrop "
-                        f"-sDEVICE=png16m -o out.png out.ps")
+        raise IritError(f"cannot write {ext} files: the output is PostScript (.ps, .eps), PDF (.pdf), "
+                        f"SVG (.svg) or PNG (.png, through Ghostscript)")
+
+
+def output_format(out: str | None, opts: Irit2psOptions) -> str:
+    """What to write: "eps", "pdf", "svg", "png", or "plot" (pen-plotter SVG, -L), from
+    irit2ps -O and -L and the file name (EPS when neither says)."""
+    check_output_name(out)
+    ext = os.path.splitext(out)[1].lower() if out not in (None, "-") else ""
+    by_name = _BY_NAME.get(ext)
+    if opts.fmt is not None and by_name is not None and opts.fmt != by_name:
+        raise IritError(f"-O {opts.fmt} asks for {opts.fmt.upper()}, but the file name "
+                        f"'{os.path.basename(out or '')}' says {by_name.upper()}")
+    fmt = opts.fmt or by_name or "eps"
+    if opts.plotter is not None:
+        if fmt != "svg" and (opts.fmt is not None or by_name is not None):
+            raise IritError(f"plotter output (-L) is SVG; cannot write it as {fmt.upper()} "
+                            f"(name the file .svg)")
+        return "plot"
+    return fmt
+
+
+def write_styled(st: Any, fmt: str, out: str | None, title: str, report: Report | None = None) -> int:
+    """Write a styled drawing as ``fmt`` (see output_format) to ``out`` (stdout for None)."""
+    if fmt == "svg":
+        from .svg import write_svg
+        return write_svg(st, out, title)
+    if fmt == "pdf":
+        from .pdf import write_pdf
+        return write_pdf(st, out, title)
+    if fmt == "png":
+        from .raster import write_png
+        return write_png(st, out, title)
+    if fmt == "plot":
+        from .plotter import write_plotter_svg
+        return write_plotter_svg(st, out, title, report)
+    from .postscript import write_postscript
+    return write_postscript(st, out, title)
 
 
 def irit2ps_stage(d: Drawing, opts: Irit2psOptions, out: str | None, title: str,
                   report: Report | None = None) -> int:
-    """Style and write a draw list; the file type follows the name (.svg or PostScript)."""
+    """Style and write a draw list; the file type follows -O, -L and the name (see output_format)."""
     rep = report if report is not None else Report()
     t = time.perf_counter()
-    check_output_name(out)
+    fmt = output_format(out, opts)
+    if fmt == "png":
+        from .raster import find_ghostscript
+        find_ghostscript()      # before the work: say what to install
     check_drawable(d.ps)
     st = style_drawing(d.ps, d.styles, opts)
     t = rep.stage("style", t)
-    if out is not None and out.lower().endswith(".svg"):
-        from .svg import write_svg
-        size = write_svg(st, out, title)
-    else:
-        from .postscript import write_postscript
-        size = write_postscript(st, out, title)
+    size = write_styled(st, fmt, out, title, rep)
     rep.stage("write", t)
     rep.counts["bytes"] = size
     return size
 
 
 #: formats ``render_bytes`` writes, by name
-FORMATS = ("svg", "eps")
+FORMATS = ("svg", "eps", "pdf")
 
 
 def render_bytes(value: Any, fmt: str, iopts: IllustrtOptions, popts: Irit2psOptions,
@@ -232,6 +268,9 @@ def render_bytes(value: Any, fmt: str, iopts: IllustrtOptions, popts: Irit2psOpt
     if fmt == "svg":
         from .svg import svg_text
         return svg_text(st, title).encode("utf-8")
+    if fmt == "pdf":
+        from .pdf import pdf_bytes
+        return pdf_bytes(st, title)
     from .postscript import postscript_text
     return postscript_text(st, title).encode("ascii")
 
@@ -249,5 +288,7 @@ def render(value: Any, out: str | None, iopts: IllustrtOptions, popts: Irit2psOp
     irit2ps_stage(d, popts, out, title, rep)
     rep.finish()
     if verbose or iopts.verbose or popts.verbose:
-        print(rep.text(), file=err if err is not None else sys.stderr)
+        print(rep.text(), file=stream)
+    elif rep.notes:
+        print("\n".join(rep.notes), file=stream)
     return rep
