@@ -68,18 +68,23 @@ def _no_nonfinite_text(data: bytes) -> None:
     "box(point(0, 0, 0), 1, 1, 1) * scale(vector(1e200, 1e200, 1e200)) * scale(vector(1e200, 1, 1))",
     "list(point(0, 0, 0), sphere(point(0, 0, 0), 1e308))",
 ])
-@pytest.mark.parametrize("ext", ["", ".itd", ".itd.gz", ".stl", ".obj", ".eps", ".svg"])
+@pytest.mark.parametrize("ext", ["", ".itd", ".itd.gz", ".stl", ".obj", ".eps", ".svg", ".pdf", ".png",
+                                 ".plot.svg"])
 def test_non_finite_coordinates_never_reach_a_file(tmp_path, monkeypatch, interp, obj, ext):
     monkeypatch.chdir(tmp_path)
     name = "out" + ext
-    call = (f'illustrate({obj}, "{name}", "", "");' if ext in (".eps", ".svg")
+    pflags = "-L a4" if ext == ".plot.svg" else ""
+    call = (f'illustrate({obj}, "{name}", "", "{pflags}");' if ext in (".eps", ".svg", ".pdf", ".png", ".plot.svg")
             else f'save("{name}", {obj});')
     e = run_guarded(interp, call)
     files = list(tmp_path.iterdir())
     if e is None:
         for f in files:
             data = f.read_bytes()
-            if f.suffix != ".gz":
+            if f.suffix == ".pdf":
+                import zlib
+                data = b"".join(zlib.decompress(m) for m in re.findall(rb"stream\n(.*?)\nendstream", data, re.S))
+            if f.suffix not in (".gz", ".png"):
                 _no_nonfinite_text(data)
     else:
         assert files == [], "a refused save or drawing leaves no file"
