@@ -96,8 +96,8 @@ def test_pdf_draws_the_ink_of_the_eps(tmp_path: Path):
     assert 0.99 < ratio < 1.01 and iou > 0.99, (ratio, iou)
     # poppler reads it too, and sees the same drawing
     pdftoppm = need_tool("pdftoppm", "poppler-utils")
-    r = subprocess.run([pdftoppm, "-r", "100", "-gray", "-aa", "no", "-aaVector", "no", str(pdf), str(tmp_path / "pop")],
-                       capture_output=True, text=True)
+    r = subprocess.run([pdftoppm, "-r", "100", "-gray", "-aa", "no", "-aaVector", "no", str(pdf),
+                        str(tmp_path / "pop")], capture_output=True, text=True)
     assert r.returncode == 0 and not r.stderr.strip(), r.stderr
     c = read_pnm(next(tmp_path.glob("pop*.pgm")).read_bytes())
     ratio, iou = ink_agreement(c, a)

@@ -19,8 +19,7 @@ from illus_raster import crop_to_ink, ink_agreement, rasterize_cropped, read_png
 from irilike.geom.primitives import box, sphere
 from irilike.illustrate.options import UsageError, parse_illustrt, parse_irit2ps
 from irilike.illustrate.pipeline import illustrt_stage, render
-from irilike.illustrate.plotter import (QUANTUM_MM, join_segments, order_paths, plot_drawing,
-                                        plotter_svg_text, travel)
+from irilike.illustrate.plotter import QUANTUM_MM, join_segments, order_paths, plot_drawing, plotter_svg_text, travel
 from irilike.illustrate.postscript import postscript_text
 from irilike.illustrate.style import style_drawing
 from irilike.lang.errors import IritError
