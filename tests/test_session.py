@@ -40,6 +40,8 @@ def test_draw_gives_the_display_list_as_svg_and_eps():
     assert svg.startswith("<?xml") and svg.count("<line") >= 9      # a box: at least 9 edges seen
     eps = s.draw("eps").decode()
     assert eps.startswith("%!PS-Adobe") and "%%BoundingBox" in eps
+    pdf = s.draw("pdf")
+    assert pdf.startswith(b"%PDF-1.4") and b"/MediaBox" in pdf      # the live view's PDF export
     # another view turns the same box: the drawing changes
     from irilike.model.transform import rot_axis
     assert s.draw("svg", view=rot_axis(0, 40.0) @ rot_axis(1, 30.0)) != s.draw("svg")

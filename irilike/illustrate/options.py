@@ -5,7 +5,9 @@ and the list of file arguments; a bad flag raises :class:`UsageError` (one
 line).  Boolean flags follow IRIT's convention: ``-x`` turns the option on and
 ``-x-`` turns it off.  illustrt also takes three flags of our own (IRIT has
 them in a separate tool, poly3d-h): ``-H`` remove hidden lines, ``-h width``
-keep them drawn thin with that width, ``-S`` add silhouette curves.
+keep them drawn thin with that width, ``-S`` add silhouette curves; irit2ps
+three too: ``-O fmt`` the output format, ``-L page`` pen-plotter SVG on a page,
+``-r dpi`` the resolution of PNG output.
 """
 from __future__ import annotations
 

@@ -2,7 +2,7 @@
 
 illustrt:  scene (Algorithm 1) -> view -> halo (Algorithm 3) -> [hidden lines, stage 4]
            -> split (Algorithm 2) -> + decorations -> Z sort -> draw list
-irit2ps:   draw list -> styles -> PostScript / SVG
+irit2ps:   draw list -> styles -> PostScript / PDF / SVG / PNG / pen-plotter SVG
 
 ``illustrt_stage`` and ``irit2ps_stage`` are the two filters; ``render`` runs
 both in one process on model objects (the `illustrate` built-in and the

@@ -14,9 +14,7 @@ from __future__ import annotations
 import atexit
 import os
 import shutil
-import subprocess
 import sys
-import tempfile
 import weakref
 from typing import Any
 
@@ -61,7 +59,7 @@ def parse_flags(iflags: str, pflags: str, flag_args: tuple[int, int] = (2, 3)) -
 
 def draw_bytes(st, value: Any, fmt: str, iflags: str = "", pflags: str = "",
                view: Any = None) -> bytes:
-    """``value`` drawn into memory as ``fmt`` ("svg" or "eps") with the session's view
+    """``value`` drawn into memory as ``fmt`` ("svg", "eps" or "pdf") with the session's view
     (or ``view``, a 4x4 array) and random seed."""
     from ..illustrate.pipeline import render_bytes
     iopts, popts = parse_flags(iflags, pflags, (0, 1))
@@ -71,7 +69,7 @@ def draw_bytes(st, value: Any, fmt: str, iflags: str = "", pflags: str = "",
 
 def run_illustration(st, value: Any, out: str, iflags: str = "", pflags: str = "",
                      flag_args: tuple[int, int] = (2, 3)) -> None:
-    """Parse both flag strings and render ``value`` to ``out`` (PostScript or .svg)."""
+    """Parse both flag strings and render ``value`` to ``out`` (EPS, or .pdf .svg .png by name)."""
     from ..illustrate.pipeline import render
     iopts, popts = parse_flags(iflags, pflags, flag_args)
     try:
@@ -85,7 +83,11 @@ def run_illustration(st, value: Any, out: str, iflags: str = "", pflags: str = "
          P("irit2ps_flags", STR, ""), group="display",
          help="illustrate(objects, \"out.ps\" [, illustrt_flags, irit2ps_flags]): draw objects "
               "as a line illustration after Elber's paper: wireframes, haloed crossings, depth "
-              "cues and decorations, written as EPS (or SVG when the name ends in .svg). The two "
+              "cues and decorations, written as EPS, or by the name's ending as PDF (.pdf), SVG "
+              "(.svg) or PNG (.png: through Ghostscript, which must be installed; irit2ps -r dpi "
+              "sets its resolution). irit2ps -L page (a4, a3, letter, WxH in mm, tight) writes a "
+              "pen-plotter SVG instead: a layer per pen, pieces joined into long paths ordered "
+              "to shorten the pen-up travel (reported). The two "
               "flag strings take IRIT's illustrt and irit2ps flags, e.g. \"-s -l 0.02 -t 0.03\" "
               "and \"-W 0.04 -d\". A view_mat inside the list sets the view. With no objects, "
               "or a file name first, the display list is drawn. Beyond IRIT, illustrt also takes "
@@ -124,21 +126,11 @@ def write_preview(st, path: str | None = None, allow_empty: bool = False) -> str
     if not st.display and not allow_empty:
         return None
     if path.lower().endswith(".png"):
-        gs = shutil.which("gs")
-        if gs is None:
+        if shutil.which("gs") is None:
             path = os.path.splitext(path)[0] + ".svg"
         else:
-            fd, tmp = tempfile.mkstemp(suffix=".ps")
-            os.close(fd)
-            try:
-                run_illustration(st, value, tmp, "-t 0.02", "-d")
-                subprocess.run([gs, "-q", "-dSAFER", "-dBATCH", "-dNOPAUSE", "-dEPSCrop",
-                                "-sDEVICE=pnggray", "-r100", f"-sOutputFile={path}", tmp],
-                               check=True, capture_output=True, timeout=60)
-            except (subprocess.SubprocessError, OSError) as e:
-                raise IritError(f"view: cannot write the preview '{path}': {e}") from None
-            finally:
-                os.unlink(tmp)
+            # the PNG writer: our EPS through Ghostscript, written atomically
+            run_illustration(st, value, path, "-t 0.02", "-d -r 100")
             return path
     run_illustration(st, value, path, "-t 0.02", "-d")
     return path

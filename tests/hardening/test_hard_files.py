@@ -113,8 +113,8 @@ def test_a_file_name_with_shell_characters_is_just_a_name(tmp_path, monkeypatch)
 
 
 def test_no_builtin_runs_a_shell_command():
-    """IRIT's system/exec are not built-ins; only illustrate may start Ghostscript
-    (with -dSAFER) and only for a .png/.pdf output."""
+    """IRIT's system/exec are not built-ins; only the PNG writer starts Ghostscript
+    (with -dSAFER), for a .png output."""
     from irilike.lang.builtins import REGISTRY
     from irilike.library.setup import load_builtin_modules
     load_builtin_modules()
@@ -125,5 +125,11 @@ def test_no_builtin_runs_a_shell_command():
         text = f.read_text()
         assert "os.system" not in text and "shell=True" not in text, f.name
         assert "os.popen" not in text, f.name
+        assert "subprocess" not in text, f.name
+    # Ghostscript runs only from the PNG writer, on a file we wrote, with -dSAFER
+    import irilike.illustrate as il
+    for f in Path(il.__file__).parent.glob("*.py"):
+        text = f.read_text()
+        assert "os.system" not in text and "shell=True" not in text and "os.popen" not in text, f.name
         if "subprocess" in text:
-            assert f.name == "illustrate.py" and "-dSAFER" in text, f.name
+            assert f.name == "raster.py" and "-dSAFER" in text, f.name

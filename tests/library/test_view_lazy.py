@@ -78,3 +78,14 @@ def test_the_command_line_writes_the_preview_after_the_script(tmp_path):
     assert r.returncode == 0, r.stderr
     assert r.stderr.count("preview written to") == 1
     assert (tmp_path / "preview.svg").read_text().count("<line") >= 30 * 12  # 12 edges a box
+
+
+def test_a_png_preview_is_drawn_by_the_png_writer(interp, tmp_path):
+    from support import need_gs
+    need_gs()
+    it, out = interp
+    it.run_text('iritstate("ViewFile", "p.png"); view(box(vector(0, 0, 0), 1, 1, 1), 1);', "<t>")
+    it.state.flush()
+    data = (tmp_path / "p.png").read_bytes()
+    assert data.startswith(b"\x89PNG") and "preview written to p.png" in out.getvalue()
+    assert [p.name for p in tmp_path.iterdir()] == ["p.png"]     # no temporary left behind
