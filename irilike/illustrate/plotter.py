@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -311,13 +312,16 @@ def _greedy_links(p: np.ndarray) -> np.ndarray:
     return link
 
 
-_ORDERS = ((0, 1, 0.0), (0, 1, 0.5), (1, 0, 0.0), (1, 0, 0.5))
+#: the sorts of _nearest_other: (coordinate along the stripes, across them, stripe shift);
+#: vertical stripes as well gave no shorter tours on random paths, at 1.4 times the time
+_ORDERS = ((0, 1, 0.0), (0, 1, 0.5))
 
 
-def _nearest_other(p: np.ndarray, w: int = 3, orders: tuple = _ORDERS[:2]) -> np.ndarray:
+def _nearest_other(p: np.ndarray, w: int = 3,
+                   orders: tuple[tuple[int, int, float], ...] = _ORDERS) -> np.ndarray:
     """For each fragment end (complex p[u], fragment u >> 1) a near end of another fragment,
-    -1 if none: the nearest among its w neighbours either way in four sorts of the points,
-    into horizontal and vertical stripes (each twice, shifted by half a stripe)."""
+    -1 if none: the nearest among its w neighbours either way in sorts of the points into
+    horizontal stripes two mean spacings high (twice, shifted by half a stripe)."""
     m = len(p)
     best_d = np.full(m, np.inf)
     best = np.full(m, -1, np.int64)
@@ -565,13 +569,16 @@ def pen_segments(st: Styled) -> PenSegments:
             ws += [pw, pw]
             cs += [col, col]
         else:
-            # full points: rings every pen width from the rim inwards; hollow: the rim
-            n_ring = (np.maximum(np.floor(rad / np.maximum(pw, 1e-12) - 0.5), 0).astype(np.int64) + 1
+            # full points: rings from the rim inwards, 0.8 of a pen width apart so the
+            # (rounded) pen covers the disc; hollow: the rim
+            step = 0.8 * np.maximum(pw, 1e-12)
+            n_ring = (np.floor(np.maximum(rad - 0.5 * pw, 0.0) / step).astype(np.int64) + 1
                       if kind == "f" else np.ones(len(pr), np.int64))
             n_ring = np.minimum(n_ring, 64)
             ri = np.repeat(np.arange(len(pr)), n_ring)
             j = np.arange(len(ri)) - np.repeat(np.cumsum(n_ring) - n_ring, n_ring)
-            r = np.maximum(rad[ri] - pw[ri] * (j + (0.5 if kind == "f" else 0.0)), 0.0)
+            r = (np.maximum(rad[ri] - 0.5 * pw[ri] - step[ri] * j, 0.0) if kind == "f"
+                 else rad[ri])
             t = np.linspace(0.0, 2.0 * np.pi, CIRCLE_SIDES + 1)
             cx = ctr[ri, 0][:, None] + r[:, None] * np.cos(t)
             cy = ctr[ri, 1][:, None] + r[:, None] * np.sin(t)
@@ -766,7 +773,7 @@ def report_lines(stats: PlotStats) -> list[str]:
     return lines
 
 
-def write_plotter_svg(st: Styled, path: str | None, title: str = "irilike", report=None) -> int:
+def write_plotter_svg(st: Styled, path: str | None, title: str = "irilike", report: Any = None) -> int:
     """Write the plotter SVG to ``path`` atomically (stdout when None); its size in bytes.
     What it did goes to ``report.notes`` when a Report is given."""
     pd = plot_drawing(st)

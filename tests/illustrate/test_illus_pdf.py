@@ -110,7 +110,9 @@ def test_pdf_and_eps_agree_in_every_style(tmp_path: Path, pflags: str):
     gs = need_gs()
     scene = _scene()
     scene.items[1].set_attr("tubular", 0.5)
+    scene.items[0].set_attr("IllustrtShadeBG", 0.6)      # a grey filled copy behind
     st = _styled(scene, "-s -p -l 0.05 -t 0.04", pflags)
+    assert np.any(st.mode == 3)
     eps = tmp_path / "s.eps"
     eps.write_text(postscript_text(st))
     pdf = tmp_path / "s.pdf"
@@ -118,7 +120,7 @@ def test_pdf_and_eps_agree_in_every_style(tmp_path: Path, pflags: str):
     a = rasterize_cropped(gs, eps, 72)
     b = rasterize_cropped(gs, pdf, 72)
     ratio, iou = ink_agreement(b, a, level=200)
-    assert 0.95 < ratio < 1.05 and iou > 0.9, (pflags, ratio, iou)
+    assert 0.99 < ratio < 1.01 and iou > 0.98, (pflags, ratio, iou)
 
 
 def test_pdf_by_name_flag_and_in_memory(tmp_path: Path, monkeypatch, capsys):
