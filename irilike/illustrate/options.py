@@ -386,7 +386,7 @@ _LIST_IRIT2PS = [
      lambda o: o.out or "stdout"),
     ("-m", "per-stage times and counts on stderr", lambda o: _onoff(o.verbose)),
     ("-z", "print this list", lambda o: ""),
-    ("-O eps|pdf|svg|png", "ours: output format (default: by the file name, EPS to stdout)",
+    ("-O format", "ours: output format eps, pdf, svg or png (default: by the file name, EPS to stdout)",
      lambda o: o.fmt or "by name"),
     ("-L page", "ours: pen-plotter SVG on a page (a4, a3, letter, WxH mm, tight): a layer per pen, "
      "paths joined and ordered", lambda o: o.plotter or "off"),
