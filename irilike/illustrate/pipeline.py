@@ -259,12 +259,16 @@ FORMATS = ("svg", "eps", "pdf")
 def render_bytes(value: Any, fmt: str, iopts: IllustrtOptions, popts: Irit2psOptions,
                  default_view: np.ndarray | None = None, title: str = "irilike",
                  rng: np.random.Generator | None = None) -> bytes:
-    """Both filters in one process into memory: the file ``render`` would write, as bytes."""
+    """Both filters in one process into memory: the file ``render`` would write, as bytes
+    ("svg" with irit2ps -L is the plotter SVG)."""
     if fmt not in FORMATS:
         raise ValueError(f"unknown drawing format {fmt!r} (known: {', '.join(FORMATS)})")
     d = illustrt_stage(value, iopts, default_view, Report(), rng=rng)
     check_drawable(d.ps)
     st = style_drawing(d.ps, d.styles, popts)
+    if fmt == "svg" and popts.plotter is not None:
+        from .plotter import plot_drawing, plotter_svg_text
+        return plotter_svg_text(plot_drawing(st), title).encode("utf-8")
     if fmt == "svg":
         from .svg import svg_text
         return svg_text(st, title).encode("utf-8")

@@ -210,3 +210,11 @@ def test_a_drawing_larger_than_its_page_is_scaled_to_fit():
     assert pd.stats.scale < 1
     xy = pd.points * QUANTUM_MM
     assert xy.min() >= 9.9 and xy[:, 0].max() <= 148 - 9.9 and xy[:, 1].max() <= 210 - 9.9
+
+
+def test_the_in_memory_renderer_gives_the_plotter_svg_under_L():
+    from irilike.illustrate.pipeline import render_bytes
+    data = render_bytes(box([0, 0, 0], 1, 1, 1), "svg", parse_illustrt([])[0], parse_irit2ps(["-L", "a4"])[0])
+    root = ET.fromstring(data)
+    assert root.get("width") == "210.000mm"
+    assert [g.get(INK + "groupmode") for g in root if g.tag == SVG + "g"] == ["layer"]
