@@ -136,13 +136,14 @@ def drawn_extent(st: Styled) -> tuple[float, float, float, float] | None:
 _SPACE, _NL = 32, 10
 
 
-def fixed_matrix(x: np.ndarray, decimals: int) -> np.ndarray:
+def fixed_matrix(x: np.ndarray, decimals: int, blank: int = _SPACE) -> np.ndarray:
     """(n, W) uint8: each number in fixed point with ``decimals`` digits, right aligned.
 
     The same text as '%.{decimals}f' up to ties (which round to even here) and
     without a sign on zero; every row has the same width so columns line up.
     The digits come eight at a time from one integer multiply-shift pass
-    (itd_numbers.digits8), not one numpy pass per digit.
+    (itd_numbers.digits8), not one numpy pass per digit.  ``blank`` fills the
+    alignment (NUL for text whose padding is dropped rather than squeezed).
     """
     if not 0 <= decimals <= 8:
         raise ValueError("decimals must be in 0..8")
@@ -159,10 +160,13 @@ def fixed_matrix(x: np.ndarray, decimals: int) -> np.ndarray:
     iw = int(nd.max()) if n else 1
     w = 1 + iw + (1 + decimals if decimals else 0)
     m = np.empty((n, w), dtype=np.uint8)
-    m[:, 0] = _SPACE
+    m[:, 0] = blank
     m[:, 1:1 + iw] = digits8(ip)[:, 8 - iw:]
-    # leading zeros of the integer part are blanks
-    m[:, 1:1 + iw][np.arange(iw) < (iw - nd)[:, None]] = _SPACE
+    # leading zeros of the integer part are blanks (np.where: a boolean-mask assignment
+    # into the block costs several times more once the numbers have a few digits)
+    if iw > 1:
+        block = m[:, 1:1 + iw]
+        m[:, 1:1 + iw] = np.where(np.arange(iw) < (iw - nd)[:, None], np.uint8(blank), block)
     if decimals:
         m[:, 1 + iw] = 46  # '.'
         m[:, 2 + iw:] = digits8(fp)[:, 8 - decimals:]
@@ -172,6 +176,38 @@ def fixed_matrix(x: np.ndarray, decimals: int) -> np.ndarray:
 
 
 _POW10 = 10 ** np.arange(1, 19, dtype=np.int64)
+
+
+def int_matrix(x: np.ndarray, blank: int = _SPACE, zeros: bool = False) -> np.ndarray:
+    """(n, W) uint8: each number rounded to a whole number, right aligned after a blank
+    column (fixed_matrix with no decimals, for checked finite |x| < 10^8, in fewer passes).
+    With ``zeros`` the digits keep their leading zeros ("-0042": PDF reads it as -42)
+    and the sign (or ``blank``) takes the first column: half the passes."""
+    v = np.rint(np.asarray(x, dtype=np.float64)).astype(np.int64)
+    a = np.abs(v)
+    n = len(v)
+    top = int(a.max()) if n else 0
+    if top >= 10 ** 8:
+        raise ValueError("int_matrix takes numbers below 10^8")
+    iw = len(str(top))
+    if zeros:
+        m = np.empty((n, 1 + iw), dtype=np.uint8)
+        m[:, 0] = np.where(v < 0, np.uint8(45), np.uint8(blank))
+        m[:, 1:] = digits8(a)[:, 8 - iw:]
+        return m
+    m = np.empty((n, 1 + iw), dtype=np.uint8)
+    m[:, 0] = blank
+    d = digits8(a)[:, 8 - iw:]
+    if iw > 1:
+        nd = np.searchsorted(_POW10, a, side="right") + 1
+        lead = np.arange(iw) < (iw - nd)[:, None]
+        m[:, 1:] = np.where(lead, np.uint8(blank), d)
+        rows = np.flatnonzero(v < 0)
+        m[rows, iw - nd[rows]] = 45  # '-' just before the first digit
+    else:
+        m[:, 1:] = d
+        m[v < 0, 0] = 45
+    return m
 
 
 def text_matrix(lines: list[str]) -> np.ndarray:
@@ -199,10 +235,12 @@ def row_matrix(cols: list[tuple[np.ndarray, int]], suffix: str) -> np.ndarray:
 
 
 def text_cols(parts: list[tuple[np.ndarray, int] | str], n: int,
-              spans: list[tuple[int, int]] | None = None) -> np.ndarray:
+              spans: list[tuple[int, int]] | None = None, blank: int = _SPACE,
+              zeros: bool = False) -> np.ndarray:
     """(n, W) uint8 rows: numbers in fixed point, (array, decimals), each after a space
     (assemble squeezes repeated spaces), and literal text; written into one matrix.
-    ``spans`` (when given) receives the columns each part took."""
+    ``spans`` (when given) receives the columns each part took; ``blank`` pads the
+    numbers (see fixed_matrix), ``zeros`` keeps whole numbers' leading zeros (int_matrix)."""
     mats: list[np.ndarray | bytes] = []
     col = 0
     for p in parts:
@@ -210,7 +248,7 @@ def text_cols(parts: list[tuple[np.ndarray, int] | str], n: int,
             mats.append(p.encode("ascii"))
         else:
             mats.append(b" ")
-            mats.append(fixed_matrix(p[0], p[1]))
+            mats.append(int_matrix(p[0], blank, zeros) if p[1] == 0 else fixed_matrix(p[0], p[1], blank))
         if spans is not None:
             w = sum(len(m) if isinstance(m, bytes) else m.shape[1] for m in mats[-2:]) \
                 if not isinstance(p, str) else len(mats[-1])
@@ -273,6 +311,21 @@ def assemble_lines(n_lines: int, blocks: list[tuple[np.ndarray, Callable[[np.nda
                 part.append((spos[a:b] - l0, rows(order[a:b])))
         out.append(assemble(l1 - l0, part))
     return b"".join(out)
+
+
+def assemble_padded(n_lines: int, blocks: list[tuple[np.ndarray, np.ndarray]]) -> bytes:
+    """Like assemble for rows whose only padding is NUL bytes (numbers formatted with
+    blank=0): the rows are placed and the NUL bytes dropped, in one pass each, with
+    no squeezing of spaces.  A line no block wrote is an empty line."""
+    blocks = [(pos, m) for pos, m in blocks if len(pos)]
+    if not blocks:
+        return b""
+    W = max(m.shape[1] for _, m in blocks)
+    big = np.zeros((n_lines, W + 1), dtype=np.uint8)
+    for pos, m in blocks:
+        big[pos, :m.shape[1]] = m
+    big[:, W] = _NL
+    return big[big != 0].tobytes()
 
 
 def _squeeze(m: np.ndarray) -> np.ndarray:

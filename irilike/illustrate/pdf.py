@@ -21,14 +21,16 @@ from collections.abc import Callable
 
 import numpy as np
 
-from .emit import assemble, drawn_extent, layout, text_cols, text_matrix
+from .emit import assemble_padded, drawn_extent, layout, text_cols, text_matrix
 from .output import write_output
 from .postscript import page_transform
 from .style import MODE_FILL, Styled
 
 #: content units per view unit: coordinates are whole numbers of 1e-4 view units (the
-#: EPS's precision, 0.025 pt at the default size), so they need no decimal point
+#: EPS's precision, 0.025 pt at the default size), so they need no decimal point; a
+#: drawing reaching past 100 view units takes a coarser unit (see content_unit)
 UNIT = 10000.0
+MAX_CONTENT = 999999.0    # fixed_matrix's range
 #: zlib level of the content stream: 1 already packs drawing text 3-4 times, at a
 #: fraction of the default level's time
 ZLIB_LEVEL = 1
@@ -47,12 +49,33 @@ _FORMS = {
 }
 
 
-def _dash(d) -> str:
+def _xy(points: np.ndarray, idx: np.ndarray) -> np.ndarray:
+    """x, y of the points idx (np.take: a row gather several times faster than points[idx])."""
+    return np.take(points, idx, axis=0)[:, :2]
+
+
+def _dash(d, u: float) -> str:
     """A dash pattern (view units) as the PDF 'd' operator in content units."""
     if d is None:
         return "[] 0 d"
     arr, off = d
-    return "[" + " ".join(f"{x * UNIT:.6g}" for x in arr) + f"] {off * UNIT:.6g} d"
+    return "[" + " ".join(f"{x * u:.6g}" for x in arr) + f"] {off * u:.6g} d"
+
+
+def content_unit(st: Styled) -> float:
+    """Content units per view unit: UNIT, or a tenth of it as often as needed for the
+    farthest point, radius or clip corner to stay within MAX_CONTENT."""
+    far = 1.0
+    if st.ps.n_points:
+        far = max(far, float(np.max(np.abs(st.ps.points[:, :2]))))
+    if len(st.pt_radius):
+        far = max(far, float(np.max(st.pt_radius)))
+    if st.opts.clip is not None:
+        far = max(far, max(abs(v) for v in st.opts.clip))
+    u = UNIT
+    while far * u > MAX_CONTENT and u > 1e-6:
+        u /= 10.0
+    return u
 
 
 def page_box(st: Styled) -> tuple[tuple[int, int, int, int], float, float, float]:
@@ -71,7 +94,7 @@ def page_box(st: Styled) -> tuple[tuple[int, int, int, int], float, float, float
     return bb, cx, cy, k
 
 
-def _head(st: Styled, bb: tuple[int, int, int, int], cx: float, cy: float, k: float) -> str:
+def _head(st: Styled, bb: tuple[int, int, int, int], cx: float, cy: float, k: float, u: float) -> str:
     opts = st.opts
     w, h = bb[2] - bb[0], bb[3] - bb[1]
     lines = ["q"]
@@ -79,16 +102,16 @@ def _head(st: Styled, bb: tuple[int, int, int, int], cx: float, cy: float, k: fl
         r, g, b = (c / 255.0 for c in opts.background)
         col = f"{r:.4f} {g:.4f} {b:.4f} rg" if opts.color else f"{0.3 * r + 0.59 * g + 0.11 * b:.4f} g"
         lines.append(f"{col} 0 0 {w} {h} re f")
-    ku = k / UNIT
+    ku = k / u
     lines.append(f"{ku:.8f} 0 0 {ku:.8f} {cx - bb[0]:.4f} {cy - bb[1]:.4f} cm")
-    lines.append(f"1 J 1 j {opts.line_width() * UNIT:.1f} w")
+    lines.append(f"1 J 1 j {opts.line_width() * u:.1f} w")
     if opts.clip is not None:
-        x1, y1, x2, y2 = (v * UNIT for v in opts.clip)
+        x1, y1, x2, y2 = (v * u for v in opts.clip)
         lines.append(f"{x1:.0f} {y1:.0f} {x2 - x1:.0f} {y2 - y1:.0f} re W n")
     return "\n".join(lines) + "\n"
 
 
-def _blocks(st: Styled) -> tuple[int, list[tuple[np.ndarray, Callable[[np.ndarray], np.ndarray]]]]:
+def _blocks(st: Styled, u: float) -> tuple[int, list[tuple[np.ndarray, Callable[[np.ndarray], np.ndarray]]]]:
     """The body's line count and its blocks (positions, rows(sel)) for assemble."""
     ps = st.ps
     if ps.n_records == 0:
@@ -98,7 +121,7 @@ def _blocks(st: Styled) -> tuple[int, list[tuple[np.ndarray, Callable[[np.ndarra
     lay = layout(st, tub, state_always=False)
     blocks: list[tuple[np.ndarray, Callable[[np.ndarray], np.ndarray]]] = []
     color = st.color
-    dash = np.array([_dash(s.dash) for s in styles] or ["[] 0 d"], dtype=object)
+    dash = np.array([_dash(s.dash, u) for s in styles] or ["[] 0 d"], dtype=object)
     obj = ps.obj
 
     def text_rows(rows: list[str]) -> Callable[[np.ndarray], np.ndarray]:
@@ -106,7 +129,7 @@ def _blocks(st: Styled) -> tuple[int, list[tuple[np.ndarray, Callable[[np.ndarra
 
     r = lay.state_rec
     if len(r):
-        w, c, d = st.rec_width[r] * UNIT, st.rec_color[r], dash[obj[r]]
+        w, c, d = st.rec_width[r] * u, st.rec_color[r], dash[obj[r]]
         if color:
             fmt = "%.1f w %.4f %.4f %.4f RG %.4f %.4f %.4f rg %s"
             vals = [w, c[:, 0], c[:, 1], c[:, 2], c[:, 0], c[:, 1], c[:, 2], d]
@@ -118,31 +141,32 @@ def _blocks(st: Styled) -> tuple[int, list[tuple[np.ndarray, Callable[[np.ndarra
         blocks.append((lay.state_pos, text_rows(rows)))
     r = lay.inner_state_rec
     if len(r):
-        wi = st.rec_width[r] * tub[obj[r]] * UNIT
+        wi = st.rec_width[r] * tub[obj[r]] * u
         rows = [f"{a:.1f} w 1 G {b}" for a, b in zip(wi.tolist(), dash[obj[r]].tolist())]
         blocks.append((lay.inner_state_pos, text_rows(rows)))
     if len(lay.path_pt):
         counts = ps.counts()
 
         def path_rows(sl: np.ndarray) -> np.ndarray:
-            xy = ps.points[lay.path_pt[sl], :2] * UNIT
+            xy = _xy(ps.points, lay.path_pt[sl]) * u
             rec = lay.path_rec[sl]
             kind = lay.path_kind[sl]
-            m = text_cols([(xy[:, 0], 0), (xy[:, 1], 0), " l  "], len(sl))
+            m = text_cols([(xy[:, 0], 0), (xy[:, 1], 0), " l  "], len(sl), blank=0, zeros=True)
             last = (kind == 2) | ((kind == 0) & (counts[rec] == 1))
             op = np.where(kind == 0, ord("m"), ord("l"))
             end = np.where(st.mode[rec] == MODE_FILL, ord("f"), ord("S"))
             # a lone point starts no painted path: 'x y m n' ends it unpainted
             end = np.where(kind == 0, ord("n"), end)
             m[:, -3] = op
-            m[:, -1] = np.where(last, end, ord(" "))
+            m[:, -2] = np.where(last, ord(" "), 0)
+            m[:, -1] = np.where(last, end, 0)
             return m
         blocks.append((lay.path_pos, path_rows))
     if len(lay.seg_idx):
         i_all = lay.seg_idx
         inner_all = lay.seg_inner
         so_all = obj[st.seg_rec[i_all]]
-        w_all = np.where(inner_all, st.seg_width[i_all] * tub[so_all], st.seg_width[i_all]) * UNIT
+        w_all = np.where(inner_all, st.seg_width[i_all] * tub[so_all], st.seg_width[i_all]) * u
         c_all = np.where(inner_all[:, None], 1.0, st.seg_color[i_all])
         # a segment line right after another segment line with the same (written) width or
         # colour need not set it again: the previous one left it so
@@ -160,8 +184,8 @@ def _blocks(st: Styled) -> tuple[int, list[tuple[np.ndarray, Callable[[np.ndarra
         def seg_rows(sl: np.ndarray) -> np.ndarray:
             i = i_all[sl]
             n = len(sl)
-            p0 = ps.points[st.seg_start[i], :2] * UNIT
-            p1 = ps.points[st.seg_start[i] + 1, :2] * UNIT
+            p0 = _xy(ps.points, st.seg_start[i]) * u
+            p1 = _xy(ps.points, st.seg_start[i] + 1) * u
             parts: list[tuple[np.ndarray, int] | str] = []
             new_w = ~same_w[sl]
             any_w = bool(np.any(new_w))
@@ -176,7 +200,7 @@ def _blocks(st: Styled) -> tuple[int, list[tuple[np.ndarray, Callable[[np.ndarra
             n_state = len(parts)
             parts += [(p0[:, 0], 0), (p0[:, 1], 0), " m", (p1[:, 0], 0), (p1[:, 1], 0), " l S"]
             spans: list[tuple[int, int]] = []
-            m = text_cols(parts, n, spans)
+            m = text_cols(parts, n, spans, blank=0, zeros=True)
             # NUL bytes (which assemble drops) where the line before left the state so
             if any_w:
                 m[~new_w, :spans[1][1]] = 0
@@ -190,8 +214,8 @@ def _blocks(st: Styled) -> tuple[int, list[tuple[np.ndarray, Callable[[np.ndarra
         def pt_rows(sl: np.ndarray) -> np.ndarray:
             r = lay.pt_rec[sl]
             n = len(sl)
-            p = ps.points[ps.offsets[:-1][r]] * UNIT
-            rad = st.pt_radius[r] * UNIT
+            p = _xy(ps.points, ps.offsets[:-1][r]) * u
+            rad = st.pt_radius[r] * u
             c = st.rec_color[r]
             if color:
                 col: list[tuple[np.ndarray, int] | str] = [
@@ -199,7 +223,7 @@ def _blocks(st: Styled) -> tuple[int, list[tuple[np.ndarray, Callable[[np.ndarra
             else:
                 col = [(c[:, 0], 4), " g", (c[:, 0], 4), " G"]
             return text_cols(["q"] + col + [(rad, 1), " 0 0", (rad, 1), (p[:, 0], 0), (p[:, 1], 0),
-                                            " cm " + form + " Do Q"], n)
+                                            " cm " + form + " Do Q"], n, blank=0, zeros=True)
         blocks.append((lay.pt_pos, pt_rows))
     return lay.n_lines, blocks
 
@@ -239,9 +263,9 @@ class _Deflater:
         return b"".join(self._out)
 
 
-def _content(st: Styled, head: str) -> tuple[bytes, int]:
+def _content(st: Styled, head: str, u: float) -> tuple[bytes, int]:
     """The page's content stream compressed, and its length before compression."""
-    n_lines, blocks = _blocks(st)
+    n_lines, blocks = _blocks(st, u)
     ordered = []
     for pos, rows in blocks:
         order = np.argsort(pos, kind="stable")
@@ -259,7 +283,7 @@ def _content(st: Styled, head: str) -> tuple[bytes, int]:
                 a, b = np.searchsorted(spos, [l0, l1])
                 if b > a:
                     part.append((spos[a:b] - l0, rows(order[a:b])))
-            piece = assemble(l1 - l0, part)
+            piece = assemble_padded(l1 - l0, part)
             z.add(piece)
             raw += len(piece)
         z.add(b"Q\n")
@@ -280,7 +304,8 @@ def pdf_bytes(st: Styled, title: str = "irilike") -> bytes:
     """The whole PDF file."""
     bb, cx, cy, k = page_box(st)
     w, h = max(bb[2] - bb[0], 1), max(bb[3] - bb[1], 1)
-    content, _ = _content(st, _head(st, bb, cx, cy, k))
+    u = content_unit(st)
+    content, _ = _content(st, _head(st, bb, cx, cy, k, u), u)
     objs: list[bytes] = []
     forms = {}
     has_points = bool(np.any(st.pt_radius > 0))

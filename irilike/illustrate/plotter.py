@@ -526,8 +526,8 @@ def pen_segments(st: Styled) -> PenSegments:
     # drawing order: by record, then along it
     o = np.lexsort((where, seg_rec))
     seg_start, seg_rec, w, c, phase = seg_start[o], seg_rec[o], w[o], c[o], phase[o]
-    a = ps.points[seg_start, :2]
-    b = ps.points[seg_start + 1, :2]
+    a = np.take(ps.points, seg_start, axis=0)[:, :2]
+    b = np.take(ps.points, seg_start + 1, axis=0)[:, :2]
     so = obj[seg_rec] if len(seg_rec) else np.zeros(0, np.int64)
     dashed = [i for i, s in enumerate(styles) if s.dash is not None and len(s.dash[0])]
     if dashed:
@@ -556,7 +556,7 @@ def pen_segments(st: Styled) -> PenSegments:
     # point marks: circles (rings inward for full points) and crosses, at 0.25 r like the EPS
     pr = np.flatnonzero((st.mode == MODE_POINT) & (st.pt_radius > 0))
     if len(pr):
-        ctr = ps.points[ps.offsets[:-1][pr], :2]
+        ctr = np.take(ps.points, ps.offsets[:-1][pr], axis=0)[:, :2]
         rad = st.pt_radius[pr]
         pw = 0.25 * rad
         col = st.rec_color[pr]
@@ -666,8 +666,8 @@ def plot_drawing(st: Styled, page: str | None = None) -> PlotDrawing:
     stats.travel_before_mm = _travel_segments(q0, q1, pen_of) * QUANTUM_MM
     pts, off, pkey = join_segments(q0, q1, pen_of, stats)
     # order each pen's paths (a loop over pens; each pen's ordering is one pass)
-    first_pt = pts[off[:-1]]
-    last_pt = pts[off[1:] - 1]
+    first_pt = np.take(pts, off[:-1], axis=0)
+    last_pt = np.take(pts, off[1:] - 1, axis=0)
     by_pen = np.argsort(pkey, kind="stable")
     bounds = np.searchsorted(pkey[by_pen], np.arange(len(pens) + 1))
     new_paths, new_pen, after = [], [], 0.0
@@ -692,7 +692,7 @@ def plot_drawing(st: Styled, page: str | None = None) -> PlotDrawing:
         within = np.arange(int(c.sum())) - np.repeat(np.cumsum(c) - c, c)
         src = np.where(np.repeat(rev, c), np.repeat(off[1:][ids] - 1, c) - within,
                        np.repeat(off[:-1][ids], c) + within)
-        points = pts[src]
+        points = np.take(pts, src, axis=0)
         offsets = np.r_[0, np.cumsum(c)].astype(np.int64)
     else:
         points, offsets, path_pen = np.zeros((0, 2), np.int64), np.zeros(1, np.int64), np.zeros(0, np.int64)

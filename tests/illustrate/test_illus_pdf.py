@@ -156,3 +156,23 @@ def test_pdf_of_an_empty_drawing_is_a_valid_blank_page(tmp_path: Path):
     p.write_bytes(pdf_bytes(st))
     r = subprocess.run([qpdf, "--check", str(p)], capture_output=True, text=True)
     assert r.returncode == 0, r.stdout + r.stderr
+
+
+def test_far_points_keep_their_place_in_a_coarser_unit(tmp_path: Path):
+    """A drawing reaching 500 view units out (allowed, far off the page) still writes
+    every coordinate right: the content unit grows instead of numbers clipping."""
+    from irilike.illustrate.pdf import content_unit
+    from irilike.model.geom import POLYLINES, PolyObj
+    pts = np.array([[-500.0, 0.0, 0.0], [0.0, 0.3, 0.0], [500.0, 0.0, 0.0]])
+    p = PolyObj(POLYLINES, pts, np.array([0, 3]), np.arange(3))
+    io, _ = parse_illustrt([])
+    io.unit_matrix = True
+    d = illustrt_stage(p, io)
+    st = style_drawing(d.ps, d.styles, parse_irit2ps(["-W", "0.5"])[0])
+    u = content_unit(st)
+    assert u == UNIT / 10
+    text = streams(pdf_bytes(st))[0].decode("ascii")
+    nums = [[float(v) / u for v in ln.split()[:2]] for ln in text.splitlines()
+            if ln.endswith((" m", " l", " l S"))]
+    assert np.allclose(nums, pts[:, :2], atol=1e-3)
+    assert content_unit(_styled(_scene(), "", "")) == UNIT
