@@ -176,3 +176,15 @@ def test_far_points_keep_their_place_in_a_coarser_unit(tmp_path: Path):
             if ln.endswith((" m", " l", " l S"))]
     assert np.allclose(nums, pts[:, :2], atol=1e-3)
     assert content_unit(_styled(_scene(), "", "")) == UNIT
+
+
+def test_whole_number_text_matches_printf_with_and_without_leading_zeros():
+    from irilike.illustrate.emit import int_matrix
+    rng = np.random.default_rng(4)
+    x = np.concatenate([rng.uniform(-99999, 99999, 3000), rng.normal(0, 3, 500), [0.0, -0.4, 0.6, -7.5, 1e7]])
+    want = [("%d" % v).replace("-0", "0") if v == 0 else "%d" % v for v in np.rint(x)]
+    aligned = [r.tobytes().replace(b"\0", b"").decode().strip() for r in int_matrix(x, 0)]
+    assert aligned == want
+    padded = [r.tobytes().replace(b"\0", b"").decode() for r in int_matrix(x, 0, zeros=True)]
+    assert [int(t) for t in padded] == [int(w) for w in want]
+    assert len({len(r) for r in int_matrix(x, 0, zeros=True)}) == 1
