@@ -317,7 +317,7 @@ def _greedy_links(p: np.ndarray) -> np.ndarray:
 _ORDERS = ((0, 1, 0.0), (0, 1, 0.5))
 
 
-def _nearest_other(p: np.ndarray, w: int = 3,
+def _nearest_other(p: np.ndarray, w: int = 2,
                    orders: tuple[tuple[int, int, float], ...] = _ORDERS) -> np.ndarray:
     """For each fragment end (complex p[u], fragment u >> 1) a near end of another fragment,
     -1 if none: the nearest among its w neighbours either way in sorts of the points into
@@ -345,12 +345,13 @@ def _nearest_other(p: np.ndarray, w: int = 3,
         for t in range(1, w + 1):
             dt = np.abs(pp[t:] - pp[:-t])
             dt[fr[t:] == fr[:-t]] = np.inf
+            # (copyto with a mask: elementwise, no index arrays as a masked assignment makes)
             ahead = dt < bd[:-t]                 # position x: neighbour x + t
-            bd[:-t][ahead] = dt[ahead]
-            bn[:-t][ahead] = t
+            np.copyto(bn[:-t], t, where=ahead)
+            np.minimum(bd[:-t], dt, out=bd[:-t])
             back = dt < bd[t:]                   # position x + t: neighbour x
-            bd[t:][back] = dt[back]
-            bn[t:][back] = -t
+            np.copyto(bn[t:], -t, where=back)
+            np.minimum(bd[t:], dt, out=bd[t:])
         nb = perm[np.clip(rows + bn, 0, m - 1)]
         better = bd < best_d[perm]
         sel = perm[better]
@@ -397,13 +398,14 @@ def _two_opt(s: np.ndarray, e: np.ndarray, order: np.ndarray, rev: np.ndarray, r
         link = np.abs(S[1:] - E[:-1])                 # link t: path t -> path t + 1
         best_g = np.zeros(nl)
         best_j = np.zeros(nl, np.int64)
+        idx = np.arange(nl)
         for w in range(1, min(window, nl - 1) + 1):
             # reverse paths i + 1 .. i + w: links i and i + w are replaced
             n = nl - w
             g = link[:n] + link[w:] - np.abs(E[:n] - E[w:nl]) - np.abs(S[1:n + 1] - S[w + 1:])
             better = g > best_g[:n]
-            best_g[:n][better] = g[better]
-            best_j[:n][better] = np.flatnonzero(better) + w
+            np.copyto(best_j[:n], idx[:n] + w, where=better)
+            np.maximum(best_g[:n], g, out=best_g[:n])
         good = best_g > 1e-9
         if not np.any(good):
             break
