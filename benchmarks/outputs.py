@@ -82,28 +82,40 @@ def plotter_case(name: str, a: np.ndarray, b: np.ndarray, repeat: int) -> None:
     res = {}
 
     def run() -> None:
+        c0 = time.process_time()
         t0 = time.perf_counter()
         pts, off, _ = join_segments(qa, qb)
         t1 = time.perf_counter()
         s, e = pts[off[:-1]], pts[off[1:] - 1]
         o, r = order_paths(s, e)
         t2 = time.perf_counter()
-        res.update(join=t1 - t0, order=t2 - t1, paths=len(off) - 1, s=s, e=e, o=o, r=r)
+        res.update(join=t1 - t0, order=t2 - t1, cpu=time.process_time() - c0, paths=len(off) - 1,
+                   s=s, e=e, o=o, r=r)
     times = []
     for _ in range(repeat):
         run()
-        times.append((res["join"], res["order"]))
+        times.append((res["join"], res["order"], res["cpu"]))
     j = min(t[0] for t in times)
     o_ = min(t[1] for t in times)
     tot = min(t[0] + t[1] for t in times)
+    cpu = min(t[2] for t in times)
     s, e, o, r = res["s"], res["e"], res["o"], res["r"]
     before = float(np.sum(np.hypot(*(a[1:] - b[:-1]).T)))
     sp = np.where(r[:, None], e[o], s[o])
     ep = np.where(r[:, None], s[o], e[o])
     after = travel(sp, ep) * QUANTUM_MM
     print(f"plotter {name}: {len(a)} pieces -> {res['paths']} paths; join {j * 1e3:.0f} ms, "
-          f"order {o_ * 1e3:.0f} ms, together {tot * 1e3:.0f} ms (best of {repeat}); "
+          f"order {o_ * 1e3:.0f} ms, together {tot * 1e3:.0f} ms wall, {cpu * 1e3:.0f} ms CPU "
+          f"(best of {repeat}); "
           f"pen-up travel {before / 1000:.1f} m as given -> {after / 1000:.2f} m")
+
+
+def load() -> str:
+    """The machine's load average (the figures scale with it on a shared machine)."""
+    try:
+        return "load average %.2f %.2f %.2f" % os.getloadavg()
+    except OSError:
+        return "load average unknown"
 
 
 def main() -> int:
@@ -111,6 +123,7 @@ def main() -> int:
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--data", type=Path, default=DATA)
     args = ap.parse_args()
+    print(f"{os.cpu_count()} CPUs, {load()}")
     rng = np.random.default_rng(1)
     n = 100_000
     a = rng.uniform(0, 200, (n, 2))
@@ -127,6 +140,7 @@ def main() -> int:
         wiggle_files(args.data, args.repeat)
     else:
         print(f"{args.data} not found: the wiggle cases are skipped")
+    print(f"done, {load()}")
     return 0
 
 
