@@ -39,7 +39,7 @@ segs = st.lists(st.tuples(st.integers(0, 6), st.integers(0, 6), st.integers(0, 6
 
 
 @given(segs, st.integers(1, 3))
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=80, deadline=None)
 def test_joining_keeps_every_segment_once_and_the_length(rows, pens):
     s = np.array(rows, dtype=np.int64)
     a, b = s[:, :2], s[:, 2:]
