@@ -1,15 +1,17 @@
 """Pen-plotter SVG (irit2ps -L page): one layer per pen, paths joined and ordered.
 
 A pen is a line width (in millimetres, the nearest of the ISO pen widths) and a
-colour (each channel to a quarter): depth-cued widths and greys fall onto a few pens.  The
-drawing becomes segments in millimetres on the page (points become circles
-and crosses, dashes become real dashes, the clip box cuts); zero-length and
-duplicate segments go, then ``join_segments`` links the segments that meet end
-to end into the longest paths (at a vertex where several meet, each one goes
-on with the straightest of the others) and ``order_paths`` orders each pen's
-paths to shorten the pen-up travel: nearest neighbour over a grid of path
-ends, then 2-opt moves (a run of paths reversed) where they pay.  What a pen
-cannot draw (white strokes, fills, the background) is left out and said.
+colour (each channel to a quarter): depth-cued widths and greys fall onto a few
+pens.  The drawing becomes segments in micrometres on the page (points become
+circles, rings and crosses, dashes become real dashes, the clip box cuts);
+zero-length and duplicate segments go, then ``join_segments`` links the
+segments that meet end to end into the longest paths (at a vertex where several
+meet, each goes on with the straightest of the others) and ``order_paths``
+orders each pen's paths to shorten the pen-up travel: mutually nearest free
+path ends are linked in rounds (the greedy-edge heuristic, found with stripe
+sorts), then 2-opt moves (a run of paths reversed) where they pay.  What a pen
+cannot draw (white strokes such as the inside of tubes, fills, the background)
+is left out and said.
 """
 from __future__ import annotations
 
