@@ -57,12 +57,26 @@ def svg_dash_text(lengths: tuple[float, ...], offset: float, width: np.ndarray,
     return np.array(fmt_rows(fmt, [arr[:, i] for i in range(arr.shape[1])] + [off]), dtype=object)
 
 
+def pdf_dash_text(lengths: tuple[float, ...], offset: float, width: np.ndarray,
+                  phase: np.ndarray, unit: float = 1.0) -> np.ndarray:
+    """PDF "[a b ...] off d" per item, lengths in content units (``unit`` per view unit)."""
+    arr, off = drawn_dashes(lengths, offset, width, phase)
+    fmt = "[" + " ".join(["%.2f"] * arr.shape[1]) + "] %.2f d"
+    return np.array(fmt_rows(fmt, [arr[:, i] * unit for i in range(arr.shape[1])] + [off * unit]),
+                    dtype=object)
+
+
 def per_item(styles: list, obj: np.ndarray, width: np.ndarray, phase: np.ndarray,
-             text: str = "ps") -> np.ndarray:
-    """Dash text for items of objects ``obj`` drawn ``width`` wide starting ``phase`` along
-    their polyline: the undashed get "[] 0" (PostScript) or "" (SVG)."""
-    fn = ps_dash_text if text == "ps" else svg_dash_text
-    out = np.full(len(obj), "[] 0" if text == "ps" else "", dtype=object)
+             text: str = "ps", unit: float = 1.0) -> np.ndarray:
+    """Dash text for items of objects ``obj`` drawn ``width`` wide (view units) starting
+    ``phase`` along their polyline: the undashed get "[] 0" (PostScript), "" (SVG) or
+    "[] 0 d" (PDF, in content units of ``unit`` per view unit)."""
+    blank = {"ps": "[] 0", "svg": "", "pdf": "[] 0 d"}[text]
+    out = np.full(len(obj), blank, dtype=object)
+    def fn(lengths: tuple[float, ...], offset: float, w: np.ndarray, ph: np.ndarray) -> np.ndarray:
+        if text == "pdf":
+            return pdf_dash_text(lengths, offset, w, ph, unit)
+        return (ps_dash_text if text == "ps" else svg_dash_text)(lengths, offset, w, ph)
     dashed = [i for i, s in enumerate(styles) if s.dash is not None and len(s.dash[0])]
     for o in dashed:                       # one step per dashed object style (few)
         sel = np.flatnonzero(obj == o)

@@ -21,7 +21,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from .emit import assemble_padded, drawn_extent, layout, text_cols, text_matrix
+from .dashes import per_item
+from .emit import assemble_padded, drawn_extent, fmt_rows, layout, text_cols, text_matrix
 from .output import write_output
 from .postscript import page_transform
 from .style import MODE_FILL, Styled
@@ -52,14 +53,6 @@ _FORMS = {
 def _xy(points: np.ndarray, idx: np.ndarray) -> np.ndarray:
     """x, y of the points idx (np.take: a row gather several times faster than points[idx])."""
     return np.take(points, idx, axis=0)[:, :2]
-
-
-def _dash(d, u: float) -> str:
-    """A dash pattern (view units) as the PDF 'd' operator in content units."""
-    if d is None:
-        return "[] 0 d"
-    arr, off = d
-    return "[" + " ".join(f"{x * u:.6g}" for x in arr) + f"] {off * u:.6g} d"
 
 
 def content_unit(st: Styled) -> float:
@@ -121,15 +114,16 @@ def _blocks(st: Styled, u: float) -> tuple[int, list[tuple[np.ndarray, Callable[
     lay = layout(st, tub, state_always=False)
     blocks: list[tuple[np.ndarray, Callable[[np.ndarray], np.ndarray]]] = []
     color = st.color
-    dash = np.array([_dash(s.dash, u) for s in styles] or ["[] 0 d"], dtype=object)
     obj = ps.obj
+    phase = st.rec_phase if st.rec_phase is not None else np.zeros(ps.n_records)
 
     def text_rows(rows: list[str]) -> Callable[[np.ndarray], np.ndarray]:
         return lambda sel: text_matrix([rows[i] for i in sel.tolist()])
 
     r = lay.state_rec
     if len(r):
-        w, c, d = st.rec_width[r] * u, st.rec_color[r], dash[obj[r]]
+        w, c = st.rec_width[r] * u, st.rec_color[r]
+        d = per_item(styles, obj[r], st.rec_width[r], phase[r], "pdf", u)
         if color:
             fmt = "%.1f w %.4f %.4f %.4f RG %.4f %.4f %.4f rg %s"
             vals = [w, c[:, 0], c[:, 1], c[:, 2], c[:, 0], c[:, 1], c[:, 2], d]
@@ -141,8 +135,9 @@ def _blocks(st: Styled, u: float) -> tuple[int, list[tuple[np.ndarray, Callable[
         blocks.append((lay.state_pos, text_rows(rows)))
     r = lay.inner_state_rec
     if len(r):
-        wi = st.rec_width[r] * tub[obj[r]] * u
-        rows = [f"{a:.1f} w 1 G {b}" for a, b in zip(wi.tolist(), dash[obj[r]].tolist())]
+        wv = st.rec_width[r] * tub[obj[r]]
+        di = per_item(styles, obj[r], wv, phase[r], "pdf", u)
+        rows = [f"{a:.1f} w 1 G {b}" for a, b in zip((wv * u).tolist(), di.tolist())]
         blocks.append((lay.inner_state_pos, text_rows(rows)))
     if len(lay.path_pt):
         counts = ps.counts()
@@ -162,9 +157,32 @@ def _blocks(st: Styled, u: float) -> tuple[int, list[tuple[np.ndarray, Callable[
             m[:, -1] = np.where(last, end, 0)
             return m
         blocks.append((lay.path_pos, path_rows))
-    if len(lay.seg_idx):
-        i_all = lay.seg_idx
-        inner_all = lay.seg_inner
+    seg_dashed = st.dashed()[obj[st.seg_rec[lay.seg_idx]]] if st.seg_phase is not None and len(lay.seg_idx) \
+        else np.zeros(len(lay.seg_idx), dtype=bool)
+    if seg_dashed.any():
+        # a dashed depth-cued segment sets everything itself, its dash and phase too
+        ds = np.flatnonzero(seg_dashed)
+        i = lay.seg_idx[ds]
+        inner = lay.seg_inner[ds]
+        so = obj[st.seg_rec[i]]
+        wv = np.where(inner, st.seg_width[i] * tub[so], st.seg_width[i])
+        cd = np.where(inner[:, None], 1.0, st.seg_color[i])
+        assert st.seg_phase is not None
+        dd = per_item(styles, so, wv, st.seg_phase[i], "pdf", u)
+        p0 = _xy(ps.points, st.seg_start[i]) * u
+        p1 = _xy(ps.points, st.seg_start[i] + 1) * u
+        if color:
+            drows = fmt_rows("%.1f w %.4f %.4f %.4f RG %s %.0f %.0f m %.0f %.0f l S",
+                             [wv * u, cd[:, 0], cd[:, 1], cd[:, 2], dd, p0[:, 0], p0[:, 1], p1[:, 0], p1[:, 1]])
+        else:
+            drows = fmt_rows("%.1f w %.4f G %s %.0f %.0f m %.0f %.0f l S",
+                             [wv * u, cd[:, 0], dd, p0[:, 0], p0[:, 1], p1[:, 0], p1[:, 1]])
+        blocks.append((lay.seg_pos[ds], text_rows(drows)))
+    plain = np.flatnonzero(~seg_dashed)
+    if len(plain):
+        i_all = lay.seg_idx[plain]
+        inner_all = lay.seg_inner[plain]
+        seg_pos = lay.seg_pos[plain]
         so_all = obj[st.seg_rec[i_all]]
         w_all = np.where(inner_all, st.seg_width[i_all] * tub[so_all], st.seg_width[i_all]) * u
         c_all = np.where(inner_all[:, None], 1.0, st.seg_color[i_all])
@@ -172,8 +190,8 @@ def _blocks(st: Styled, u: float) -> tuple[int, list[tuple[np.ndarray, Callable[
         # colour need not set it again: the previous one left it so
         wq = np.rint(w_all * 10).astype(np.int64)
         cq = np.rint(c_all * 1e4).astype(np.int64) @ np.array([1, 1 << 20, 1 << 40], np.int64)
-        by_pos = np.argsort(lay.seg_pos, kind="stable")
-        sp = lay.seg_pos[by_pos]
+        by_pos = np.argsort(seg_pos, kind="stable")
+        sp = seg_pos[by_pos]
         after = np.zeros(len(sp), bool)
         after[1:] = sp[1:] == sp[:-1] + 1
         same_w = np.zeros(len(sp), bool)
@@ -207,7 +225,7 @@ def _blocks(st: Styled, u: float) -> tuple[int, list[tuple[np.ndarray, Callable[
             if any_c:
                 m[~new_c, spans[2 if any_w else 0][0]:spans[n_state - 1][1]] = 0
             return m
-        blocks.append((lay.seg_pos, seg_rows))
+        blocks.append((seg_pos, seg_rows))
     if len(lay.pt_rec):
         form = "/P" + st.opts.point_type
 

@@ -524,8 +524,10 @@ def pen_segments(st: Styled) -> PenSegments:
     seg_rec = np.concatenate([rec, st.seg_rec])
     w = np.concatenate([st.rec_width[rec], st.seg_width])
     c = np.concatenate([st.rec_color[rec], st.seg_color])
-    # the dash restarts where the writer strokes anew: a polyline's start, each cued segment
-    phase = np.concatenate([arc[starts], np.zeros(len(st.seg_start))])
+    # the dash runs on along the polyline each piece was cut from (see dashes)
+    rec_phase = st.rec_phase if st.rec_phase is not None else np.zeros(ps.n_records)
+    seg_phase = st.seg_phase if st.seg_phase is not None else np.zeros(len(st.seg_start))
+    phase = np.concatenate([rec_phase[rec] + arc[starts], seg_phase])
     where = np.concatenate([np.arange(len(starts)), np.arange(len(st.seg_start))])
     # drawing order: by record, then along it
     o = np.lexsort((where, seg_rec))
