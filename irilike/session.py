@@ -62,11 +62,13 @@ class Session:
     ``run`` executes statements (errors are reported to ``err`` and never raise,
     except that the caller's own KeyboardInterrupt outside a statement is left
     alone), then does the session's deferred work (the preview) and tells the
-    display listeners when the display list changed.
+    display listeners when the display list changed.  ``preview=False`` never draws
+    the display list to the preview file (a notebook shows it under the cell instead).
     """
 
     def __init__(self, *, load_init: bool = True, out: TextIO | None = None,
-                 err: TextIO | None = None, debug: bool = False, interp: Any = None) -> None:
+                 err: TextIO | None = None, debug: bool = False, interp: Any = None,
+                 preview: bool = True) -> None:
         if interp is None:
             from .lang.state import State
             from .library.setup import new_interpreter
@@ -75,33 +77,56 @@ class Session:
         self.state = interp.state
         self.debug = debug
         self._listeners: list[Callable[[int], None]] = []
+        self._illustrate_listeners: list[Callable[[Any], None]] = []
+        if not preview:
+            # a front end that shows the display list itself (the notebook kernel): no file
+            from .library.illustrate import set_preview
+            set_preview(self.state, False)
         self._seen_display = self.display_version
         self.lock = threading.RLock()  # held while text runs: other threads wait for a quiet moment
 
+    @staticmethod
+    def prepare_process(debug: bool = False) -> None:
+        """Process-wide settings a front end makes once before running text: the
+        language's deep recursion, and numpy's RuntimeWarnings off unless ``debug``
+        (they name library lines, not the user's; non-finite results are errors)."""
+        from .lang.interp import set_recursion_limit
+        set_recursion_limit()
+        if not debug:
+            import warnings
+            warnings.filterwarnings("ignore", category=RuntimeWarning)
+
     # running -----------------------------------------------------------------
-    def run(self, text: str, name: str = "<stdin>", first_line: int = 1) -> Outcome:
-        """Run statements; report an error to the session's err stream."""
+    def run(self, text: str, name: str = "<stdin>", first_line: int = 1,
+            errors: TextIO | None = None) -> Outcome:
+        """Run statements; report an error to ``errors`` (default: the session's err
+        stream; a notebook cell collects it for its error reply instead)."""
         with self.lock:
             try:
                 try:
                     self.interp.run_text(text, name, first_line=first_line)
                 finally:
-                    flushed = self.flush()
+                    flushed = self.flush(errors)
             except ExitRequest as e:
                 return Outcome(False, exit_status=e.status)
             except (IritError, Interrupt, KeyboardInterrupt, RecursionError, Exception) as e:
-                return Outcome(False, error=report_error(e, self.debug, self.state.err))
+                return Outcome(False, error=report_error(e, self.debug, self.state.err if errors is None else errors))
             finally:
                 self._notify()
             return Outcome(flushed is None, error=flushed)
 
-    def flush(self) -> str | None:
+    def flush(self, errors: TextIO | None = None) -> str | None:
         """Do the deferred work (the view preview); the error reported, if it failed."""
         try:
             self.state.flush()
         except (IritError, Exception) as e:
-            return report_error(e, self.debug, self.state.err)
+            return report_error(e, self.debug, self.state.err if errors is None else errors)
         return None
+
+    def is_complete(self, text: str) -> bool:
+        """True when ``text`` ends a statement (Enter would run it in the shell)."""
+        from .lang.parser import is_complete
+        return is_complete(text)
 
     # display -----------------------------------------------------------------
     @property
@@ -125,6 +150,22 @@ class Session:
     def on_display(self, listener: Callable[[int], None]) -> None:
         """Call ``listener(version)`` after each run that changed the display list."""
         self._listeners.append(listener)
+
+    def on_illustrate(self, listener: Callable[[Any], None]) -> None:
+        """Call ``listener(illustration)`` each time ``illustrate`` has written its file,
+        at once, inside the statement (so a Ctrl-C in it stops the statement).  The
+        argument (irilike.library.illustrate.Illustration) has the ``path`` written and
+        the ``objects``, flags and ``view`` to draw the same picture with ``draw``; an
+        Exception in the listener is a warning, the file stays written."""
+        self._illustrate_listeners.append(listener)
+        self.state.hooks["illustrated"] = self._illustrated
+
+    def _illustrated(self, ill: Any) -> None:
+        for fn in list(self._illustrate_listeners):
+            try:
+                fn(ill)
+            except Exception as e:  # a front end's failure must not fail the user's statement
+                print(f"warning: illustration listener failed: {type(e).__name__}: {e}", file=self.state.err)
 
     def _notify(self) -> None:
         v = self.display_version
@@ -157,6 +198,15 @@ class Session:
 
     def help_text(self, name: str) -> str:
         """What ``help(name)`` prints."""
+        text, _found = self._help(name)
+        return text
+
+    def find_help(self, name: str) -> str | None:
+        """``help(name)``'s text, or None when ``name`` is nothing help knows."""
+        text, found = self._help(name)
+        return text if found else None
+
+    def _help(self, name: str) -> tuple[str, bool]:
         import io
         buf = io.StringIO()
         saved = self.state.out
@@ -165,7 +215,7 @@ class Session:
             from .library.session import show_help
             show_help(self.state, name)
         except IritError as e:
-            return e.message
+            return e.message, False
         finally:
             self.state.out = saved
-        return buf.getvalue()
+        return buf.getvalue(), True

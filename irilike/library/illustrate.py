@@ -18,6 +18,7 @@ import subprocess
 import sys
 import tempfile
 import weakref
+from dataclasses import dataclass
 from typing import Any
 
 from ..lang.builtins import ANY, NUM, STR, P, builtin
@@ -81,6 +82,22 @@ def run_illustration(st, value: Any, out: str, iflags: str = "", pflags: str = "
         raise IritError(f"illustrate: cannot write '{out}': {e.strerror or e}", arg=1) from None
 
 
+@dataclass(frozen=True, slots=True)
+class Illustration:
+    """What one call of illustrate drew: the file, and how to draw it again (Session.draw)."""
+
+    path: str        # the file written (EPS, or SVG when it ends in .svg)
+    objects: Any     # the value drawn
+    iflags: str      # illustrt flags
+    pflags: str      # irit2ps flags
+    view: Any        # the session's view matrix then (4x4 array), or None
+
+    @property
+    def is_svg(self) -> bool:
+        """The file is SVG (the writer's choice by name), not PostScript."""
+        return self.path.lower().endswith(".svg")
+
+
 @builtin("illustrate", P("objects", ANY, None), P("file", STR, None), P("illustrt_flags", STR, ""),
          P("irit2ps_flags", STR, ""), group="display",
          help="illustrate(objects, \"out.ps\" [, illustrt_flags, irit2ps_flags]): draw objects "
@@ -107,6 +124,9 @@ def _illustrate(st, objects: Any, file: Any, iflags: str, pflags: str) -> None:
         objects = _display_value(st)
     out = file if file else DEFAULT_OUT
     run_illustration(st, objects, out, iflags or "", pflags or "", flag_args)
+    listener = st.hooks.get("illustrated")  # a front end showing drawings (Session.on_illustrate)
+    if listener is not None:
+        listener(Illustration(out, objects, iflags or "", pflags or "", _default_view(st)))
 
 
 def preview_path(st) -> str:
@@ -145,15 +165,33 @@ def write_preview(st, path: str | None = None, allow_empty: bool = False) -> str
 
 
 _PREVIEW = "view:preview"          # the key of the deferred preview in st.pending
+_OFF = "viewfile:off"              # set: this session never writes the preview (set_preview)
 _TARGET = "viewfile:pending"       # (name as given, absolute path) of the preview to draw
 _ANNOUNCED = "viewfile:announced"  # the last preview file named to the user
 # sessions with an undrawn preview, drawn at exit if nobody flushed them (library use)
 _DIRTY: "weakref.WeakSet[Any]" = weakref.WeakSet()
 
 
+def set_preview(st, on: bool) -> None:
+    """Turn the preview file on or off for this session; off drops an undrawn preview.
+
+    A front end that shows the display list itself (the notebook kernel) turns it off,
+    so that no preview.svg is left in the notebook's directory.
+    """
+    if on:
+        st.states.pop(_OFF, None)
+        return
+    st.states[_OFF] = True
+    st.pending.pop(_PREVIEW, None)
+    st.states.pop(_TARGET, None)
+    _DIRTY.discard(st)
+
+
 def mark_preview_dirty(st) -> None:
     """Note that the display list changed; the preview is drawn at the next flush."""
     st.display_version += 1
+    if st.states.get(_OFF):
+        return
     named = preview_path(st)
     target = (named, os.path.abspath(named))
     old = st.states.get(_TARGET)
