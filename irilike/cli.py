@@ -1,5 +1,5 @@
-"""The `irilike` command: scripts, -e statements, the REPL, and the
-illustrt / irit2ps / illustrate subcommands."""
+"""The `irilike` command: scripts, -e statements, the REPL, the
+illustrt / irit2ps / illustrate subcommands and `irilike kernel install`."""
 from __future__ import annotations
 
 import argparse
@@ -17,7 +17,8 @@ SUBCOMMANDS = ("illustrt", "irit2ps", "illustrate")
 USAGE = """irilike [options] [script.irs ...]   run scripts (no script: the interactive shell)
        irilike illustrt [flags] file.itd ...   IRIT's illustrt filter
        irilike irit2ps [flags] file.itd|-      IRIT's irit2ps PostScript writer
-       irilike illustrate file.itd -o out.ps --illustrt "..." --irit2ps "..." """
+       irilike illustrate file.itd -o out.ps --illustrt "..." --irit2ps "..."
+       irilike kernel install [--user | --sys-prefix | --prefix DIR]   the Jupyter kernel"""
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -83,6 +84,10 @@ def run_source(session: Session, text: str, name: str, timeout: float | None = N
 
 def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
+    if argv and argv[0] == "kernel":
+        # imported here only: the kernel's modules stay out of every other start-up
+        from .kernel.spec import main as kernel_main
+        return kernel_main(argv[1:])
     if argv and argv[0] in SUBCOMMANDS:
         return _subcommand(argv[0], argv[1:])
     args = _parser().parse_args(argv)

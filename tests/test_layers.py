@@ -50,3 +50,41 @@ def test_the_check_resolves_relative_imports():
     assert upward_imports(("repl", "shell.py"), down) == []
     assert upward_imports(("cli.py",), "from .repl.shell import run_repl\n") == []
     assert upward_imports(("session.py",), "from .cli import main\n") == ["session.py:1 imports cli"]
+
+
+def _kernel_imports(rel: tuple[str, ...], source: str) -> list[tuple[int, bool]]:
+    """(line, inside a function) of each import of irilike.kernel in a module outside it."""
+    tree = ast.parse(source)
+    lazy = {id(n) for f in ast.walk(tree) if isinstance(f, (ast.FunctionDef, ast.AsyncFunctionDef))
+            for n in ast.walk(f)}
+    found = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = list(rel[:-1])[:len(rel) - 1 - (node.level - 1)]
+                target = base + (node.module.split(".") if node.module else [node.names[0].name])
+            else:
+                target = (node.module or "").split(".")[1:] if (node.module or "").startswith("irilike.") else []
+        elif isinstance(node, ast.Import):
+            target = next((a.name.split(".")[1:] for a in node.names if a.name.startswith("irilike.kernel")), [])
+        else:
+            continue
+        if target[:1] == ["kernel"]:
+            found.append((node.lineno, id(node) in lazy))
+    return found
+
+
+def test_nothing_imports_the_kernel_but_the_command_s_subcommand_lazily():
+    # the kernel is a front end: the `irilike kernel install` subcommand of cli.py reaches it,
+    # inside the function (ipykernel stays out of every other start-up); nothing else does
+    bad = []
+    for f in sorted(PKG.rglob("*.py")):
+        rel = f.relative_to(PKG).parts
+        if rel[0] == "kernel":
+            continue
+        for line, lazy in _kernel_imports(rel, f.read_text()):
+            if rel != ("cli.py",) or not lazy:
+                bad.append(f"{'/'.join(rel)}:{line}")
+    assert not bad, "imports of irilike.kernel:\n" + "\n".join(bad)
+    assert _kernel_imports(("cli.py",), "from .kernel.spec import main\n") == [(1, False)]
+    assert _kernel_imports(("repl", "x.py"), "def f():\n    import irilike.kernel.kernel\n") == [(2, True)]
