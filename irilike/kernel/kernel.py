@@ -162,8 +162,8 @@ class IrilikeKernel(Kernel):
         payload: list[dict] = []
         if outcome.exit_status is not None:
             # as IPython's exit: jupyter console leaves, a notebook keeps the session
-            self._err.write("exit(): the rest of the cell was skipped; restart the kernel for "
-                               "a fresh session\n")
+            self._err.write("exit(): the rest of the cell was skipped (a notebook keeps the session: "
+                            "restart the kernel for a fresh one)\n")
             payload.append({"source": "ask_exit", "keepkernel": False})
             error = None
         version = self.irilike.display_version
@@ -228,7 +228,7 @@ class IrilikeKernel(Kernel):
         """Whether Enter should run the input (jupyter console): a complete statement
         runs; so does input ending in a blank line, as in the shell, so that an
         unbalanced bracket cannot trap the user (its error is then reported)."""
-        if self.irilike.is_complete(code):
+        if self.irilike.is_complete(code) or help_query(code) is not None:
             return {"status": "complete"}
         if code.endswith("\n") or not code.strip():
             return {"status": "invalid"} if code.strip() else {"status": "complete"}

@@ -28,6 +28,9 @@ def kernel_json(python: str | None = None) -> dict[str, Any]:
         "display_name": "irilike",
         "language": "irilike",
         "interrupt_mode": "signal",   # SIGINT: stops a running cell as Ctrl-C does in the shell
+        # ipykernel imports debugpy, which warns about frozen modules at every start (we have no
+        # debugger to miss breakpoints in)
+        "env": {"PYDEVD_DISABLE_FILE_VALIDATION": "1"},
         "metadata": {"debugger": False},
     }
 

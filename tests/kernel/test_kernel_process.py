@@ -194,7 +194,8 @@ def test_inspection_shows_help(kernel):
 
 
 def test_is_complete(kernel):
-    for code, status in [("a = 1;", "complete"), ("a = (1 +", "incomplete"), ("a = (1 +\n", "invalid")]:
+    for code, status in [("a = 1;", "complete"), ("a = (1 +", "incomplete"), ("a = (1 +\n", "invalid"),
+                         ("?sphere", "complete"), ("", "complete")]:
         msg_id = kernel.kc.is_complete(code)
         assert kernel.reply(msg_id)["content"]["status"] == status, code
 

@@ -23,6 +23,7 @@ def test_install_into_a_prefix(tmp_path, capsys):
     kernels = tmp_path / "share" / "jupyter" / "kernels"
     spec = _spec(kernels)
     assert spec["argv"] == [sys.executable, "-m", "irilike.kernel", "-f", "{connection_file}"]
+    assert spec["env"] == {"PYDEVD_DISABLE_FILE_VALIDATION": "1"} and spec["metadata"] == {"debugger": False}
     assert f"installed the irilike kernel spec in {kernels / 'irilike'}" in capsys.readouterr().out
     # again: replaced, not an error
     assert main(["kernel", "install", "--prefix", str(tmp_path)]) == 0
