@@ -102,6 +102,13 @@ def test_arithmetic_prints_and_echoes_in_order(kernel):
     assert _stdout(msgs) == "19\n19\n9.5\n" and _types(msgs)[0] == "stream"
 
 
+def test_output_shows_while_a_long_cell_runs(kernel):
+    # about a second of loop between the two lines: the first is sent on its own, at once
+    reply, msgs = kernel.run('printf("start\\n");\nfor (i = 1, 1, 1000000, t = i);\nprintf("end\\n");')
+    assert reply["status"] == "ok"
+    assert [m["content"]["text"] for m in msgs if m["msg_type"] == "stream"] == ["start\n", "end\n"]
+
+
 def test_a_boolean_gives_its_volume(kernel):
     reply, msgs = kernel.run(BOOLEAN)
     assert reply["status"] == "ok" and _stdout(msgs) == "0.813156503338\n"
@@ -167,6 +174,14 @@ def test_view_shows_the_display_list_and_writes_no_preview_file(kernel):
     assert _drawings(kernel.run("viewclear();")[1]) == []       # empty: nothing to show
     files = sorted(p.name for p in kernel.work.iterdir())
     assert files == ["d.ps", "d.svg"], files                   # no preview.svg, no mine.svg
+
+
+def test_a_display_list_that_cannot_be_drawn_is_the_cell_s_error(kernel):
+    reply, msgs = kernel.run("huge = box(point(0, 0, 0), 1e9, 1, 1);\nview(huge, 1);")
+    assert reply["status"] == "error" and _drawings(msgs) == []
+    assert reply["evalue"].startswith("view: cannot draw the display list: coordinates too large to draw")
+    reply, msgs = kernel.run("viewclear();\ny;")           # the session goes on
+    assert reply["status"] == "ok" and _stdout(msgs) == "41\n"
 
 
 def test_completion(kernel):
