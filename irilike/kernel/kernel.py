@@ -115,7 +115,7 @@ class IrilikeKernel(Kernel):
 
     async def _refuse(self, stream: Any, ident: Any, parent: dict) -> None:
         msg_type = parent["header"]["msg_type"]
-        log.warning("refused a %s", msg_type)
+        self.log.warning("refused a %s", msg_type)
         content = {"status": "error", "ename": "UnsupportedRequest",
                    "evalue": f"the irilike kernel does not answer {msg_type}", "traceback": []}
         if self.session is not None:

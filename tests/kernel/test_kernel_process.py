@@ -228,6 +228,12 @@ def test_an_unknown_request_gets_an_error_reply_and_the_kernel_goes_on(kernel):
     reply = kernel.reply(msg["header"]["msg_id"])
     assert reply["msg_type"] == "teleport_reply" and reply["content"]["status"] == "error"
     assert "does not answer teleport_request" in reply["content"]["evalue"]
+    # the control channel too: no debugger here, said in a reply (ipykernel's base would not answer)
+    msg = kernel.kc.session.msg("debug_request", {"command": "initialize", "arguments": {}})
+    kernel.kc.control_channel.send(msg)
+    reply = kernel.kc.get_control_msg(timeout=TIMEOUT)
+    assert reply["parent_header"]["msg_id"] == msg["header"]["msg_id"]
+    assert reply["msg_type"] == "debug_reply" and reply["content"]["status"] == "error"
     assert _stdout(kernel.run("y;")[1]) == "41\n"
 
 
