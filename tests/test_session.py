@@ -3,7 +3,15 @@ from __future__ import annotations
 
 import io
 
+import pytest
+
 from irilike.session import Session
+
+
+@pytest.fixture(autouse=True)
+def _in_a_temporary_directory(tmp_path, monkeypatch):
+    # the session writes its preview file (preview.svg) in the working directory
+    monkeypatch.chdir(tmp_path)
 
 
 def _session():

@@ -39,7 +39,7 @@ def test_output_is_sent_within_the_delay_without_drain():
 
 
 def _box_eps() -> bytes:
-    s = Session(load_init=False)
+    s = Session(load_init=False, preview=False)
     s.run("view(box(point(-0.5, -0.5, -0.5), 1, 1, 1), 1);")
     return s.draw("eps")
 

@@ -11,6 +11,12 @@ from jupyter_client.kernelspec import KernelSpecManager
 from irilike.cli import main
 
 
+@pytest.fixture(autouse=True)
+def _no_home_files(tmp_path, monkeypatch):
+    # jupyter_client's spec manager makes ~/.ipython (IPython's kernel directory) when it looks
+    monkeypatch.setenv("IPYTHONDIR", str(tmp_path / "ipython"))
+
+
 def _spec(kernels_dir) -> dict:
     spec = KernelSpecManager(kernel_dirs=[str(kernels_dir)]).get_kernel_spec("irilike")
     assert spec.language == "irilike" and spec.display_name == "irilike"
