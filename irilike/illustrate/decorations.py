@@ -1,7 +1,7 @@
 """Decorations added to a scene: speed lines (Algorithm 4) and heat waves.
 
 Both are built in object space from an object's vertices (polygonal objects)
-or control points (curves, surfaces), before the view transform, with a
+or the points of its drawn lines (curves, surfaces), before the view transform, with a
 seeded generator so the same seed gives the same drawing.
 """
 from __future__ import annotations
@@ -16,7 +16,8 @@ from ..model.values import ptype_dim, ptype_rational
 
 
 def anchor_points(leaf: Any) -> np.ndarray:
-    """Vertices of a polygonal object or the Euclidean control points of a freeform."""
+    """Corners of a polygonal object's polygons (a vertex once per polygon) or the
+    Euclidean control points of a freeform."""
     if isinstance(leaf, PolyObj):
         return leaf.verts[leaf.index] if len(leaf.index) else np.zeros((0, 3))
     if isinstance(leaf, (Curve, Surface)):
@@ -72,47 +73,58 @@ def speed_lines(anchors: np.ndarray, prob: float, direction: np.ndarray, length:
     return pts, np.arange(0, 2 * k + 1, 2, dtype=np.int64)
 
 
-# A helix template rising one unit along +Z with a slowly growing radius: the
-# heat wave is this curve scaled by the wave length.
-_HELIX_SAMPLES = 48
+# A heat wave: one small open quadratic B-spline (our own shape) that flickers from
+# side to side as it rises, about a tenth of its length sideways and six tenths up,
+# scaled by the wave's length; all waves are this curve moved and scaled, so it is
+# sampled once.
+_WAVE_CTL = np.array([[0.0, 0.0, 0.0], [0.08, 0.02, 0.15], [-0.03, 0.05, 0.28], [0.06, 0.0, 0.42],
+                      [-0.01, 0.04, 0.52], [0.04, 0.02, 0.60]])
+_WAVE_SAMPLES = 40
 
 
-def _helix_template() -> np.ndarray:
-    t = np.linspace(0.0, 1.0, _HELIX_SAMPLES)
-    ang = t * 2.5 * 2 * np.pi
-    r = 0.06 + 0.04 * t
-    return np.stack([r * np.cos(ang) - 0.06, r * np.sin(ang), t], axis=1)
+def _wave_template() -> np.ndarray:
+    """(S, 3) points of the unit heat wave."""
+    from ..geom import nurbs as nb
+    from ..geom.freeform import cbspline
+    from ..model.values import CtlPt
+    crv = cbspline(3, [CtlPt("E3", list(p)) for p in _WAVE_CTL], nb.KV_OPEN)
+    t0, t1 = nb.curve_domain(crv)
+    return nb.pad3(nb.curve_eval(crv, np.linspace(t0, t1, _WAVE_SAMPLES)))
 
 
 def heat_waves(anchors: np.ndarray, prob: float, length: float, dist: float,
                len_rand: float, dist_rand: float,
                rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
-    """Helical curves rising along +Z above anchors chosen with probability ``prob``."""
+    """A flickering curve rising along +Z above each anchor chosen with probability
+    ``prob``, starting ``dist`` (give or take ``dist_rand``) above it, ``length`` (give
+    or take ``len_rand``) long."""
     if len(anchors) == 0:
         return np.zeros((0, 3)), np.zeros(1, np.int64)
     u = rng.random(len(anchors))
     r1 = rng.uniform(-1.0, 1.0, len(anchors))
     r2 = rng.uniform(-1.0, 1.0, len(anchors))
-    keep = u < prob
+    keep = u <= prob
     p = anchors[keep]
     ln = (length + len_rand * r1[keep])[:, None, None]
     ds = dist + dist_rand * r2[keep]
-    tpl = _helix_template()[None]                         # (1, S, 3)
+    tpl = _wave_template()[None]                          # (1, S, 3)
     base = p.copy()
     base[:, 2] += ds
     pts = (base[:, None, :] + tpl * ln).reshape(-1, 3)
     k = len(p)
-    return pts, np.arange(0, k * _HELIX_SAMPLES + 1, _HELIX_SAMPLES, dtype=np.int64)
+    return pts, np.arange(0, k * _WAVE_SAMPLES + 1, _WAVE_SAMPLES, dtype=np.int64)
 
 
-def object_decorations(leaf: Any, attrs: dict, name: str | None,
-                       rng: np.random.Generator) -> list[tuple[np.ndarray, np.ndarray, float]]:
-    """Speed and heat waves requested by an object's attributes.
+def object_decorations(leaf: Any, attrs: dict, name: str | None, rng: np.random.Generator,
+                       anchors: np.ndarray | None = None) -> list[tuple[np.ndarray, np.ndarray, float]]:
+    """Speed and heat waves requested by an object's attributes, rising from ``anchors``
+    (object space; default ``anchor_points``).  As IRIT's illustrt does, a freeform's
+    waves rise from the points of the lines it is drawn with (its isocurves as sampled),
+    a polygonal object's from every polygon's corners.
 
     Returns a list of (points, offsets, width) in object space.
     """
     out = []
-    anchors = None
 
     def get(key: str) -> Any:
         item = attrs.get(key)
@@ -120,7 +132,7 @@ def object_decorations(leaf: Any, attrs: dict, name: str | None,
 
     if (v := get("speedwave")) is not None:
         g, dx, dy, dz, ln, ds, lr, dr, w = _floats(v, 9, "SpeedWave", name)
-        anchors = anchor_points(leaf)
+        anchors = anchor_points(leaf) if anchors is None else anchors
         pts, off = speed_lines(anchors, g, np.array([dx, dy, dz]), ln, ds, lr, dr, rng)
         out.append((pts, off, w))
     if (v := get("speed")) is not None:

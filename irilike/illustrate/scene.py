@@ -17,7 +17,7 @@ from ..lang.errors import IritError
 from ..model.geom import POINTS, POLYGONS, POLYLINES, Curve, PolyObj, Surface
 from ..model.recattrs import column_or_dicts
 from ..model.values import CtlPt, IritList, Matrix, Point, Vector, ptype_dim, ptype_rational, walk
-from .decorations import object_decorations
+from .decorations import anchor_points, object_decorations
 from .options import IllustrtOptions
 from .polylines import (
     FLAG_BACKFACE,
@@ -458,7 +458,14 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
             continue
         if style.shade_bg is not None:
             groups["pre"].insert(0, _shade_copy(leaf, style, styles, vpts, off, matrix, opts))
-        for wp, wo, w in object_decorations(leaf, attrs, name, rng):
+        anchors = None
+        if isinstance(leaf, (Curve, Surface)):
+            # IRIT's waves rise from the drawn lines' points, and from the control points
+            # of the IllustrtShadeBG copy, which keeps the attribute
+            anchors = pts
+            if style.shade_bg is not None:
+                anchors = np.concatenate([anchor_points(leaf), pts])
+        for wp, wo, w in object_decorations(leaf, attrs, name, rng, anchors):
             if len(wp) == 0:
                 continue
             # the raw attributes too: illustrt's data file must draw the waves alike

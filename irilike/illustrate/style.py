@@ -156,6 +156,9 @@ def style_drawing(ps: PolylineSet, styles: StyleTable, opts: Irit2psOptions) -> 
         zp = ps.points[ps.offsets[:-1][pr], 2]
         tp = np.where(cue_rec[pr], _depth_t(zp, zr), 1.0)
         pt_radius[pr] = opts.point_size * (tp if opts.depth_width else 1.0)
+        # as in IRIT's irit2ps, an object's width attribute is its points' radius
+        has_w = ~np.isnan(ow[obj[pr]])
+        pt_radius[pr] = np.where(has_w, ow[obj[pr]], pt_radius[pr])
         if opts.depth_gray:
             po = obj[pr]
             if color:

@@ -300,17 +300,17 @@ def test_fig12_one_point_per_vertex(runs):
 
 def test_fig13_heat_waves_and_speed_lines(runs, tmp_path, monkeypatch):
     r = runs["fig13"]
-    for name, samples in (("fig13a.ps", 48), ("fig13b.ps", 2)):
+    for name, samples in (("fig13a.ps", 40), ("fig13b.ps", 2)):
         value, iopts, popts, view, rep = r.calls[name]
         m = scene_matrix(value, view)
         sc = build_scene(value, iopts, m, np.random.default_rng(0))
         waves = sc.waves
         assert waves.n_records >= 5
         assert set(waves.counts().tolist()) == {samples}
-        if samples == 48:
+        if samples == 40:
             # heat waves rise: along the view image of +Z
             up = (np.array([0.0, 0.0, 1.0, 0.0]) @ m)[:3]
-            p = waves.points.reshape(-1, 48, 3)
+            p = waves.points.reshape(-1, 40, 3)
             assert np.all((p[:, -1] - p[:, 0]) @ up > 0)
         else:
             # speed lines are straight and all parallel to the view image of -X

@@ -32,8 +32,27 @@ def test_heat_waves_rise_along_z():
     assert len(off) == 51
     for i in range(3):
         r = pts[off[i]:off[i + 1]]
-        assert np.all(np.diff(r[:, 2]) > 0) and np.isclose(r[0, 2], 0.2) and np.isclose(r[-1, 2], 1.2)
-        assert np.ptp(r[:, 0]) > 0.05                    # it winds around
+        # it rises six tenths of its length from 0.2 above the anchor, flickering from side
+        # to side (not round and round: a helix would come back over its start)
+        assert np.all(np.diff(r[:, 2]) > 0) and np.isclose(r[0, 2], 0.2) and np.isclose(r[-1, 2], 0.8)
+        assert 0.04 < np.ptp(r[:, 0]) < 0.15
+        dx = np.diff(r[:, 0])
+        assert np.sum(np.diff(np.sign(dx[np.abs(dx) > 1e-9])) != 0) >= 2    # turns at least twice
+
+
+def test_waves_rise_from_the_drawn_lines_of_a_freeform():
+    # as in IRIT's illustrt: a surface's waves rise from the points of its isocurves as
+    # sampled, and from its control points once more when IllustrtShadeBG copies it
+    from irilike.geom import freeform as ff
+    from irilike.model.values import CtlPt
+    srf = ff.surfrev(ff.cbspline(2, [CtlPt("E3", [0.2, 0, 0]), CtlPt("E3", [0.6, 0, 0.3])], "open"))
+    srf.set_attr("HeatWave", "1,0.1,0.03,0,0,0.002")
+    opts = IllustrtOptions(isolines=(4, 4, 4), samples=10)
+    sc = build_scene(srf, opts, np.eye(4))
+    assert sc.waves.n_records == sc.main.n_points
+    srf.set_attr("IllustrtShadeBG", 0.5)
+    sc = build_scene(srf, opts, np.eye(4))
+    assert sc.waves.n_records == sc.main.n_points + srf.ctlpts.shape[0] * srf.ctlpts.shape[1]
 
 
 def test_wave_attributes_become_scene_waves_with_their_width():

@@ -309,3 +309,17 @@ def test_text_made_in_chunks_equals_one_pass_with_tubes(monkeypatch, tmp_path):
         whole = text()
         monkeypatch.setattr(emit, "LINE_CHUNK", 37)
         assert text() == whole
+
+
+def test_a_width_attribute_is_the_points_radius():
+    # as IRIT's irit2ps does: vertex points are copies of their object and keep its
+    # attributes, so its width is their radius (no depth scaling); without one, -p's
+    # size follows the depth cue
+    b = box([0, 0, 0], 1, 1, 1)
+    st, _, _ = _styled(b, "-p -t 0", "-W 0.01 -d -p h 0.02")
+    r = st.pt_radius[st.pt_radius > 0]
+    assert len(r) == 8 and r.max() > 1.5 * r.min()
+    b.set_attr("width", 0.05)
+    st, _, _ = _styled(b, "-p -t 0", "-W 0.01 -d -p h 0.02")
+    r = st.pt_radius[st.pt_radius > 0]
+    assert len(r) == 8 and np.allclose(r, 0.05)
