@@ -129,7 +129,9 @@ ATTRIBUTE_HELP = {
     "rgb": "colour \"r,g,b\" (0..255 each), drawn in colour with irit2ps -c (without it "
            "the object is drawn in its grey level)",
     "color": "IRIT colour number (red, green, ... constants); drawn with irit2ps -c",
-    "dash": "dash pattern \"[on off ...] offset\" in view units, e.g. \"[0.01 0.02] 0\"",
+    "dash": "dash pattern \"[on off ...] offset\" in view units, e.g. \"[0.01 0.02] 0\"; the pattern "
+            "runs on along the whole line however it is cut (-s -l), and the lengths are the ones "
+            "seen (the round caps of wide lines allowed for)",
     "tubular": "draw as a tube: the line, then a thinner white line inside (ratio 0..1)",
     "depthcue": "0 turns off depth cueing (-d / -D) for this object",
     "widthcue": "0 turns off the width depth cue (-d) for this object",
@@ -148,6 +150,9 @@ ATTRIBUTE_HELP = {
     "hiddenwidth": "width of its hidden lines when drawn thin",
     "silhouette": "1 adds its silhouette curves (like illustrt -S), 0 none",
     "silwidth": "width of its silhouette lines",
+    "crease": "draw a polygonal object by the edges that carry its shape: those turning by at "
+              "least this many degrees, its boundaries and its smooth outline (like illustrt -C); "
+              "a negative value draws every edge (IRIT's look) whatever -C says",
 }
 
 # predefined variables (LANGUAGE.md §5)
