@@ -27,6 +27,12 @@ planar polygon becomes the prism behind it (the half-space it bounds), and
 planar holes lying outside the other operands' extent get cap polygons (an
 uncapped cylinder through a box).  Anything else is reported as open.
 
+Results stay manifold3d's own objects (``LazySolid``) until something needs their
+polygons (drawing, saving, measuring, printing, a changed array): a running
+``m = m + ...`` builds one CSG tree, which manifold3d evaluates once, and the
+polygons come back once, with every leaf operand's provenance, exactly as a
+batch of the same operations would give them.
+
 ``intersection_curves`` gives IRIT's InterCrv result: the edges where the
 operands' boundaries cross, chained into polylines.
 """
@@ -39,6 +45,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from ..model.geom import POLYGONS, PolyObj, Surface
+from ..model.values import IObj
 from . import polyops
 from .chains import chain_edges
 
@@ -81,6 +88,85 @@ class Timing:
     convert_in: float = 0.0    # our checks and conversion, plus building manifold3d's meshes
     manifold: float = 0.0      # manifold3d computing the operation (it is lazy: on read-back)
     convert_out: float = 0.0   # reading the result back into a PolyObj
+
+
+class _Lazy:
+    """What a Boolean result is before its polygons are read back."""
+
+    __slots__ = ("manifold", "leaves", "complement", "poly")
+
+    def __init__(self, manifold: Any, leaves: list[_Solid], complement: bool) -> None:
+        self.manifold = manifold          # the plain solid (the complement of it when complement)
+        self.leaves = leaves              # the original operands, left to right
+        self.complement = complement
+        self.poly: PolyObj | None = None  # the polygons, once read back
+
+
+_ARRAYS = ("verts", "offsets", "index", "planes", "normals", "internal", "source", "rec_attrs",
+           "corner_attrs")
+_SLOTS = {name: PolyObj.__dict__[name] for name in _ARRAYS}
+
+
+def _lazy_property(name: str) -> property:
+    slot = _SLOTS[name]
+
+    def get(self: "LazySolid") -> Any:
+        if not self._filled:
+            self.materialize()
+        return slot.__get__(self, PolyObj)
+
+    def put(self: "LazySolid", value: Any) -> None:
+        if not self._filled:
+            self.materialize()
+        slot.__set__(self, value)
+        self._lazy = None            # the arrays may now differ from the manifold
+
+    return property(get, put)
+
+
+class LazySolid(PolyObj):
+    """A Boolean result held as manifold3d's object; a PolyObj whose arrays are read
+    back from it on first use (see the module text)."""
+
+    __slots__ = ("_lazy", "_filled")
+
+    def __init__(self, lazy: _Lazy, first: Any) -> None:
+        IObj.__init__(self)
+        self.kind = POLYGONS
+        self._lazy: _Lazy | None = lazy
+        self._filled = False
+        if isinstance(first, (PolyObj, Surface)):
+            self.copy_attrs_from(first)
+
+    def live(self) -> _Lazy | None:
+        """The manifold3d form, while the polygons are still its own."""
+        return self._lazy
+
+    def materialize(self) -> None:
+        """Read the polygons back (once for every copy of this result)."""
+        lazy = self._lazy
+        assert lazy is not None
+        if lazy.poly is None:
+            lazy.poly = _from_manifold(lazy.manifold, lazy.leaves, lazy.complement, first=None)
+        for name in _ARRAYS:
+            _SLOTS[name].__set__(self, getattr(lazy.poly, name))
+        self._filled = True
+
+    def copy(self) -> "LazySolid":
+        new = object.__new__(LazySolid)
+        new.kind = POLYGONS
+        new._lazy = self._lazy
+        new._filled = self._filled
+        if self._filled:
+            for name in _ARRAYS:
+                _SLOTS[name].__set__(new, _SLOTS[name].__get__(self, PolyObj))
+        new.attrs = dict(self.attrs)
+        new.name = self.name
+        return new
+
+
+for _name in _ARRAYS:
+    setattr(LazySolid, _name, _lazy_property(_name))
 
 
 def operand_label(i: int, n: int) -> str:
@@ -304,21 +390,69 @@ def _apply(op: str, a: Any, b: Any) -> Any:
     return m3d.Manifold.batch_boolean([a, b], opt)
 
 
+@dataclass
+class _Part:
+    """An operand as manifold3d sees it: its solid, whether it is a complement, and the
+    original operands (leaves) its triangles come from."""
+
+    manifold: Any
+    inverted: bool
+    leaves: list[_Solid]
+
+
+def _parts(objs: Sequence[Any], resolution: int) -> list[_Part]:
+    """Every operand ready for manifold3d: Boolean results still in manifold3d's form as
+    they are, the others checked and converted (``_solids``)."""
+    live = [o.live() if isinstance(o, LazySolid) else None for o in objs]
+    if not any(live):
+        return [_Part(s.manifold, s.inverted, [s]) for s in _solids(objs, resolution)]
+    n = len(objs)
+    labels = [operand_label(i, n) for i in range(n)]
+    rest = [i for i, lz in enumerate(live) if lz is None]
+    polys = {i: _as_polyobj(objs[i], labels[i], i, resolution) for i in rest}
+    try:
+        arrays = _mesh_arrays_many([polys[i] for i in rest], [labels[i] for i in rest])
+    except _OpenOperand:
+        # an open operand is closed against the others' extent: read them all back
+        return [_Part(s.manifold, s.inverted, [s]) for s in _solids(objs, resolution)]
+    parts = []
+    for i, lz in enumerate(live):
+        if lz is not None:
+            # (an empty result stays an operand, as in IRIT: asking would make manifold3d
+            # evaluate every step of a running union at once)
+            parts.append(_Part(lz.manifold, lz.complement, lz.leaves))
+        else:
+            s = _solid(polys[i], arrays[rest.index(i)], i, labels[i])
+            parts.append(_Part(s.manifold, s.inverted, [s]))
+    return parts
+
+
 def boolean(a: Any, b: Any, op: str, resolution: int = DEFAULT_RESOLUTION,
             timing: Timing | None = None) -> PolyObj:
-    """``a op b`` for op in union / intersection / difference; keeps ``a``'s attributes."""
+    """``a op b`` for op in union / intersection / difference; keeps ``a``'s attributes.
+
+    The result is a ``LazySolid``: its polygons are read back when first needed (at
+    once when ``timing`` is given, so that it measures every stage)."""
     if op not in _OPS:
         raise ValueError(f"unknown Boolean operation {op!r}")
     t0 = time.perf_counter()
-    sa, sb = _solids([a, b], resolution)
+    pa, pb = _parts([a, b], resolution)
     t1 = time.perf_counter()
-    real_op, swap, complement = _COMPLEMENT_TABLE[(op, sa.inverted, sb.inverted)]
-    x, y = (sb, sa) if swap else (sa, sb)
+    real_op, swap, complement = _COMPLEMENT_TABLE[(op, pa.inverted, pb.inverted)]
+    x, y = (pb, pa) if swap else (pa, pb)
     result = _apply(real_op, x.manifold, y.manifold)
-    out = _from_manifold(result, [sa, sb], complement, first=a, timing=timing)
+    out = LazySolid(_Lazy(result, pa.leaves + pb.leaves, complement), first=a)
     if timing is not None:
         timing.convert_in = t1 - t0
+        _materialize_timed(out, timing)
     return out
+
+
+def _materialize_timed(out: LazySolid, timing: Timing) -> None:
+    lazy = out.live()
+    assert lazy is not None
+    lazy.poly = _from_manifold(lazy.manifold, lazy.leaves, lazy.complement, first=None, timing=timing)
+    out.materialize()
 
 
 def union_all(objs: Sequence[Any], resolution: int = DEFAULT_RESOLUTION,
@@ -330,22 +464,23 @@ def union_all(objs: Sequence[Any], resolution: int = DEFAULT_RESOLUTION,
     if not objs:
         raise BooleanError("nothing to unite")
     t0 = time.perf_counter()
-    solids = _solids(objs, resolution)
+    parts = _parts(objs, resolution)
     t1 = time.perf_counter()
-    if any(s.inverted for s in solids):
+    leaves = [leaf for p in parts for leaf in p.leaves]
+    if any(p.inverted for p in parts):
         # Complements do not batch; fold pairwise through the complement table.
-        acc = solids[0].manifold
-        acc_inv = solids[0].inverted
-        for s in solids[1:]:
-            real_op, swap, comp = _COMPLEMENT_TABLE[(UNION, acc_inv, s.inverted)]
-            x, y = (s.manifold, acc) if swap else (acc, s.manifold)
+        acc, acc_inv = parts[0].manifold, parts[0].inverted
+        for p in parts[1:]:
+            real_op, swap, comp = _COMPLEMENT_TABLE[(UNION, acc_inv, p.inverted)]
+            x, y = (p.manifold, acc) if swap else (acc, p.manifold)
             acc, acc_inv = _apply(real_op, x, y), comp
-        out = _from_manifold(acc, solids, acc_inv, first=objs[0], timing=timing)
+        out = LazySolid(_Lazy(acc, leaves, acc_inv), first=objs[0])
     else:
-        result = m3d.Manifold.batch_boolean([s.manifold for s in solids], m3d.OpType.Add)
-        out = _from_manifold(result, solids, False, first=objs[0], timing=timing)
+        result = m3d.Manifold.batch_boolean([p.manifold for p in parts], m3d.OpType.Add)
+        out = LazySolid(_Lazy(result, leaves, False), first=objs[0])
     if timing is not None:
         timing.convert_in = t1 - t0
+        _materialize_timed(out, timing)
     return out
 
 

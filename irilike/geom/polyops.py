@@ -557,6 +557,12 @@ def close_pairs(v: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray]:
     return np.concatenate([dup_a, first[a[close]]]), np.concatenate([dup_b, first[b[close]]])
 
 
+def position_ids(v: np.ndarray) -> np.ndarray:
+    """One id per distinct row of ``v`` (-0.0 and 0.0 alike), numbered in sorted order."""
+    v = np.asarray(v, dtype=np.float64) + 0.0
+    return _unique_rows(v, np.zeros(len(v), np.int64))[2]
+
+
 def _unique_rows(v: np.ndarray, g: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Distinct (group, x, y, z) rows sorted by group: (verts, groups, inverse).
 

@@ -14,6 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..geom.polyops import position_ids
+
 #: occluding surfaces are tessellated finer where they bend, to stray at most about this
 #: share of the scene's size from the true surface
 _FLATNESS = 1.3e-4
@@ -38,20 +40,6 @@ def fan_triangles(verts: np.ndarray, offsets: np.ndarray, index: np.ndarray
     return np.asarray(verts, dtype=np.float64)[corners], poly
 
 
-def _position_ids(p: np.ndarray) -> np.ndarray:
-    """One id per distinct position (equal coordinates, -0.0 == 0.0): a lexsort is
-    several times faster than np.unique over rows."""
-    if len(p) == 0:
-        return np.zeros(0, dtype=np.int64)
-    o = np.lexsort((p[:, 2], p[:, 1], p[:, 0]))
-    q = p[o]
-    new = np.ones(len(p), dtype=bool)
-    new[1:] = np.any(q[1:] != q[:-1], axis=1)
-    ids = np.empty(len(p), dtype=np.int64)
-    ids[o] = np.cumsum(new) - 1
-    return ids
-
-
 def mesh_edge_owner(points: np.ndarray, offsets: np.ndarray, tris: np.ndarray) -> np.ndarray:
     """``edge_owner`` for ``classify_visibility`` found by matching coordinates: for
     every input segment, up to two triangles having both its end points as
@@ -69,7 +57,7 @@ def mesh_edge_owner(points: np.ndarray, offsets: np.ndarray, tris: np.ndarray) -
     out = np.full((S, 2), -1, dtype=np.int64)
     if S == 0 or T == 0:
         return out
-    vid = _position_ids(np.concatenate([pts, tri.reshape(-1, 3)]))
+    vid = position_ids(np.concatenate([pts, tri.reshape(-1, 3)]))
     sv = np.sort(np.stack([vid[st], vid[st + 1]], axis=1), axis=1)
     tv = vid[len(pts):].reshape(T, 3)
     te = np.sort(np.stack([tv[:, [0, 1]], tv[:, [1, 2]], tv[:, [2, 0]]], axis=1), axis=2)  # (T,3,2)
@@ -95,7 +83,7 @@ def _closed_mesh(verts: np.ndarray, offsets: np.ndarray, index: np.ndarray) -> b
     if len(counts) == 0 or np.any(counts < 3):
         return False
     # ids by a lexsort and edges as int64 keys: np.unique over rows is several times slower
-    wid = _position_ids(np.asarray(verts, dtype=np.float64) + 0.0)
+    wid = position_ids(np.asarray(verts, dtype=np.float64) + 0.0)
     nxt = np.arange(len(index)) + 1
     nxt[offsets[1:] - 1] = offsets[:-1]
     a, b = wid[index], wid[index[nxt]]

@@ -56,9 +56,8 @@ def _vertex_ids(verts: np.ndarray) -> np.ndarray:
     """Ids equal for coincident vertices (the paper's unique vertex enumeration)."""
     if len(verts) == 0:
         return np.zeros(0, np.int64)
-    q = np.round(verts, 9) + 0.0  # +0.0 folds -0.0 into 0.0
-    _, inv = np.unique(q, axis=0, return_inverse=True)
-    return inv.reshape(-1).astype(np.int64)
+    from ..geom.polyops import position_ids
+    return position_ids(np.round(verts, 9))
 
 
 def polygon_boundaries(p: PolyObj, open_polys: bool = False,

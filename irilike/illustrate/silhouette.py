@@ -20,6 +20,7 @@ import numpy as np
 from ..geom import nurbs as nb
 from ..geom import tessellate as ts
 from ..geom.chains import chain_edges
+from ..geom.polyops import position_ids
 from ..model.geom import POLYGONS, PolyObj, Surface
 
 #: bisection (regula falsi) steps refining a contour point along a grid edge
@@ -65,8 +66,7 @@ def _facing(normals: np.ndarray, where: np.ndarray | None, view_dir: np.ndarray 
 # --------------------------------------------------------------------------- polygons
 def _weld(verts: np.ndarray) -> np.ndarray:
     """One id per distinct vertex position (primitives may repeat seam vertices)."""
-    _, inv = np.unique(verts, axis=0, return_inverse=True)
-    return inv.reshape(-1)
+    return position_ids(verts)
 
 
 def polygon_normals(poly: PolyObj) -> np.ndarray:

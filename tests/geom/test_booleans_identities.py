@@ -296,3 +296,38 @@ def test_coordinates_keep_double_precision():
     # float32 would turn 0.1 into 0.10000000149...: the exact doubles must survive.
     assert 0.1 in xs and 0.3 in xs
     assert np.any(r.verts[:, 1] == 0.25) and np.any(r.verts[:, 2] == 0.35)
+
+
+def test_a_running_union_stays_in_manifold3d_and_gives_the_solid_of_the_eager_one():
+    from irilike.geom.booleans import LazySolid
+    pieces = [prim.sphere((0.3 * k, 0.1 * k, 0), 0.4, 16) for k in range(6)]
+    lazy = pieces[0]
+    eager = pieces[0]
+    for p in pieces[1:]:
+        lazy = boo.boolean(lazy, p, U)
+        # reading back at every step, as before: a plain PolyObj each time
+        step = boo.boolean(eager, p, U)
+        eager = polyops.merge([step])
+    assert isinstance(lazy, LazySolid) and lazy.live() is not None and not lazy._filled
+    batch = boo.union_all(pieces)
+    for r in (lazy, batch):
+        assert polyops.volume(r) == pytest.approx(polyops.volume(eager), rel=1e-9)
+        assert polyops.edge_stats(polyops.weld(r)) == (0, 0)
+    # every leaf keeps its own source number, left to right, as the batch numbers them
+    assert sorted(set(lazy.source.tolist())) == sorted(set(batch.source.tolist())) == list(range(6))
+    assert len(np.unique(polyops.internal_face_groups(lazy))) == len(np.unique(polyops.internal_face_groups(batch)))
+
+
+def test_a_lazy_result_reads_back_once_and_a_changed_array_cuts_it_loose():
+    from irilike.geom.booleans import LazySolid
+    a = boo.boolean(prim.box((0, 0, 0), 1, 1, 1), prim.box((0.5, 0.5, 0.5), 1, 1, 1), U)
+    b = a.copy()
+    b.set_attr("color", 3.0)                 # attributes need no polygons
+    assert not a._filled and not b._filled and b.get_attr("color") == 3.0 and a.get_attr("color") is None
+    n = a.n_records                          # reads back: b shares what a read
+    assert b._lazy.poly is not None and b.n_records == n
+    assert isinstance(b, LazySolid) and b.live() is not None
+    b.verts = b.verts * 2.0                  # a new array: no longer manifold3d's solid
+    assert b.live() is None and a.live() is not None
+    c = boo.boolean(b, prim.box((0, 0, 0), 0.1, 0.1, 0.1), D)
+    assert polyops.volume(c) == pytest.approx(8 * polyops.volume(a) - 0.001)

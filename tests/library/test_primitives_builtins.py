@@ -65,8 +65,9 @@ def test_boolean_errors_name_the_operand_and_the_session_goes_on(run):
         run("resolution = 20; c = a + cylin(vector(0, 0, 0), vector(0, 0, 1), 0.2, 0);")
     with pytest.raises(IritError, match="left operand is a polyline object"):
         run("c = poly(list(point(0, 0, 0), point(1, 1, 1)), true) * a;")
-    with pytest.raises(IritError, match="left operand is empty"):
-        run("e = a * (a * trans(vector(5, 0, 0))); f = e + a;")
+    # an empty result is still an operand, as in IRIT: nothing united with a is a
+    st = run("e = a * (a * trans(vector(5, 0, 0))); f = e + a;")
+    assert polyops.volume(st.get("f")) == pytest.approx(1.0) and st.get("e").n_records == 0
     st = run("ok = a + a * trans(vector(0.5, 0, 0));")
     assert polyops.volume(st.get("ok")) == pytest.approx(1.5)
 
