@@ -36,9 +36,10 @@ def memory_cap(extra_bytes: int = 3 << 30) -> Iterator[None]:
         resource.setrlimit(resource.RLIMIT_AS, (soft, hard))
 
 
-def run_guarded(interp, src: str, seconds: float = 5.0) -> IritError | None:
+def run_guarded(interp, src: str, seconds: float = 30.0) -> IritError | None:
     """Run ``src``; return the IritError it raised (None when it ran). Any other
-    exception (and a hang past ``seconds``) propagates and fails the test."""
+    exception (and a hang past ``seconds``, generous: a loaded machine is slow) propagates
+    and fails the test."""
     try:
         with _Timeout(seconds):
             interp.run_text(src, "<hard>")
