@@ -73,9 +73,20 @@ class Builtin:
     varargs: P | None = None  # extra arguments, each of this parameter's types
     group: str = "misc"
     n_required: int = field(init=False)
+    # a stub of a built-in whose module is not imported yet: loader() imports it, and
+    # the module's registration fills this very object in (see ``stub``)
+    loader: Callable[[], None] | None = None
 
     def __post_init__(self) -> None:
         self.n_required = sum(1 for p in self.params if not p.optional)
+
+    def load(self) -> None:
+        """Import the module that defines this built-in, if that has not happened yet."""
+        loader = self.loader
+        if loader is not None:
+            loader()
+            if self.loader is not None:
+                raise IritError(f"{self.name}: not supported yet (its module does not define it)")
 
     def signature(self) -> str:
         parts = [p.name if not p.optional else f"[{p.name}]" for p in self.params]
@@ -85,6 +96,8 @@ class Builtin:
 
     def check(self, args: list[Any]) -> list[Any]:
         """Check count and types; return the argument list with defaults filled."""
+        if self.loader is not None:
+            self.load()
         n = len(args)
         if n < self.n_required or (self.varargs is None and n > len(self.params)):
             if self.n_required == len(self.params) and self.varargs is None:
@@ -130,10 +143,30 @@ def builtin(name: str, *params: P, help: str, varargs: P | None = None,
     def deco(f: Callable[..., Any]) -> Callable[..., Any]:
         # a help text written over several source lines reads as one paragraph
         text = " ".join(help.split())
-        REGISTRY[name.lower()] = Builtin(name, f, list(params), text, varargs, group)
+        real = Builtin(name, f, list(params), text, varargs, group)
+        old = REGISTRY.get(name.lower())
+        if old is not None and old.loader is not None:
+            # a stub compiled code may hold already: it becomes the built-in itself
+            old.func, old.params, old.help, old.varargs = real.func, real.params, real.help, real.varargs
+            old.group, old.n_required, old.loader = real.group, real.n_required, None
+        else:
+            REGISTRY[name.lower()] = real
         return f
 
     return deco
+
+
+def stub(name: str, group: str, loader: Callable[[], None]) -> None:
+    """Register ``name`` ahead of its module: the first check of a call, or ``load``,
+    runs ``loader`` (which imports the module, whose ``builtin`` fills the stub in)."""
+    if name.lower() in REGISTRY:
+        return
+
+    def unloaded(st: Any, *args: Any) -> Any:
+        b = REGISTRY[name.lower()]
+        b.load()
+        return b.func(st, *args)
+    REGISTRY[name.lower()] = Builtin(name, unloaded, [], "", group=group, loader=loader)
 
 
 def lookup(name: str) -> Builtin | None:

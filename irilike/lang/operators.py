@@ -60,12 +60,39 @@ def unary(op: str, operand: type | tuple[type, ...], fn: Callable[[Any], Any]) -
         _UNARY[(op, t)] = fn
 
 
+_MISS_HOOK: list[Callable[[], None]] = []
+
+
+def set_miss_hook(fn: Callable[[], None]) -> None:
+    """Call ``fn`` (once) the first time no row fits: the rows of types whose modules are
+    imported lazily then get their chance."""
+    _MISS_HOOK[:] = [fn]
+
+
+def _missed() -> bool:
+    """Run the miss hook if there is one; True when it ran (look again)."""
+    if not _MISS_HOOK:
+        return False
+    hook = _MISS_HOOK.pop()
+    hook()
+    _CACHE.clear()
+    return True
+
+
 def _find_binary(op: str, lt: type, rt: type) -> Callable[..., Any] | None:
     key = (op, lt, rt)
     try:
         return _CACHE[key]
     except KeyError:
         pass
+    fn = _lookup_binary(op, lt, rt)
+    if fn is None and _missed():
+        fn = _lookup_binary(op, lt, rt)
+    _CACHE[key] = fn
+    return fn
+
+
+def _lookup_binary(op: str, lt: type, rt: type) -> Callable[..., Any] | None:
     fn = None
     for a in lt.__mro__:
         for b in rt.__mro__:
@@ -74,7 +101,6 @@ def _find_binary(op: str, lt: type, rt: type) -> Callable[..., Any] | None:
                 break
         if fn is not None:
             break
-    _CACHE[key] = fn
     return fn
 
 
@@ -88,10 +114,13 @@ def apply_binary(op: str, a: Any, b: Any, st: Any = None) -> Any:
 
 
 def apply_unary(op: str, a: Any) -> Any:
-    for t in type(a).__mro__:
-        fn = _UNARY.get((op, t))
-        if fn is not None:
-            return fn(a)
+    for _ in range(2):
+        for t in type(a).__mro__:
+            fn = _UNARY.get((op, t))
+            if fn is not None:
+                return fn(a)
+        if not _missed():
+            break
     raise IritError(f"unary '{op}' is not defined for {type_name(a)}")
 
 

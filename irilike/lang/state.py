@@ -26,6 +26,31 @@ class Cell:
 
 
 _UNSET = None  # a Cell whose value is None is undefined
+_CELL_VALUE = Cell.__dict__["value"]
+
+
+class LazyCell(Cell):
+    """A variable whose first value is made when something first reads it (the
+    predefined matrices: a session that draws nothing never builds them)."""
+
+    __slots__ = ("_make",)
+
+    def __init__(self, name: str, make: Callable[[], Any]) -> None:
+        super().__init__(name)
+        self._make: Callable[[], Any] | None = make
+
+    @property  # type: ignore[override]  # a slot in Cell, computed on first read here
+    def value(self) -> Any:
+        make = self._make
+        if make is not None:
+            self._make = None
+            _CELL_VALUE.__set__(self, make())
+        return _CELL_VALUE.__get__(self, Cell)
+
+    @value.setter
+    def value(self, v: Any) -> None:
+        self._make = None
+        _CELL_VALUE.__set__(self, v)
 
 
 class State:
@@ -76,6 +101,10 @@ class State:
 
     def set(self, name: str, value: Any) -> None:
         self.cell(name).value = value
+
+    def define_lazy(self, name: str, make: Callable[[], Any]) -> None:
+        """A variable whose value ``make()`` gives the first time it is read."""
+        self.cells[name.lower()] = LazyCell(name, make)
 
     def define_constant(self, name: str, value: Any) -> None:
         c = self.cell(name)

@@ -1,14 +1,15 @@
-"""Constants and predefined variables of LANGUAGE.md §5."""
+"""Constants and predefined variables of LANGUAGE.md §5.
+
+Nothing here imports numpy or geometry: the predefined matrices and the axes
+object are made the first time a script reads them (``State.define_lazy``), so
+a session that draws nothing starts without them.
+"""
 from __future__ import annotations
 
 import math
-from types import ModuleType
-
-import numpy as np
+from typing import Any
 
 from ..lang.state import State
-from ..model.geom import PolyObj
-from ..model.values import Matrix
 
 # IRIT's object type numbers, as thisobj() returns them.
 TYPE_CONSTANTS = {
@@ -21,41 +22,38 @@ COLOR_CONSTANTS = {"BLACK": 0.0, "BLUE": 1.0, "GREEN": 2.0, "CYAN": 3.0, "RED": 
 # Distinct from the object type numbers above, so coerce(x, POINT_TYPE) is unambiguous.
 GEOM_CONSTANTS = {"BEZIER_TYPE": 1401.0, "BSPLINE_TYPE": 1402.0, "POWER_TYPE": 1403.0}
 
-# Fallbacks used until the freeform library defines its own (it owns these names).
-_FALLBACK_PTYPES = {f"E{i}": float(i) for i in range(1, 10)} | \
-                   {f"P{i}": float(100 + i) for i in range(1, 10)}
-_FALLBACK_KV = {"KV_OPEN": 1.0, "KV_FLOAT": 2.0, "KV_PERIODIC": 3.0}
-_FALLBACK_DIR = {"ROW": 1.0, "COL": 2.0, "DEPTH": 3.0}
-_FALLBACK_PARAM = {"PARAM_UNIFORM": 0.0, "PARAM_CHORD": 1.0, "PARAM_CENTRIP": 2.0}
+# IRIT numbers its point types E1=1100, P1=1101, E2=1102, ...
+PTYPE_CONSTANTS: dict[str, float] = {
+    f"{kind}{d}": float(1100 + 2 * (d - 1) + (kind == "P")) for d in range(1, 10) for kind in "EP"}
+KV_CONSTANTS: dict[str, float] = {"KV_OPEN": 1201.0, "KV_FLOAT": 1202.0, "KV_PERIODIC": 1203.0}
+# COL: the u parameter (a column of the mesh runs along v), ROW: the v parameter.
+DIR_CONSTANTS: dict[str, float] = {"COL": 1301.0, "ROW": 1302.0, "DEPTH": 1303.0}
+PARAM_CONSTANTS: dict[str, float] = {"PARAM_UNIFORM": 1501.0, "PARAM_CHORD": 1502.0,
+                                     "PARAM_CENTRIP": 1503.0}
 
-DEFAULT_VIEW = np.array([[-0.707107, -0.408248, 0.577350, 0.0],
-                         [0.707107, -0.408248, 0.577350, 0.0],
-                         [0.0, 0.816496, 0.577350, 0.0],
-                         [0.0, 0.0, 0.0, 1.0]])
-DEFAULT_PRSP = np.array([[1.0, 0, 0, 0], [0, 1.0, 0, 0], [0, 0, 1.0, -0.35], [0, 0, 0, 1.0]])
+DEFAULT_VIEW = ((-0.707107, -0.408248, 0.577350, 0.0),
+                (0.707107, -0.408248, 0.577350, 0.0),
+                (0.0, 0.816496, 0.577350, 0.0),
+                (0.0, 0.0, 0.0, 1.0))
+DEFAULT_PRSP = ((1.0, 0, 0, 0), (0, 1.0, 0, 0), (0, 0, 1.0, -0.35), (0, 0, 0, 1.0))
 
 
 def freeform_constants() -> dict[str, float]:
-    out: dict[str, float] = {}
-    ff: ModuleType | None
-    try:
-        from . import freeform as ff
-    except ImportError:
-        ff = None
-    for attr, fallback in (("PTYPE_CONSTANTS", _FALLBACK_PTYPES), ("KV_CONSTANTS", _FALLBACK_KV),
-                           ("DIR_CONSTANTS", _FALLBACK_DIR), ("PARAM_CONSTANTS", _FALLBACK_PARAM)):
-        out.update(getattr(ff, attr, None) or fallback)
-    return out
+    return {**PTYPE_CONSTANTS, **KV_CONSTANTS, **DIR_CONSTANTS, **PARAM_CONSTANTS}
 
 
-def axes_object() -> PolyObj:
+def axes_object() -> Any:
     """The three unit axes as polylines."""
+    import numpy as np
+
+    from ..model.geom import PolyObj
     o = np.zeros(3)
     recs = [np.array([o, e]) for e in np.eye(3)]
     return PolyObj.from_records("polylines", recs)
 
 
-def named_matrix(name: str, m: np.ndarray) -> Matrix:
+def named_matrix(name: str, m: Any) -> Any:
+    from ..model.values import Matrix
     mat = Matrix(m)
     mat.name = name
     return mat
@@ -68,9 +66,9 @@ def define_all(st: State) -> None:
         st.define_constant(name, float(v))
     # Predefined variables: settable.
     st.set("resolution", 20.0)
-    st.set("view_mat", named_matrix("VIEW_MAT", DEFAULT_VIEW))
-    st.set("prsp_mat", named_matrix("PRSP_MAT", DEFAULT_PRSP))
-    st.set("axes", axes_object())
+    st.define_lazy("view_mat", lambda: named_matrix("VIEW_MAT", DEFAULT_VIEW))
+    st.define_lazy("prsp_mat", lambda: named_matrix("PRSP_MAT", DEFAULT_PRSP))
+    st.define_lazy("axes", axes_object)
     st.set("poly_approx_opt", 0.0)
     st.set("poly_approx_uv", 0.0)
     st.set("poly_approx_tol", 0.01)

@@ -19,16 +19,8 @@ from ..lang.builtins import ANY, NUM, P, builtin
 from ..lang.errors import IritError
 from ..model.geom import Curve, PolyObj, Surface
 from ..model.values import PTYPES, CtlPt, IritList, Point, Vector, ptype_dim, ptype_rational
-from .constants import GEOM_CONSTANTS, TYPE_CONSTANTS
+from .constants import DIR_CONSTANTS, GEOM_CONSTANTS, KV_CONSTANTS, PARAM_CONSTANTS, PTYPE_CONSTANTS, TYPE_CONSTANTS  # noqa: F401
 
-# IRIT numbers its point types E1=1100, P1=1101, E2=1102, ...
-PTYPE_CONSTANTS: dict[str, float] = {
-    f"{kind}{d}": float(1100 + 2 * (d - 1) + (kind == "P")) for d in range(1, 10) for kind in "EP"}
-KV_CONSTANTS: dict[str, float] = {"KV_OPEN": 1201.0, "KV_FLOAT": 1202.0, "KV_PERIODIC": 1203.0}
-# COL: the u parameter (a column of the mesh runs along v), ROW: the v parameter.
-DIR_CONSTANTS: dict[str, float] = {"COL": 1301.0, "ROW": 1302.0, "DEPTH": 1303.0}
-PARAM_CONSTANTS: dict[str, float] = {"PARAM_UNIFORM": 1501.0, "PARAM_CHORD": 1502.0,
-                                     "PARAM_CENTRIP": 1503.0}
 # BEZIER_TYPE / BSPLINE_TYPE / POWER_TYPE are the interpreter's constants.
 GTYPE_CONSTANTS: dict[str, float] = GEOM_CONSTANTS
 

@@ -70,6 +70,8 @@ def show_help(st, name: str) -> None:
                   'keywords and attributes.\n')
         return
     b = REGISTRY.get(name.lower())
+    if b is not None:
+        b.load()
     if b is None:
         key = name.strip().lower()
         if key in KEYWORD_HELP:

@@ -7,17 +7,17 @@ from typing import Any
 import numpy as np
 
 from ..lang import operators as ops
-from ..lang.builtins import ANY, NUM, P, also_accept, builtin, type_name
+from ..lang.builtins import ANY, NUM, P, builtin, type_name
 from ..lang.errors import IritError
 from ..lang.limits import check_list
 from ..model import transform as tf
 from ..model.geom import Curve, PolyObj, Surface
 from ..model.values import CtlPt, IObj, IritList, Matrix, Plane, Point, Vector, copy_value, walk
 from .files import nonfinite_leaf
+from .setup import also_accept_points_and_vectors
 
 # IRIT takes points and vectors for one another in built-in arguments.
-also_accept(Point, Vector)
-also_accept(Vector, Point)
+also_accept_points_and_vectors()
 
 # -- constructors --------------------------------------------------------------
 

@@ -8,9 +8,21 @@ are never modified in place: algorithms build new arrays, so copying an object
 """
 from __future__ import annotations
 
-from typing import Any, Iterable, Iterator, Self, overload
+from typing import TYPE_CHECKING, Any, Iterable, Iterator, Self, overload
 
-import numpy as np
+if TYPE_CHECKING:
+    import numpy as np
+else:
+    class _LazyNumpy:
+        """numpy, imported on first use: the interpreter starts without it (a session
+        that makes no geometry never needs it)."""
+
+        def __getattr__(self, name: str) -> Any:
+            import numpy
+            globals()["np"] = numpy
+            return getattr(numpy, name)
+
+    np = _LazyNumpy()
 
 # Point types of control points: "E1".."E9" (Euclidean) and "P1".."P9"
 # (projective: the weight first, then the weighted coordinates).

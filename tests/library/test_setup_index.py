@@ -1,0 +1,40 @@
+"""Start-up registers the built-ins from an index and imports their modules on first
+use: no geometry, no numpy, until a script makes some."""
+from __future__ import annotations
+
+import subprocess
+import sys
+
+from irilike.library._index import BUILTINS
+from irilike.library.setup import builtin_index
+
+
+def test_the_index_lists_every_built_in_where_it_is_defined():
+    # regenerate with: python -c "from irilike.library.setup import write_index; write_index()"
+    assert builtin_index() == BUILTINS
+
+
+def _fresh(src: str) -> str:
+    code = ("import sys, io\nfrom irilike.session import Session\n"
+            "s = Session(out=io.StringIO(), err=io.StringIO())\n"
+            f"o = s.run({src!r})\n"
+            "print(o.ok or o.exit_status == 0, 'numpy' in sys.modules, s.state.out.getvalue().strip())\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    return r.stdout.strip()
+
+
+def test_a_session_without_geometry_never_imports_numpy():
+    # numbers, functions, strings: the interpreter alone
+    assert _fresh("a = 1 + 2; f = function(x): return = x * x; b = f(a); s = \"x\" + \"y\"; "
+                  "if (b == 9, exit(0));") == "True False"
+
+
+def test_geometry_imports_what_it_needs_and_the_lazy_variables_are_right():
+    out = _fresh("printf(\"%f\\n\", list(coord(point(0, 0, 0) * view_mat * rotx(0), 0)));")
+    assert out == "True True 0.000000"
+    # a value of a type whose module nobody imported yet (a curve read from a file, say)
+    # still finds its operators: the first miss imports the rest
+    out = _fresh("c = cbezier(list(ctlpt(E2, 0, 0), ctlpt(E2, 1, 1))) * tx(1); "
+                 "printf(\"%f\\n\", list(coord(coord(c, 1), 1)));")
+    assert out == "True True 2.000000"
