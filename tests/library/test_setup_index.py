@@ -38,3 +38,21 @@ def test_geometry_imports_what_it_needs_and_the_lazy_variables_are_right():
     out = _fresh("c = cbezier(list(ctlpt(E2, 0, 0), ctlpt(E2, 1, 1))) * tx(1); "
                  "printf(\"%f\\n\", list(coord(coord(c, 1), 1)));")
     assert out == "True True 2.000000"
+
+
+def test_the_start_up_parse_cache_follows_the_file(tmp_path, monkeypatch):
+    import os
+
+    from irilike.library import setup
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    a = setup._parsed("/x/init.irs", "a = 1;\nb = 2;\n")
+    cached = list((tmp_path / "irilike").glob("init-*.pickle"))
+    assert len(a) == 2 and len(cached) == 1
+    assert len(setup._parsed("/x/init.irs", "a = 1;\nb = 2;\n")) == 2       # from the cache
+    assert len(setup._parsed("/x/init.irs", "a = 1;\n")) == 1               # new text, new parse
+    # a cache file others could have written is not read
+    os.chmod(cached[0], 0o666)
+    with open(cached[0], "wb") as fh:
+        fh.write(b"not a pickle")
+    os.chmod(cached[0], 0o666)
+    assert len(setup._parsed("/x/init.irs", "a = 1;\nb = 2;\n")) == 2
