@@ -40,7 +40,7 @@ from irilike.io.itd_tokens import (
     _word_keys,
 )
 from irilike.lang.errors import IritError
-from irilike.model.geom import Curve, PolyObj, Surface
+from irilike.model.geom import POLYGONS, Curve, PolyObj, Surface
 from irilike.model.recattrs import RecordAttrs
 from irilike.model.values import PTYPES, CtlPt, IObj, IritList, Matrix, Plane, Point, Vector, ptype_width
 
@@ -401,6 +401,12 @@ class _Parser:
                 out[id(stub)] = obj
         if rest:
             out.update(self.batch_polys(rest))
+        for stub in stubs:
+            if stub.kw == "POLYSTRIP":
+                strips = out[id(stub)]
+                if np.any(strips.counts() < 3):
+                    raise self.err(stub.t, "a triangle strip needs at least 3 vertices")
+                out[id(stub)] = _strip_triangles(strips)
         return out
 
     def plain_poly(self, stub: "_PolyStub") -> PolyObj | None:
@@ -847,6 +853,46 @@ def _replace_stubs(v: Any, done: dict[int, PolyObj], in_attrs: bool = True) -> A
             if isinstance(av, IObj):
                 table[key] = (an, _replace_stubs(av, done, in_attrs))
     return v
+
+
+def _strip_triangles(strips: PolyObj) -> PolyObj:
+    """The triangles of triangle strips (records of n vertices: n - 2 triangles).
+
+    Triangle j of a strip is vertices j, j+1, j+2, every other one turned so that
+    all face the way the first does; the edges a strip's triangles share are
+    internal (the strip is one piece of surface).  Attributes of a strip go to each
+    of its triangles; per-vertex data (normals, attributes) to every corner on that
+    vertex.
+    """
+    counts = strips.counts()
+    ntri = counts - 2
+    tri_strip = np.repeat(np.arange(len(counts)), ntri)
+    j = np.arange(int(ntri.sum())) - np.repeat(np.cumsum(ntri) - ntri, ntri)
+    first = strips.offsets[:-1][tri_strip] + j  # corner of vertex j in the strip
+    odd = (j & 1).astype(bool)
+    c = np.stack([first + odd, first + ~odd, first + 2], axis=1)  # corners of the strip
+    last = j == ntri[tri_strip] - 1
+    internal = np.zeros_like(c, dtype=bool)
+    internal[:, 0] = j > 0  # the edge shared with the triangle before
+    internal[odd, 2] = ~last[odd]  # the edge shared with the triangle after
+    internal[~odd, 1] = ~last[~odd]
+    corners = c.reshape(-1)
+    rec_attrs = None
+    if strips.rec_attrs:
+        rec_attrs = {t: dict(strips.rec_attrs[int(r)]) for t, r in enumerate(tri_strip.tolist())
+                     if int(r) in strips.rec_attrs}
+    corner_attrs = None
+    if strips.corner_attrs:
+        keyed = np.isin(corners, np.fromiter(strips.corner_attrs, dtype=np.int64))
+        corner_attrs = {int(k): dict(strips.corner_attrs[int(corners[k])])
+                        for k in np.flatnonzero(keyed)}
+    out = PolyObj(POLYGONS, strips.verts, np.arange(0, 3 * len(c) + 1, 3),
+                  strips.index[corners],
+                  normals=None if strips.normals is None else strips.normals[corners],
+                  internal=internal.reshape(-1), rec_attrs=rec_attrs or None,
+                  corner_attrs=corner_attrs or None)
+    out.name, out.attrs = strips.name, strips.attrs
+    return out
 
 
 def _newell_planes(verts: np.ndarray, counts: np.ndarray) -> np.ndarray:

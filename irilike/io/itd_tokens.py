@@ -22,13 +22,15 @@ from irilike.model.geom import POINTS, POLYGONS, POLYLINES
 OPEN, CLOSE, WORD, NUM, STR = 1, 2, 3, 4, 5
 
 # body keywords of bulk data and of single-bracket values
-_BULK_KW = {"OBJECT", "POLYGON", "POLYLINE", "POINTLIST", "CURVE", "SURFACE"}
+_BULK_KW = {"OBJECT", "POLYGON", "POLYLINE", "POINTLIST", "POLYSTRIP", "CURVE", "SURFACE"}
 _SIMPLE_KW = {"NUMBER", "POINT", "VECTOR", "PLANE", "CTLPT", "MATRIX", "STRING"}
 # objects IRIT writes that irilike does not model yet: skipped with a warning
 _UNSUPPORTED_KW = {"TRIMSRF", "TRIVAR", "MODEL", "MDLTSRF", "MULTIVAR", "TRIANGSRF",
                    "INSTANCE", "VMODEL", "TRISRF", "MULTIVARIATE", "TRIMCRV"}
 _BODY_KW = _BULK_KW | _SIMPLE_KW | _UNSUPPORTED_KW
-_REC_KINDS = {"POLYGON": POLYGONS, "POLYLINE": POLYLINES, "POINTLIST": POINTS}
+# a POLYSTRIP record is a triangle strip: read as its triangles (_strip_triangles)
+_REC_KINDS = {"POLYGON": POLYGONS, "POLYLINE": POLYLINES, "POINTLIST": POINTS,
+              "POLYSTRIP": POLYGONS}
 _HEAD_ATTRS_MAX = 6  # '[name number]' attributes a record head may have in the plain path
 _PLAIN_MIN = 64  # bodies of at least this many tokens try the plain fast path
 
@@ -56,26 +58,30 @@ _KIND_OF_CLASS = np.array([0, OPEN, CLOSE, STR, 0, NUM, NUM], dtype=np.uint8)
 
 def _strings_and_comments(data: bytes, pos: int) -> Iterator[tuple[int, int]]:
     """(start, end) of each string ('"' to the next '"', or to the end of the data when
-    unterminated) and each comment ('#' to the end of its line) from pos on.
+    unterminated) and each comment ('#' to the end of its line, or C's '/* ... */',
+    which IRIT writes after closing brackets) from pos on.
 
-    Two bytes.find scans (memchr speed) instead of a regular expression, which tries
+    bytes.find scans (memchr speed) instead of a regular expression, which tries
     its alternatives at every byte of a large file."""
     n = len(data)
-    q = data.find(b'"', pos)
-    h = data.find(b"#", pos)
-    while q >= 0 or h >= 0:
-        if h < 0 or 0 <= q < h:  # a string comes first
-            e = data.find(b'"', q + 1)
+    marks = [b'"', b"#", b"/*"]
+    nxt = [data.find(m, pos) for m in marks]
+    while True:
+        live = [(p, k) for k, p in enumerate(nxt) if p >= 0]
+        if not live:
+            return
+        s, k = min(live)
+        if k == 0:  # a string
+            e = data.find(b'"', s + 1)
             e = n if e < 0 else e + 1
-            yield q, e
-        else:  # a comment
-            e = data.find(b"\n", h)
+        elif k == 1:  # a comment to the end of the line
+            e = data.find(b"\n", s)
             e = n if e < 0 else e
-            yield h, e
-        if q >= 0 and q < e:
-            q = data.find(b'"', e)
-        if h >= 0 and h < e:
-            h = data.find(b"#", e)
+        else:  # a C comment (unterminated: to the end)
+            e = data.find(b"*/", s + 2)
+            e = n if e < 0 else e + 2
+        yield s, e
+        nxt = [p if p < 0 or p >= e else data.find(m, e) for p, m in zip(nxt, marks)]
 
 
 # ---------------------------------------------------------------------------
@@ -120,14 +126,14 @@ class _Tokens:
         cls = np.frombuffer(clsb, dtype=np.uint8)
         str_ends: list[int] = []
         blanks: list[tuple[int, int]] = []  # strings and comments: no numbers in there
-        if b'"' in body or b"#" in body:
+        if b'"' in body or b"#" in body or b"/*" in body:
             cls = cls.copy()  # writable
             # strings and comments are few: bytes.find jumps between them, the rest
             # stays numpy
             for ms, me in _strings_and_comments(data, base):
                 s, e = ms - base, me - base
                 blanks.append((s, e))
-                if data[ms] == ord("#"):
+                if data[ms] != ord('"'):  # a comment: blanks
                     cls[s:e] = 0
                     continue
                 if e - s < 2 or data[me - 1] != ord('"'):
