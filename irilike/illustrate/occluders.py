@@ -95,7 +95,9 @@ def _closed_mesh(verts: np.ndarray, offsets: np.ndarray, index: np.ndarray) -> b
 
 def _extent(leaf: object) -> np.ndarray | None:
     """(2, 3) bounding box of a leaf's control net or vertices, None for no geometry."""
-    from ..model.geom import PolyObj, Surface
+    from ..model.geom import PolyObj, Surface, TrimSurface
+    if isinstance(leaf, TrimSurface):
+        leaf = leaf.surface
     if isinstance(leaf, Surface):
         from ..geom.nurbs import euclidean_ctlpts, pad3
         p = pad3(euclidean_ctlpts(leaf.ptype, leaf.ctlpts)).reshape(-1, 3)
@@ -112,16 +114,20 @@ def leaf_params(leaf: object, resolution: int, matrix: np.ndarray | None = None,
                 ) -> tuple[np.ndarray, bool, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """``leaf_triangles`` with each triangle's parameter cell (T, 4: u0, u1, v0, v1; NaN
     for polygons), pole marks (T, 2) and the periods of closed directions (T, 2)."""
-    from ..model.geom import POLYGONS, PolyObj, Surface
-    if isinstance(leaf, Surface):
+    from ..model.geom import POLYGONS, PolyObj, Surface, TrimSurface
+    if isinstance(leaf, (Surface, TrimSurface)):
         from ..geom.tessellate import surface_facets
+        from ..geom.trim import trimmed_facets
         facing = None
         if matrix is not None:
             from .facing import view_facing
             facing = lambda p, n: view_facing(p, n, matrix)  # noqa: E731
-        tris, mids, closed, fp = surface_facets(leaf, max(int(resolution), 4),
-                                                flatness if flatness and flatness > 0 else None,
-                                                facing, _CONTOUR_REFINE, params=True)
+        args = (max(int(resolution), 4), flatness if flatness and flatness > 0 else None,
+                facing, _CONTOUR_REFINE)
+        if isinstance(leaf, Surface):
+            tris, mids, closed, fp = surface_facets(leaf, *args, params=True)
+        else:
+            tris, mids, closed, fp = trimmed_facets(leaf, *args)
         return (tris, closed, mids, fp.boxes, fp.free,
                 np.broadcast_to(np.asarray(fp.period, dtype=np.float64), (len(tris), 2)))
     if isinstance(leaf, PolyObj) and leaf.kind == POLYGONS and leaf.n_records:

@@ -14,7 +14,7 @@ from typing import Any, cast
 import numpy as np
 
 from ..lang.errors import IritError
-from ..model.geom import POINTS, POLYGONS, POLYLINES, Curve, PolyObj, Surface
+from ..model.geom import POINTS, POLYGONS, POLYLINES, Curve, PolyObj, Surface, TrimSurface
 from ..model.recattrs import column_or_dicts
 from ..model.values import CtlPt, IritList, Matrix, Point, Vector, ptype_dim, ptype_rational, walk
 from .decorations import anchor_points, object_decorations
@@ -260,6 +260,39 @@ def surface_polylines(srf: Surface, opts: Any, attrs: dict,
             np.concatenate(uv_list) if uv_list else np.zeros((0, 2)))
 
 
+def trimmed_polylines(ts: TrimSurface, opts: Any, attrs: dict,
+                      facing: tuple[np.ndarray, int] | None = None
+                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``surface_polylines`` of a trimmed surface: its surface's isocurves cut to the
+    trimmed region where they meet the trimming loops, and the loops themselves (on
+    the surface, cut at contours as the isocurves are); the control mesh stays whole."""
+    from ..geom import trim
+    srf = ts.surface
+    pts, off, side, uv = surface_polylines(srf, opts, attrs, facing)
+    rings = trim.loop_polygons(ts)
+    x, off, src, made = trim.clip_polylines(np.concatenate([pts, uv], axis=1), off, slice(3, 5),
+                                            rings, side == OFF_SURFACE)
+    x[made, :3] = trim.on_surface(srf, x[made, 3:])
+    parts, offs, sides = [x], [off], [side[src]]
+    if opts.draw_surface and rings:
+        buv, boff = trim.boundary_uv(ts, max(2, int(opts.samples)))
+        bp = trim.on_surface(srf, buv)
+        b = np.concatenate([bp, buv], axis=1)
+        if facing is not None:
+            from .facing import split_at_contour, view_facing
+            matrix, sign = facing
+            f = view_facing(bp, _tess().surface_normals(srf, buv[:, 0], buv[:, 1]) * sign, matrix)
+            b, boff, bside = split_at_contour(b, boff, f)
+        else:
+            bside = np.ones(len(boff) - 1, dtype=np.int8)
+        parts.append(b)
+        offs.append(boff)
+        sides.append(bside)
+    allp, o = _merge_csr(parts, offs)
+    return (np.ascontiguousarray(allp[:, :3]), o, np.concatenate(sides).astype(np.int8),
+            np.ascontiguousarray(allp[:, 3:]))
+
+
 def _cut_at_contour(srf: Surface, grid: tuple[int, int, int], pts: np.ndarray, off: np.ndarray,
                     uv: np.ndarray, matrix: np.ndarray, sign: int
                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -308,8 +341,9 @@ def leaf_polylines(leaf: Any, attrs: dict, opts: Any,
     if isinstance(leaf, Curve):
         p, o = curve_polylines(leaf, opts, attrs)
         return p, o, False, None, None
-    if isinstance(leaf, Surface):
-        p, o, side, uv = surface_polylines(leaf, opts, attrs, facing)
+    if isinstance(leaf, (Surface, TrimSurface)):
+        make = surface_polylines if isinstance(leaf, Surface) else trimmed_polylines
+        p, o, side, uv = make(leaf, opts, attrs, facing)  # type: ignore[arg-type]
         return (p, o, False, side, uv) if facing is not None else (p, o, False, None, None)
     if isinstance(leaf, (Point, Vector)):
         return leaf.xyz[None].copy(), np.array([0, 1], np.int64), True, None, None
@@ -379,7 +413,7 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
     for leaf_no, (leaf, attrs) in enumerate(walk(value)):
         if isinstance(leaf, (Matrix, float, str)) or leaf is None or isinstance(leaf, IritList):
             continue
-        if not isinstance(leaf, (PolyObj, Curve, Surface, Point, Vector, CtlPt)):
+        if not isinstance(leaf, (PolyObj, Curve, Surface, TrimSurface, Point, Vector, CtlPt)):
             continue
         name = getattr(leaf, "name", None)
         style = style_from_attrs(attrs, name)
@@ -387,11 +421,14 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
         style.leaf = leaf_no
         act = getattr(opts, "illustrt_attrs", True)
         # hidden lines ahead: cut isocurves at their contours (see facing.py)
-        style.faced = isinstance(leaf, Surface) and act and "illustrtnoprocess" not in attrs \
+        style.faced = isinstance(leaf, (Surface, TrimSurface)) and act \
+            and "illustrtnoprocess" not in attrs \
             and (style.hidden or opts.hidden) is not None and "fill" not in attrs
         facing = None
         if style.faced:
-            style.closed_surface, sign = _tess().surface_orientation(leaf)
+            base = leaf.surface if isinstance(leaf, TrimSurface) else leaf
+            style.closed_surface, sign = _tess().surface_orientation(base)
+            style.closed_surface &= base is leaf  # a trimmed surface has holes
             facing = (matrix, sign)
         pts, off, is_pts, side, uv = leaf_polylines(leaf, attrs, opts, facing)
         crease = _crease(style, opts) if style.polygonal else None
@@ -458,12 +495,12 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
         if style.shade_bg is not None:
             groups["pre"].insert(0, _shade_copy(leaf, style, styles, vpts, off, matrix, opts))
         anchors = None
-        if isinstance(leaf, (Curve, Surface)):
+        if isinstance(leaf, (Curve, Surface, TrimSurface)):
             # IRIT's waves rise from the drawn lines' points, and from the control points
             # of the IllustrtShadeBG copy, which keeps the attribute
             anchors = pts
             if style.shade_bg is not None:
-                anchors = np.concatenate([anchor_points(leaf), pts])
+                anchors = np.concatenate([anchor_points(getattr(leaf, "surface", leaf)), pts])
         for wp, wo, w in object_decorations(leaf, attrs, name, rng, anchors):
             if len(wp) == 0:
                 continue
@@ -499,7 +536,7 @@ def _smooth_outline(leaf: Any, matrix: np.ndarray) -> tuple[np.ndarray, np.ndarr
 def _wants_silhouette(leaf: Any, style: ObjStyle, opts: Any) -> bool:
     """Silhouettes asked for this leaf (its ``silhouette`` attribute, else -S), and it has one."""
     on = style.silhouette if style.silhouette is not None else getattr(opts, "silhouettes", False)
-    return bool(on) and (isinstance(leaf, Surface) or
+    return bool(on) and (isinstance(leaf, (Surface, TrimSurface)) or
                          (isinstance(leaf, PolyObj) and leaf.kind == POLYGONS))
 
 
@@ -511,6 +548,14 @@ def _silhouette(leaf: Any, matrix: np.ndarray, with_uv: bool = False
     from .silhouette import eye_point, leaf_silhouette, view_direction
     eye = eye_point(matrix)
     vd = view_direction(matrix) if eye is None else None
+    if isinstance(leaf, TrimSurface):  # the surface's, cut to the trimmed region
+        from ..geom import trim
+        from .silhouette import surface_silhouette
+        pts, off = surface_silhouette(leaf.surface, vd, eye, with_uv=True)
+        x, off, _, made = trim.clip_polylines(pts, off, slice(3, 5), trim.loop_polygons(leaf))
+        x[made, :3] = trim.on_surface(leaf.surface, x[made, 3:])
+        return (np.ascontiguousarray(x[:, :3]), off,
+                np.ascontiguousarray(x[:, 3:]) if with_uv else None)
     if with_uv and isinstance(leaf, Surface):
         from .silhouette import surface_silhouette
         pts, off = surface_silhouette(leaf, vd, eye, with_uv=True)
@@ -534,6 +579,10 @@ def _shade_copy(leaf: Any, style: ObjStyle, styles: StyleTable, vpts: np.ndarray
     bg = ObjStyle(name=style.name, width=style.width, gray=g, rgb=rgb, depth_cue=False,
                   attrs={k: v for k, v in style.attrs.items() if k != "illustrtshadebg"})
     bi = styles.add(bg)
+    if isinstance(leaf, TrimSurface):
+        from ..geom.trim import trimmed_facets
+        tris = trimmed_facets(leaf, 24)[0]
+        leaf = PolyObj.from_triangles(tris.reshape(-1, 3), np.arange(3 * len(tris)).reshape(-1, 3))
     if isinstance(leaf, Surface):
         # a freeform's shaded copy: its tessellation, filled
         leaf = _tess().surface_triangles(leaf, 24)

@@ -147,7 +147,7 @@ def _line_normals(ps: PolylineSet, value: Any, matrix: np.ndarray, styles: Style
     the tangents at (u, v), mapped to view space, crossed."""
     from ..geom import nurbs as nb
     from ..geom import tessellate as ts
-    from ..model.geom import Surface
+    from ..model.geom import Surface, TrimSurface
     from ..model.values import walk
     from .view import to_view
     out = np.full((ps.n_points, 3), np.nan)
@@ -157,6 +157,8 @@ def _line_normals(ps: PolylineSet, value: Any, matrix: np.ndarray, styles: Style
     has = np.all(np.isfinite(uv), axis=1)
     wanted = set(np.unique(pt_leaf[has]).tolist())
     for k, (leaf, _) in enumerate(walk(value)):          # one step per leaf with lines
+        if isinstance(leaf, TrimSurface):
+            leaf = leaf.surface
         if k not in wanted or not isinstance(leaf, Surface):
             continue
         sel = np.flatnonzero(has & (pt_leaf == k))

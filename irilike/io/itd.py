@@ -1,6 +1,6 @@
 """IRIT text data files (.itd, .itd.gz): the public reading and writing calls.
 
-Reading (``itd_tokens`` then ``itd_read``) goes in vectorized passes over the
+Reading (``itd_tokens``, ``itd_read`` and ``itd_polys``) goes in vectorized passes over the
 whole text and a small Python walk over the objects; writing (``itd_write``)
 formats every number of a file in one vectorized, exact call.
 """

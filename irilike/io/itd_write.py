@@ -18,7 +18,7 @@ import numpy as np
 
 from irilike.io.itd_numbers import fixed_rows
 from irilike.lang.errors import IritError
-from irilike.model.geom import POINTS, POLYGONS, POLYLINES, Curve, PolyObj, Surface
+from irilike.model.geom import POINTS, POLYGONS, POLYLINES, Curve, PolyObj, Surface, TrimSurface, Trivar
 from irilike.model.recattrs import RecordAttrs
 from irilike.model.values import CtlPt, IObj, IritList, Matrix, Plane, Point, Vector
 
@@ -341,6 +341,10 @@ class _Writer:
             self.curve(v, ind)
         elif isinstance(v, Surface):
             self.surface(v, ind)
+        elif isinstance(v, TrimSurface):
+            self.trimsrf(v, ind)
+        elif isinstance(v, Trivar):
+            self.trivar(v, ind)
         else:
             tn = getattr(v, "TYPE_NAME", type(v).__name__)
             raise IritError(f"cannot write a value of type {tn} to a data file")
@@ -381,6 +385,34 @@ class _Writer:
             self.knots(s.knots_u, s.periodic_u, pre + "    ")
             self.knots(s.knots_v, s.periodic_v, pre + "    ")
         self.rows(s.ctlpts.reshape(-1, s.ctlpts.shape[2]), pre + "    ")
+        self.lit(f"{pre}]\n")
+
+    def trimsrf(self, t: TrimSurface, ind: int) -> None:
+        pre = " " * (4 * ind)
+        self.lit(f"{pre}[TRIMSRF\n")
+        self.surface(t.surface, ind + 1)
+        for loop in t.loops:
+            self.lit(f"{pre}    [TRIMCRV\n")
+            for seg in loop:
+                self.lit(f"{pre}        [TRIMCRVSEG\n")
+                self.curve(seg, ind + 3)
+                self.lit(f"{pre}        ]\n")
+            self.lit(f"{pre}    ]\n")
+        self.lit(f"{pre}]\n")
+
+    def trivar(self, t: Trivar, ind: int) -> None:
+        pre = " " * (4 * ind)
+        sizes = " ".join(map(str, t.size))
+        if t.is_bezier:
+            self.lit(f"{pre}[TRIVAR BEZIER {sizes} {t.ptype}\n")
+        else:
+            if any(k is None for k in t.knots):
+                raise IritError("cannot write a trivariate with knot vectors in some directions only")
+            self.lit(f"{pre}[TRIVAR BSPLINE {sizes} {' '.join(map(str, t.orders))} {t.ptype}\n")
+            for kv, per in zip(t.knots, t.periodic):
+                assert kv is not None
+                self.knots(kv, per, pre + "    ")
+        self.rows(t.ctlpts.reshape(-1, t.ctlpts.shape[3]), pre + "    ")
         self.lit(f"{pre}]\n")
 
     def poly(self, p: PolyObj, ind: int) -> None:

@@ -73,6 +73,7 @@ def nonfinite_leaf(value: Any) -> str | None:
             if leaf - leaf != 0.0:
                 return "number"
             continue
+        leaf = getattr(leaf, "surface", leaf)  # a trimmed surface: its surface's arrays
         for attr in _ARRAYS:
             a = getattr(leaf, attr, None)
             if isinstance(a, np.ndarray) and a.dtype.kind == "f" and not np.isfinite(a).all():

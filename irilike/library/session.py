@@ -248,11 +248,13 @@ def _varlist(st) -> None:
 @builtin("thisobj", P("name", STR), group="misc",
          help="thisobj(\"name\"): the type of the variable called name, as one of the constants "
               "NUMERIC_TYPE, POINT_TYPE, VECTOR_TYPE, PLANE_TYPE, CTLPT_TYPE, MATRIX_TYPE, "
-              "POLY_TYPE, CURVE_TYPE, SURFACE_TYPE, STRING_TYPE, LIST_TYPE or UNDEF_TYPE.")
+              "POLY_TYPE, CURVE_TYPE, SURFACE_TYPE, TRIMSRF_TYPE, TRIVAR_TYPE, STRING_TYPE, "
+              "LIST_TYPE or UNDEF_TYPE.")
 def _thisobj(st, name: str) -> float:
     v = st.get(name)
     t = "undef" if v is None or v is UNDEF else type_name(v)
-    key = {"number": "NUMERIC_TYPE", "poly": "POLY_TYPE"}.get(t, t.upper() + "_TYPE")
+    key = {"number": "NUMERIC_TYPE", "poly": "POLY_TYPE", "trimmed surface": "TRIMSRF_TYPE",
+           "trivariate": "TRIVAR_TYPE"}.get(t, t.upper() + "_TYPE")
     return TYPE_CONSTANTS.get(key, TYPE_CONSTANTS["UNDEF_TYPE"])
 
 

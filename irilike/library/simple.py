@@ -11,7 +11,7 @@ from ..lang.builtins import ANY, NUM, P, builtin, type_name
 from ..lang.errors import IritError
 from ..lang.limits import check_list
 from ..model import transform as tf
-from ..model.geom import Curve, PolyObj, Surface
+from ..model.geom import Curve, PolyObj, Surface, TrimSurface, Trivar
 from ..model.values import CtlPt, IObj, IritList, Matrix, Plane, Point, Vector, copy_value, walk
 from .files import nonfinite_leaf
 from .setup import also_accept_points_and_vectors
@@ -304,7 +304,7 @@ def _mat_power(a: Matrix, n: float) -> Matrix:
 ops.binary("^", Matrix, float, _mat_power)
 
 
-_MOVABLE = (Point, Vector, Plane, CtlPt, Matrix, PolyObj, Curve, Surface)
+_MOVABLE = (Point, Vector, Plane, CtlPt, Matrix, PolyObj, Curve, Surface, TrimSurface, Trivar)
 
 
 def _transform(a: Any, m: Matrix) -> Any:
@@ -326,8 +326,7 @@ def _transform(a: Any, m: Matrix) -> Any:
 
 
 # X * matrix transforms X (matrix * matrix is the product, M1 applied first).
-ops.binary("*", (Point, Vector, Plane, CtlPt, Matrix, PolyObj, Curve, Surface, IritList),
-           Matrix, _transform)
+ops.binary("*", _MOVABLE + (IritList,), Matrix, _transform)
 ops.unary("-", CtlPt, lambda a: CtlPt(a.ptype, -a.coords))
 
 

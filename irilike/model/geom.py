@@ -28,6 +28,9 @@ Surface
     ``orders`` (ku, kv), ``ptype``, ``ctlpts`` (nv, nu, w): row j is
     ctlpts[j], u varying fastest as in IRIT's files; ``knots_u``/``knots_v``
     (None for Bezier), ``periodic_u``/``periodic_v``.
+
+TrimSurface, Trivar
+    A surface with trimming loops in its parameter space; a trivariate volume.
 """
 from __future__ import annotations
 
@@ -193,5 +196,86 @@ class Surface(IObj):
                 and same(other.ctlpts, self.ctlpts) and same(other.knots_u, self.knots_u)
                 and same(other.knots_v, self.knots_v)
                 and (other.periodic_u, other.periodic_v) == (self.periodic_u, self.periodic_v))
+
+    __hash__ = None  # type: ignore[assignment]
+
+
+class TrimSurface(IObj):
+    """A surface trimmed by closed loops in its parameter space.
+
+    ``surface`` is the untrimmed Surface; ``loops`` a list of trimming loops, each a
+    list of curves (segments joined end to end) whose first two coordinates are
+    (u, v) in the surface's domain.  The trimmed surface is what lies inside an odd
+    number of loops (the outer loop and its holes).
+    """
+
+    TYPE_NAME = "trimmed surface"
+    __slots__ = ("surface", "loops")
+
+    def __init__(self, surface: Surface, loops: list[list[Curve]]) -> None:
+        super().__init__()
+        self.surface = surface
+        self.loops = [list(loop) for loop in loops]
+
+    def summary(self) -> str:
+        n = len(self.loops)
+        return f"trimmed {self.surface.summary()}, {n} trimming loop{'s' if n != 1 else ''}"
+
+    def __eq__(self, other: object) -> bool:
+        return (type(other) is TrimSurface and other.surface == self.surface
+                and len(other.loops) == len(self.loops)
+                and all(len(a) == len(b) and all(x == y for x, y in zip(a, b))
+                        for a, b in zip(other.loops, self.loops)))
+
+    __hash__ = None  # type: ignore[assignment]
+
+
+class Trivar(IObj):
+    """A Bezier or B-spline trivariate (a tensor-product volume), possibly rational.
+
+    ``ctlpts`` (nw, nv, nu, w): u varies fastest, then v, then w, as in IRIT's
+    files; ``knots`` holds three knot vectors (all None for a Bezier trivariate)
+    and ``periodic`` three flags.
+    """
+
+    TYPE_NAME = "trivariate"
+    __slots__ = ("orders", "ptype", "ctlpts", "knots", "periodic")
+
+    def __init__(self, orders: tuple[int, int, int], ptype: str, ctlpts: Any,
+                 knots: tuple[Any, Any, Any] | None = None,
+                 periodic: tuple[bool, bool, bool] = (False, False, False)) -> None:
+        super().__init__()
+        self.orders = tuple(int(k) for k in orders)
+        self.ptype = ptype
+        a = np.ascontiguousarray(ctlpts, dtype=np.float64)
+        self.ctlpts = a.reshape(a.shape[0], a.shape[1], a.shape[2], ptype_width(ptype))
+        kv = knots if knots is not None else (None, None, None)
+        self.knots = tuple(None if k is None else np.ascontiguousarray(k, dtype=np.float64).reshape(-1)
+                           for k in kv)
+        self.periodic = tuple(bool(p) for p in periodic)
+
+    @property
+    def is_bezier(self) -> bool:
+        return all(k is None for k in self.knots)
+
+    @property
+    def size(self) -> tuple[int, int, int]:
+        """(nu, nv, nw): control points along u, v and w."""
+        nw, nv, nu, _ = self.ctlpts.shape
+        return nu, nv, nw
+
+    def summary(self) -> str:
+        kind = "Bezier" if self.is_bezier else "B-spline"
+        return (f"{kind} trivariate: orders {'x'.join(map(str, self.orders))}, "
+                f"{'x'.join(map(str, self.size))} control points of type {self.ptype}")
+
+    def __eq__(self, other: object) -> bool:
+        def same(a: Any, b: Any) -> bool:
+            if a is None or b is None:
+                return a is None and b is None
+            return a.shape == b.shape and bool(np.allclose(a, b, atol=1e-10, rtol=0))
+        return (type(other) is Trivar and other.orders == self.orders and other.ptype == self.ptype
+                and same(other.ctlpts, self.ctlpts) and other.periodic == self.periodic
+                and all(same(a, b) for a, b in zip(other.knots, self.knots)))
 
     __hash__ = None  # type: ignore[assignment]

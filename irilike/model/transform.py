@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from .geom import Curve, PolyObj, Surface
+from .geom import Curve, PolyObj, Surface, TrimSurface, Trivar
 from .values import CtlPt, IritList, Matrix, Plane, Point, Vector, make_ptype, ptype_dim, ptype_rational
 
 
@@ -155,6 +155,16 @@ def transform(obj: Any, mat: Matrix | np.ndarray) -> Any:
         srf.ptype, flat = apply_ctlpts(m, obj.ptype, obj.ctlpts.reshape(nv * nu, -1))
         srf.ctlpts = flat.reshape(nv, nu, -1)
         return srf
+    if isinstance(obj, TrimSurface):  # the loops live in parameter space: unmoved
+        ts = obj.copy()
+        ts.surface = transform(obj.surface, m)
+        return ts
+    if isinstance(obj, Trivar):
+        tv = obj.copy()
+        nw, nv, nu, _ = obj.ctlpts.shape
+        tv.ptype, flat = apply_ctlpts(m, obj.ptype, obj.ctlpts.reshape(nw * nv * nu, -1))
+        tv.ctlpts = flat.reshape(nw, nv, nu, -1)
+        return tv
     if isinstance(obj, IritList):
         lst = IritList(transform(v, m) for v in obj.items)
         lst.attrs = dict(obj.attrs)

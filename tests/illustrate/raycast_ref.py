@@ -19,13 +19,14 @@ import embreex  # noqa: F401  (trimesh casts the rays with it: the test extra)
 import numpy as np
 import trimesh
 
+from irilike.geom import nurbs as nb
 from irilike.geom import tessellate as ts
 from irilike.illustrate.occluders import fan_triangles
 from irilike.illustrate.options import IllustrtOptions
 from irilike.illustrate.pipeline import illustrt_stage
 from irilike.illustrate.polylines import FLAG_HIDDEN, FLAG_OFFSURFACE, FLAG_SILHOUETTE
 from irilike.illustrate.view import scene_matrix, to_view
-from irilike.model.geom import POLYGONS, PolyObj, Surface
+from irilike.model.geom import POLYGONS, PolyObj, Surface, TrimSurface
 from irilike.model.values import IritList, walk
 
 DELTA = 2e-3
@@ -53,7 +54,9 @@ def reference_mesh(scene: IritList, m: np.ndarray, samples: int = REF_SAMPLES) -
     """The scene's opaque faces, finely, in view space."""
     tris = []
     for leaf, _ in walk(scene):
-        if isinstance(leaf, Surface):
+        if isinstance(leaf, TrimSurface):
+            t = trimmed_reference(leaf, 4 * samples)
+        elif isinstance(leaf, Surface):
             mesh = ts.surface_triangles(leaf, samples)
             t, _ = fan_triangles(mesh.verts, mesh.offsets, mesh.index)
         elif isinstance(leaf, PolyObj) and leaf.kind == POLYGONS and leaf.n_records:
@@ -63,6 +66,37 @@ def reference_mesh(scene: IritList, m: np.ndarray, samples: int = REF_SAMPLES) -
         tris.append(to_view(m, t.reshape(-1, 3)).reshape(-1, 3, 3))
     all_t = np.concatenate(tris)
     return trimesh.Trimesh(all_t.reshape(-1, 3), np.arange(3 * len(all_t)).reshape(-1, 3), process=False)
+
+
+def _winding(pts: np.ndarray, ring: np.ndarray) -> np.ndarray:
+    """Winding numbers of points about a closed polygon, by summed angles (a way of
+    its own, not the even-odd crossing count the drawing uses)."""
+    out = np.zeros(len(pts), dtype=int)
+    for s in range(0, len(pts), 4096):
+        d = ring[None, :, :] - pts[s:s + 4096, None, :]
+        ang = np.arctan2(d[..., 1], d[..., 0])
+        step = (np.diff(ang, axis=1) + np.pi) % (2 * np.pi) - np.pi
+        out[s:s + 4096] = np.rint(step.sum(axis=1) / (2 * np.pi)).astype(int)
+    return out
+
+
+def trimmed_reference(leaf: TrimSurface, n: int) -> np.ndarray:
+    """(T, 3, 3) triangles of a trimmed surface: an n x n grid of its parameter domain,
+    the cells whose centres the loops wind around an odd number of times."""
+    from irilike.geom.trim import loop_polygons
+    srf = leaf.surface
+    u0, u1, v0, v1 = nb.surface_domain(srf)
+    u, v = np.linspace(u0, u1, n + 1), np.linspace(v0, v1, n + 1)
+    grid = nb.pad3(nb.surface_grid(srf, u, v))            # (n+1, n+1, 3): [v, u]
+    cu, cv = np.meshgrid((u[:-1] + u[1:]) / 2, (v[:-1] + v[1:]) / 2)
+    centre = np.stack([cu.reshape(-1), cv.reshape(-1)], axis=1)
+    wind = np.zeros(len(centre), dtype=int)
+    for ring in loop_polygons(leaf):
+        wind += np.abs(_winding(centre, ring))
+    keep = (wind % 2 == 1).reshape(n, n)
+    j, i = np.nonzero(keep)
+    a, b, c, d = grid[j, i], grid[j, i + 1], grid[j + 1, i + 1], grid[j + 1, i]
+    return np.concatenate([np.stack([a, b, c], 1), np.stack([a, c, d], 1)])
 
 
 def truly_visible(mesh: trimesh.Trimesh, pts: np.ndarray, size: float,

@@ -69,14 +69,14 @@ def test_errors_carry_file_and_line(text, line, what):
 
 def test_unsupported_objects_are_skipped_with_a_warning():
     text = ("[OBJECT A [NUMBER 1]]\n"
-            "[OBJECT T\n  [TRIMSRF [SURFACE BEZIER 2 2 E3 [0 0 0] [1 0 0] [0 1 0] [1 1 0]]]]\n"
-            "[OBJECT L [OBJECT V [TRIVAR BEZIER 2 2 2 E1]] [OBJECT B [NUMBER 2]]]\n")
+            "[OBJECT T\n  [TRISRF BEZIER 2 E3 [0 0 0] [1 0 0] [0 1 0]]]\n"
+            "[OBJECT L [OBJECT V [MULTIVAR BEZIER 1 2 E1 [0] [1]]] [OBJECT B [NUMBER 2]]]\n")
     warns: list[str] = []
     objs = loads_itd(text, "m.itd", warns)
     assert objs[0] == 1.0 and isinstance(objs[1], IritList) and objs[1].items == [2.0]
     assert len(warns) == 2
-    assert warns[0].startswith("m.itd:3: trimsrf") and "not supported yet" in warns[0]
-    assert warns[1].startswith("m.itd:4: trivar")
+    assert warns[0].startswith("m.itd:3: trisrf") and "not supported yet" in warns[0]
+    assert warns[1].startswith("m.itd:4: multivar")
 
 
 def test_comments_names_and_loose_spellings():

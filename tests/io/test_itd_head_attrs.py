@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import irilike.io.itd_read as itd_read
+import irilike.io.itd_polys as itd_read
 from irilike.io.itd import dumps_itd, loads_itd
 from irilike.lang.errors import IritError
 from irilike.model.geom import PolyObj

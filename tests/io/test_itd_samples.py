@@ -97,3 +97,22 @@ def test_wiggle_and_saddle():
     assert sad.is_bezier and sad.orders == (3, 3) and sad.size == (3, 3)
     assert sad.get_attr("rgb") == "55, 255, 255" and sad.get_attr("width") == 0.05
     assert list(sad.ctlpts[1, 0]) == [0.1, -0.2, 0]
+
+
+def test_irit_distribution_data_files_load_and_round_trip():
+    # IRIT's own data/ (fetched IRIT source, outside the repository): IRILIKE_IRIT_DATA
+    where = os.environ.get("IRILIKE_IRIT_DATA")
+    if not where or not os.path.isdir(where):
+        pytest.skip("set IRILIKE_IRIT_DATA to IRIT's data/ directory to run this")
+    files = sorted(p for p in os.listdir(where) if p.endswith(".itd"))
+    assert files
+    for f in files:
+        warns: list[str] = []
+        objs = load_itd(os.path.join(where, f), warns)
+        assert objs, f
+        # only the kinds not modelled yet are skipped, with a warning naming them
+        assert all(any(k in w for k in ("model", "trisrf", "multivar", "instance")) for w in warns), (f, warns)
+        for o in objs:
+            (back,) = loads_itd(dumps_itd(o))
+            if hasattr(o, "__eq__") and not isinstance(o, (IritList, PolyObj)):
+                assert back == o, f

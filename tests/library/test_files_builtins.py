@@ -102,10 +102,10 @@ def test_errors_are_user_errors(interp, tmp_path):
 
 
 def test_unsupported_objects_warn_and_the_rest_loads(interp, tmp_path):
-    (tmp_path / "m.itd").write_text("[OBJECT T\n [TRIMSRF]]\n[OBJECT A [NUMBER 3]]\n")
+    (tmp_path / "m.itd").write_text("[OBJECT T\n [MODEL 1 1]]\n[OBJECT A [NUMBER 3]]\n")
     st = run(interp, 'a = load("m");')
     assert st.get("a") == 3.0
-    assert "m.itd:2: trimsrf objects are not supported yet" in interp.out.getvalue()
+    assert "m.itd:2: model objects are not supported yet" in interp.out.getvalue()
 
 
 def test_paths():
