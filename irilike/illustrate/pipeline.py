@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from ..lang.errors import IritError
+from ..model.values import IritList
 from .halo import HaloStats, halo
 from .options import IllustrtOptions, Irit2psOptions, occluder_resolution
 from .polylines import FLAG_POINT, PolylineSet, concat
@@ -86,6 +87,24 @@ def hidden_lines(ps: PolylineSet, value: Any, matrix: np.ndarray, styles: StyleT
     return hidden_stage(ps, value, matrix, styles, resolution, stats)
 
 
+def _faces_of_trivariates(value: Any) -> Any:
+    """The scene with each trivariate replaced by a list of its boundary surfaces
+    (carrying its name and attributes): drawn, and hiding, as those surfaces."""
+    from ..model.geom import Trivar
+    if isinstance(value, Trivar):
+        from ..geom.trivar import boundary_surfaces
+        out = IritList(boundary_surfaces(value))
+        out.attrs, out.name = dict(value.attrs), value.name
+        return out
+    if isinstance(value, IritList) and any(isinstance(v, (Trivar, IritList)) for v in value.items):
+        items = [_faces_of_trivariates(v) for v in value.items]
+        if any(a is not b for a, b in zip(items, value.items)):
+            out = IritList(items)
+            out.attrs, out.name = value.attrs, value.name
+            return out
+    return value
+
+
 def illustrt_stage(value: Any, opts: IllustrtOptions, default_view: np.ndarray | None = None,
                    report: Report | None = None, hidden: str | None = None,
                    rng: np.random.Generator | None = None) -> Drawing:
@@ -93,6 +112,7 @@ def illustrt_stage(value: Any, opts: IllustrtOptions, default_view: np.ndarray |
     draw list.  ``hidden`` overrides the -H / -h mode of the options."""
     rep = report if report is not None else Report()
     t = time.perf_counter()
+    value = _faces_of_trivariates(value)
     m = scene_matrix(value, default_view, unit=opts.unit_matrix)
     if hidden is not None:
         opts = replace(opts, hidden=hidden)

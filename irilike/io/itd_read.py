@@ -460,7 +460,8 @@ def loads_itd(text: str, source_name: str = "<string>",
 
 
 def load_itd(path: str, warnings: list[str] | None = None) -> list[Any]:
-    """Read a .itd or .itd.gz file (gzip is recognised by its magic bytes)."""
+    """Read a .itd or .itd.gz file (gzip is recognised by its magic bytes), or
+    irilike's binary .ibd (``irilike.io.ibd``)."""
     try:
         with open(path, "rb") as f:
             data = f.read()
@@ -471,4 +472,7 @@ def load_itd(path: str, warnings: list[str] | None = None) -> list[Any]:
             data = gzip.decompress(data)
         except (OSError, EOFError, zlib.error) as e:
             raise IritError(f"{path}: bad gzip data ({e})") from None
+    from irilike.io import ibd
+    if data.startswith(ibd.MAGIC) or ibd.is_binary_name(path):
+        data = ibd.unpack(data, path)
     return read_bytes_itd(data, path, warnings)

@@ -585,10 +585,14 @@ def dumps_bytes_itd(obj: Any, digits: int | None = None) -> bytes:
 
 
 def save_itd(path: str, obj: Any, digits: int | None = None) -> None:
-    """Write one object to ``path`` atomically; a name ending in .gz is gzipped."""
+    """Write one object to ``path`` atomically; a name ending in .gz is gzipped, one
+    ending in .ibd is irilike's binary form (``irilike.io.ibd``)."""
+    from irilike.io import ibd
     from irilike.io.atomic import atomic_write
 
     data = dumps_bytes_itd(obj, digits)
+    if ibd.is_binary_name(path):
+        data = ibd.pack(data)
     if path.lower().endswith(".gz"):
         data = gzip.compress(data, compresslevel=6)
     try:

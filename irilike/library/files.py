@@ -33,7 +33,7 @@ def _kind(path: str) -> str | None:
     if low.endswith(_MESH_EXT):
         return "mesh"
     if low.endswith((".ibd", ".ibd.gz")):
-        raise IritError(f"binary IRIT data files are not supported yet: '{path}'", arg=0)
+        return "itd"  # irilike's binary form of the same (io/ibd.py)
     return None
 
 
@@ -100,8 +100,10 @@ def _set_view(st: Any, value: Any) -> None:
 
 @builtin("save", P("name", STR), P("obj", ANY), group="files",
          help="""save(name, obj): writes obj to a file. An IRIT data file name.itd unless the
-         name ends in .itd, .itd.gz (compressed), or a mesh format .stl, .obj or .ply (triangles
-         of a polygonal object). The file is replaced atomically: readers never see half of it.""")
+         name ends in .itd, .itd.gz (compressed), .ibd (irilike's binary form: the same objects,
+         exact and compressed; IRIT's own .ibd files are memory images irilike does not read), or
+         a mesh format .stl, .obj or .ply (triangles of a polygonal object). The file is replaced
+         atomically: readers never see half of it.""")
 def _save(st: Any, name: str, obj: Any) -> None:
     path = save_path(name)
     check_finite(obj, "save", arg=1)  # IRIT data files have no spelling for inf or NaN
@@ -124,7 +126,8 @@ def _save(st: Any, name: str, obj: Any) -> None:
          tried when the name has none (then .itd.gz). A file holding one object gives that
          object; several objects give a list whose items keep their names. View matrices in
          the file (VIEW_MAT, PRSP_MAT) also set view_mat and prsp_mat. Objects irilike cannot
-         represent yet (trimmed surfaces, trivariates, models) are skipped with a warning.""")
+         represent yet (models, triangular surfaces, multivariates, instances) are skipped with a
+         warning.""")
 def _load(st: Any, name: str) -> Any:
     path = load_path(name, getattr(st, "script_dir", None))
     if _kind(path) == "mesh":

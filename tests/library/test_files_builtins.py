@@ -95,8 +95,8 @@ def test_errors_are_user_errors(interp, tmp_path):
     with pytest.raises(IritError, match=r"bad.itd:2: point: expected 3 numbers"):
         run(interp, 'y = load("bad");')
     assert not interp.state.is_defined("y")
-    with pytest.raises(IritError, match="binary IRIT data files"):
-        run(interp, 'load("a.ibd");')
+    run(interp, 'save("a.ibd", list(1, 2)); z = load("a.ibd");')
+    assert [float(x) for x in interp.state.get("z").items] == [1.0, 2.0]
     with pytest.raises(IritError, match="file name is empty"):
         run(interp, 'save("", 1);')
 
