@@ -133,8 +133,8 @@ _REC_NAMES = ("widenend", "trimstart", "trimend", "hidden", "silhouette", "dashp
 def dumps_objects(objs: list[Any]) -> str:
     """Data-file text of the objects (through irilike.io.itd)."""
     try:
-        from ..io.itd import dumps_itd
+        from ..io.itd import dumps_many_itd
     except ImportError:
         from ..lang.errors import IritError
         raise IritError("writing IRIT data files is not supported yet (irilike.io.itd has no writer)") from None
-    return "".join(dumps_itd(o) for o in objs)
+    return dumps_many_itd(objs)

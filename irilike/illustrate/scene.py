@@ -410,9 +410,18 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
     styles = StyleTable()
     groups: dict[str, list[PolylineSet]] = {"pre": [], "main": [], "waves": [], "post": []}
     counts = {"objects": 0}
+    run: list[tuple[int, PolyObj, dict]] = []   # plain polylines waiting to go as one set
+    cache: dict[Any, int] = {}   # the style index of plain lines' attributes
     for leaf_no, (leaf, attrs) in enumerate(walk(value)):
         if isinstance(leaf, (Matrix, float, str)) or leaf is None or isinstance(leaf, IritList):
             continue
+        if _plain_lines(leaf, attrs, opts):
+            run.append((leaf_no, leaf, attrs))
+            continue
+        if run:
+            groups["main"].append(_lines_of_run(run, matrix, styles, cache))
+            counts["objects"] += len(run)
+            run = []
         if not isinstance(leaf, (PolyObj, Curve, Surface, TrimSurface, Point, Vector, CtlPt)):
             continue
         name = getattr(leaf, "name", None)
@@ -514,9 +523,117 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
                           attrs=wattrs)
             wi = styles.add(ws)
             groups["waves"].append(PolylineSet.from_csr(to_view(matrix, wp), wo, wi, 0))
+    if run:
+        groups["main"].append(_lines_of_run(run, matrix, styles, cache))
+        counts["objects"] += len(run)
     sc = Scene(concat(groups["pre"]), concat(groups["main"]), concat(groups["waves"]), concat(groups["post"]),
                styles=styles, matrix=matrix, counts=counts)
     return sc
+
+
+#: attributes that give a polyline object more than its lines (see build_scene)
+_NOT_PLAIN = ("illustrtnoprocess", "illustrtshadebg", "speedwave", "speed", "heatwave")
+#: record attributes read back from a data file: (key, flag bits or None for a column)
+_REC_FLAGS = (("widenend", None), ("hidden", FLAG_HIDDEN), ("silhouette", FLAG_SILHOUETTE))
+_REC_COLUMNS = ("trimstart", "trimend", "dashphase")
+
+
+def _plain_lines(leaf: Any, attrs: dict, opts: Any) -> bool:
+    """A polyline object that is only its lines (illustrt's own output read back, for
+    one): drawn with others like it as one set (``_lines_of_run``)."""
+    return (isinstance(leaf, PolyObj) and leaf.kind == POLYLINES and not opts.vertex_points
+            and not any(k in attrs for k in _NOT_PLAIN))
+
+
+def _lines_of_run(run: list[tuple[int, PolyObj, dict]], matrix: np.ndarray, styles: StyleTable,
+                  cache: dict[Any, int]) -> PolylineSet:
+    """Consecutive plain polyline objects as one PolylineSet, each record with its
+    object's style (made once for all objects of equal attributes), the record
+    attributes of data files (``_widen_flags``, ``_trim_distances``, ``_dash_phases``)
+    gathered in one pass over all of them: a file of many small objects (IRIT's
+    illustrt writes one per polyline) costs little more than one object."""
+    oi = np.empty(len(run), dtype=np.int32)
+    pts_l, cnt_l = [], []
+    for j, (leaf_no, leaf, attrs) in enumerate(run):
+        name = leaf.name
+        try:
+            key: Any = (name, tuple((k, v[1]) for k, v in attrs.items()))
+            hash(key)
+        except TypeError:
+            key = None
+        got = cache.get(key) if key is not None else None
+        if got is None:
+            style = style_from_attrs(attrs, name)
+            # one style for all objects of equal attributes: lines hide nothing, so
+            # which of those leaves the style names does not matter
+            style.leaf = leaf_no
+            got = styles.add(style)
+            if key is not None:
+                cache[key] = got
+        oi[j] = got
+        pts_l.append(leaf.verts[leaf.index] if len(leaf.index) else np.zeros((0, 3)))
+        cnt_l.append(leaf.offsets)
+    # record counts of all objects at once: their offsets end to end, differences taken
+    # inside each
+    nrec = np.array([len(o) - 1 for o in cnt_l], dtype=np.int64)
+    allo = np.concatenate(cnt_l) if cnt_l else np.zeros(1, np.int64)
+    d = np.diff(allo)
+    starts = np.concatenate([[0], np.cumsum(nrec + 1)])[:-1]
+    keep = np.ones(len(d), dtype=bool)
+    keep[(starts + nrec)[:-1]] = False   # the steps from one object's offsets to the next's
+    counts = d[keep]
+    first_rec = np.concatenate([[0], np.cumsum(nrec)]).astype(np.int64)
+    n = int(first_rec[-1])
+    obj = np.repeat(oi, np.diff(first_rec))
+    off = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+    pts = np.concatenate(pts_l) if pts_l else np.zeros((0, 3))
+    # record attributes: every table's items once, as (record, key, value) columns
+    rr: list[int] = []
+    kk: list[str] = []
+    vv: list[float] = []
+    wanted = {k for k, _ in _REC_FLAGS} | set(_REC_COLUMNS)
+    for j, (_, leaf, _) in enumerate(run):
+        table = leaf.rec_attrs
+        if not table:
+            continue
+        base_r = int(first_rec[j])
+        for key in wanted:
+            r, v = column_or_dicts(table, key)
+            if len(r):
+                rr.extend((r + base_r).tolist())
+                kk.extend([key] * len(r))
+                vv.extend(v.tolist())
+    flags = np.zeros(n, dtype=FLAG_DTYPE)
+    ends = phase = None
+    if rr:
+        r_a = np.asarray(rr, dtype=np.int64)
+        v_a = np.asarray(vv, dtype=np.float64)
+        k_a = np.asarray(kk)
+        ok = (r_a >= 0) & (r_a < n) & np.isfinite(v_a)
+        for key, bit in _REC_FLAGS:
+            sel = ok & (k_a == key)
+            r, bits = r_a[sel], np.trunc(np.clip(v_a[sel], -2.0 ** 62, 2.0 ** 62)).astype(np.int64)
+            if bit is None:
+                f = np.where(bits & 1, FLAG_TRIM_START, 0) | np.where(bits & 2, FLAG_TRIM_END, 0)
+            else:
+                f = np.where(bits != 0, bit, 0)
+            np.bitwise_or.at(flags, r, f.astype(FLAG_DTYPE))
+        for col, key in enumerate(("trimstart", "trimend")):
+            sel = ok & (k_a == key) & (v_a > 0)
+            if sel.any():
+                if ends is None:
+                    ends = np.zeros((n, 2))
+                ends[r_a[sel], col] = v_a[sel]
+        sel = ok & (k_a == "dashphase") & (v_a > 0)
+        if sel.any():
+            phase = np.zeros(n)
+            phase[r_a[sel]] = v_a[sel]
+    ps = PolylineSet.from_csr(to_view(matrix, pts), off, obj, flags)
+    if ends is not None:
+        ps = ps.with_ends(ends)
+    if phase is not None:
+        ps = ps.with_phase(phase)
+    return ps.select(ps.counts() >= 2)
 
 
 def _crease(style: ObjStyle, opts: Any) -> float | None:

@@ -311,8 +311,9 @@ class _PolyDecoder:
             bad = int(rec[np.flatnonzero(tk.kinds[rec + 1] != WORD)[0]])
             raise self.err(bad, f"expected a record keyword, found {self.describe(bad)}")
         want_kw = [s.kw for s in stubs]
-        want_key = np.array([_key(w) for w in want_kw], dtype=np.uint64)[rec_body]
-        want_len = np.array([len(w) for w in want_kw], dtype=np.int64)[rec_body]
+        kw_keys = {w: (_key(w), len(w)) for w in set(want_kw)}
+        want_key = np.array([kw_keys[w][0] for w in want_kw], dtype=np.uint64)[rec_body]
+        want_len = np.array([kw_keys[w][1] for w in want_kw], dtype=np.int64)[rec_body]
         rkeys = _word_keys(tk, rec + 1)
         wrong = (rkeys != want_key) | (tk.ends[rec + 1] - tk.starts[rec + 1] != want_len)
         if np.any(wrong):
@@ -460,43 +461,71 @@ class _PolyDecoder:
         r_hi = np.searchsorted(rec, b_end)
         out: dict[int, PolyObj] = {}
         newell = None
-        for i, stub in enumerate(stubs):
-            ra, rb = int(r_lo[i]), int(r_hi[i])
-            va, vb = int(offsets[ra]), int(offsets[rb])
-            v = verts[va:vb]
-            cnt = counts[ra:rb]
+        # per object, from running counts: whether any / all of its records have a plane,
+        # its vertices a normal, any edge is internal (no per-object array passes)
+        va_all, vb_all = offsets[r_lo], offsets[r_hi]
+        n_rec, n_vert = r_hi - r_lo, vb_all - va_all
+
+        def counted(flags: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+            cs = np.concatenate([[0], np.cumsum(flags, dtype=np.int64)])
+            return cs[hi] - cs[lo]
+
+        planes_n = counted(has_plane, r_lo, r_hi)
+        normals_n = counted(has_normal, va_all, vb_all)
+        internal_n = counted(internal, va_all, vb_all)
+        # the attribute tables of each object: the keys grouped by object once
+        ra_of = _group_keys(rec_attrs, r_lo, r_hi)
+        ca_of = _group_keys(corner_attrs, va_all, vb_all)
+        kinds = {w: _REC_KINDS[w] for w in kw_keys}
+        rows = zip(stubs, r_lo.tolist(), r_hi.tolist(), va_all.tolist(), vb_all.tolist(),
+                   planes_n.tolist(), n_rec.tolist(), normals_n.tolist(), n_vert.tolist(),
+                   internal_n.tolist())
+        for i, (stub, ra, rb, va, vb, npl, nr, nnm, nv, nin) in enumerate(rows):
             pl = None
-            hp = has_plane[ra:rb]
-            if hp.any():
+            if npl:
                 pl = planes[ra:rb]
-                if not hp.all():  # some polygons lack a plane: compute theirs
+                if npl < nr:  # some polygons lack a plane: compute theirs
                     if newell is None:
                         newell = _newell_planes(verts, counts)
-                    pl = np.where(hp[:, None], pl, newell[ra:rb])
+                    pl = np.where(has_plane[ra:rb, None], pl, newell[ra:rb])
             nm = None
-            hn = has_normal[va:vb]
-            if hn.any():
+            if nnm:
                 nm = normals[va:vb]
-                if not hn.all():  # some vertices lack a normal: use their polygon's
+                if nnm < nv:  # some vertices lack a normal: use their polygon's
                     if pl is None:
                         if newell is None:
                             newell = _newell_planes(verts, counts)
                         src = newell[ra:rb]
                     else:
                         src = pl
-                    nm = np.where(hn[:, None], nm, np.repeat(src[:, :3], cnt, axis=0))
-            it = internal[va:vb]
-            ra_d = {r - ra: v_ for r, v_ in rec_attrs.items() if ra <= r < rb} if rec_attrs else {}
-            ca_d = ({c - va: v_ for c, v_ in corner_attrs.items() if va <= c < vb}
-                    if corner_attrs else {})
-            obj = PolyObj(_REC_KINDS[stub.kw], v, offsets[ra:rb + 1] - va,
-                          np.arange(vb - va, dtype=np.int64), planes=pl, normals=nm,
-                          internal=it if it.any() else None,
-                          rec_attrs=ra_d or None, corner_attrs=ca_d or None)
+                    nm = np.where(has_normal[va:vb, None], nm, np.repeat(src[:, :3], counts[ra:rb], axis=0))
+            obj = PolyObj.from_arrays(kinds[stub.kw], verts[va:vb], offsets[ra:rb + 1] - va,
+                                      np.arange(nv, dtype=np.int64), planes=pl, normals=nm,
+                                      internal=internal[va:vb] if nin else None,
+                                      rec_attrs=ra_of.get(i), corner_attrs=ca_of.get(i))
             obj.name = stub.name
             obj.attrs = stub.attrs
             out[id(stub)] = obj
         return out
+
+
+def _group_keys(table: dict[int, Any], lo: np.ndarray, hi: np.ndarray) -> dict[int, dict[int, Any]]:
+    """{object: {key - lo[object]: value}} for the keys of ``table`` that fall in the
+    objects' ranges [lo, hi) (ranges in order, not overlapping): one pass over the keys,
+    not one over all keys per object."""
+    if not table:
+        return {}
+    keys = np.fromiter(table, dtype=np.int64, count=len(table))
+    obj = np.searchsorted(lo, keys, side="right") - 1
+    ok = (obj >= 0) & (keys < hi[np.maximum(obj, 0)])
+    out: dict[int, dict[int, Any]] = {}
+    lo_l = lo.tolist()
+    for key, o in zip(keys[ok].tolist(), obj[ok].tolist()):
+        d = out.get(o)
+        if d is None:
+            d = out[o] = {}
+        d[key - lo_l[o]] = table[key]
+    return out
 
 
 class _PolyStub(IObj):

@@ -23,7 +23,9 @@ from irilike.io.itd_tokens import (
     OPEN,
     STR,
     WORD,
+    _key,
     _Tokens,
+    _word_keys,
 )
 from irilike.lang.errors import IritError
 from irilike.model.geom import Curve, PolyObj, Surface, TrimSurface, Trivar
@@ -38,6 +40,12 @@ class _Skip:
 
 
 _SKIP = _Skip()
+# the plain-object path (simple_objects): files with at least this many top-level objects,
+# heads of up to _HEAD_STEPS - 2 attributes
+_SIMPLE_MIN = 64
+_HEAD_STEPS = 12
+_K_OBJECT = _key("OBJECT")
+_REC_NAMES = tuple(_REC_KINDS)
 # freeform body keywords and the parser method of each
 _FREEFORM = {"CURVE": "parse_curve", "SURFACE": "parse_surface", "TRIMSRF": "parse_trimsrf",
              "TRIVAR": "parse_trivar"}
@@ -64,7 +72,13 @@ class _Parser(_PolyDecoder):
         tk = self.tk
         out: list[Any] = []
         t, T = 0, len(tk.kinds)
+        simple = self.simple_objects()
         while t < T:
+            v = simple.get(t)
+            if v is not None:
+                out.append(v)
+                t = int(tk.match[t]) + 1
+                continue
             if tk.kinds[t] != OPEN or tk.word(t + 1) != "OBJECT":
                 raise self.err(t, f"expected '[OBJECT', found {self.describe(t)}")
             v = self.parse_object(t)
@@ -81,6 +95,102 @@ class _Parser(_PolyDecoder):
             done.update(self.build_polys(batch))
         if done:
             out = [_replace_stubs(v, done, self.obj_attrs) for v in out]
+        return out
+
+    def simple_objects(self) -> dict[int, "_PolyStub"]:
+        """The top-level objects of the plain shape '[OBJECT [name value]... NAME [KW ...]...]'
+        (KW a polygonal record), read together: their heads a few array steps over all of
+        them, their bodies as stubs for the batch.  {first token: stub}; the other objects
+        (lists, freeforms, other heads) are left to parse_object.  A file of many small
+        objects (IRIT's illustrt writes one per polyline) costs little more than one."""
+        tk = self.tk
+        k = tk.kinds
+        T = len(k)
+        tops = np.flatnonzero((k == OPEN) & (tk.depth == 1))
+        if len(tops) < _SIMPLE_MIN or T == 0:
+            return {}
+        last = T - 1
+        ok = (k[np.minimum(tops + 1, last)] == WORD) & (_word_keys(tk, np.minimum(tops + 1, last)) == _K_OBJECT) \
+            & (tk.ends[tops + 1] - tk.starts[tops + 1] == 6)
+        tops = tops[ok]
+        ends = tk.match[tops].astype(np.int64)
+        p = tops + 2
+        state = np.zeros(len(tops), dtype=np.int8)        # 0 head, 1 body found, -1 not plain
+        name_tok = np.full(len(tops), -1, dtype=np.int64)
+        kw_of = np.full(len(tops), -1, dtype=np.int8)
+        a_obj, a_tok = [], []
+        rec_keys = [(_key(w), len(w)) for w in _REC_NAMES]
+        for _ in range(_HEAD_STEPS):
+            live = np.flatnonzero(state == 0)
+            if not len(live):
+                break
+            pp = p[live]
+            inside = pp < ends[live]
+            q = np.minimum(pp, last)
+            q1 = np.minimum(pp + 1, last)
+            kk = k[q]
+            opened = inside & (kk == OPEN) & (k[q1] == WORD)
+            key1 = np.where(opened, _word_keys(tk, q1), np.uint64(0))
+            len1 = tk.ends[q1] - tk.starts[q1]
+            rec = np.full(len(live), -1, dtype=np.int8)
+            for r, (key, n) in enumerate(rec_keys):
+                rec[opened & (key1 == key) & (len1 == n)] = r
+            body = (rec >= 0) & (name_tok[live] >= 0)
+            # attributes come before the name (after it, a bracket is the body or not plain)
+            value_kind = k[np.minimum(pp + 2, last)]
+            attr = opened & (rec < 0) & (name_tok[live] < 0) & (tk.match[q] == pp + 3) \
+                & ((value_kind == NUM) | (value_kind == STR) | (value_kind == WORD))
+            named = inside & ((kk == WORD) | (kk == STR)) & (name_tok[live] < 0)
+            state[live[body]] = 1
+            kw_of[live[body]] = rec[body]
+            a_obj.append(live[attr])
+            a_tok.append(pp[attr])
+            name_tok[live[named]] = pp[named]
+            state[live[~(body | attr | named)]] = -1
+            p[live[attr]] += 4
+            p[live[named]] += 1
+        good = np.flatnonzero(state == 1)
+        if not len(good):
+            return {}
+        ao = np.concatenate(a_obj) if a_obj else np.zeros(0, np.int64)
+        at = np.concatenate(a_tok) if a_tok else np.zeros(0, np.int64)
+        keep = state[ao] == 1
+        ao, at = ao[keep], at[keep]
+        order = np.lexsort((at, ao))                       # each object's attributes in order
+        ao, at = ao[order], at[order]
+        # attribute names: one text per distinct spelling; values by kind
+        nk = _word_keys(tk, at + 1)
+        texts: dict[tuple[int, int], str] = {}
+        names = []
+        for key, n, t1 in zip(nk.tolist(), (tk.ends[at + 1] - tk.starts[at + 1]).tolist(), (at + 1).tolist()):
+            s = texts.get((key, n))
+            if s is None or n > 8:
+                s = texts[(key, n)] = tk.text(t1)
+            names.append(s)
+        vk = k[at + 2]
+        nums = tk.nums[tk.numidx[at + 2]].tolist()
+        values: list[Any] = [x if kind == NUM else (tk.text(t2)[1:-1] if kind == STR else tk.text(t2))
+                             for x, kind, t2 in zip(nums, vk.tolist(), (at + 2).tolist())]
+        first_attr = np.searchsorted(ao, good)
+        last_attr = np.searchsorted(ao, good, side="right")
+        out: dict[int, _PolyStub] = {}
+        kws = _REC_NAMES
+        for i, a0, a1 in zip(good.tolist(), first_attr.tolist(), last_attr.tolist()):
+            stub = _PolyStub(int(p[i]), int(ends[i]), kws[kw_of[i]])
+            nt = int(name_tok[i])
+            nm = tk.text(nt)
+            if k[nt] == STR:
+                nm = nm.strip('"')
+            stub.name = None if nm.upper() == "NONE" else nm
+            if a1 > a0:
+                d = stub.attrs
+                for j in range(a0, a1):
+                    an = names[j]
+                    low = an.lower()
+                    old = d.get(low)
+                    d[low] = (old[0] if old else an, values[j])
+            self.polys.append(stub)
+            out[int(tops[i])] = stub
         return out
 
     def describe(self, t: int) -> str:

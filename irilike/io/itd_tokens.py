@@ -33,7 +33,7 @@ _BODY_KW = _BULK_KW | _SIMPLE_KW | _UNSUPPORTED_KW
 _REC_KINDS = {"POLYGON": POLYGONS, "POLYLINE": POLYLINES, "POINTLIST": POINTS,
               "POLYSTRIP": POLYGONS}
 _HEAD_ATTRS_MAX = 6  # '[name number]' attributes a record head may have in the plain path
-_PLAIN_MIN = 64  # bodies of at least this many tokens try the plain fast path
+_PLAIN_MIN = 5000  # bodies of at least this many tokens try the plain path alone (smaller: the batch)
 
 # byte classes: 0 space, 1 '[', 2 ']', 3 string start, 4 string body (set later),
 # 5 a character numbers use, 6 any other character

@@ -579,6 +579,19 @@ def dumps_itd(obj: Any, digits: int | None = None) -> str:
     return w.finish()
 
 
+def dumps_many_itd(objs: list[Any], digits: int | None = None) -> str:
+    """The data-file text of several objects, one after another: ``dumps_itd`` of each,
+    joined, with every number of them formatted in one pass (many small objects, as
+    illustrt writes, cost little more than one big one)."""
+    w = _Writer(digits)
+    try:
+        for obj in objs:
+            w.obj(obj, 0)
+    except RecursionError:
+        raise IritError("cannot write: objects nested too deeply") from None
+    return w.finish()
+
+
 def dumps_bytes_itd(obj: Any, digits: int | None = None) -> bytes:
     """Like dumps_itd, as UTF-8 bytes."""
     return dumps_itd(obj, digits).encode("utf-8")

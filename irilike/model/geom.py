@@ -77,6 +77,20 @@ class PolyObj(IObj):
         self.corner_attrs = corner_attrs
 
     @classmethod
+    def from_arrays(cls, kind: str, verts: np.ndarray, offsets: np.ndarray, index: np.ndarray, *,
+                    planes: np.ndarray | None = None, normals: np.ndarray | None = None,
+                    internal: np.ndarray | None = None, rec_attrs: Mapping | None = None,
+                    corner_attrs: dict | None = None) -> "PolyObj":
+        """Like the constructor, for arrays already of the right types and shapes (a
+        reader making many objects from slices of its arrays: no conversions)."""
+        obj = cls.__new__(cls)
+        obj.attrs, obj.name = {}, None
+        obj.kind, obj.verts, obj.offsets, obj.index = kind, verts, offsets, index
+        obj.planes, obj.normals, obj.internal, obj.source = planes, normals, internal, None
+        obj.rec_attrs, obj.corner_attrs = rec_attrs, corner_attrs
+        return obj
+
+    @classmethod
     def from_records(cls, kind: str, records: list[Any], **kw: Any) -> "PolyObj":
         """Build from a list of (n_i, 3) vertex arrays, one per record (no sharing)."""
         recs = [np.asarray(r, dtype=np.float64).reshape(-1, 3) for r in records]

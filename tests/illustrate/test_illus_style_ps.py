@@ -83,7 +83,9 @@ def test_widen_marks_trimmed_ends_wider():
 
 def _poly(pts):
     from irilike.model.geom import PolyObj
-    return PolyObj("polylines", pts, [0, len(pts)], np.arange(len(pts)))
+    p = PolyObj("polylines", pts, [0, len(pts)], np.arange(len(pts)))
+    p.name = f"L{id(p)}"  # (objects of equal names and attributes share a style)
+    return p
 
 
 def test_dash_is_validated_and_written_from_numbers():

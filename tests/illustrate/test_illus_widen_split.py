@@ -20,7 +20,9 @@ from irilike.model.values import IritList
 
 def _poly(pts) -> PolyObj:
     pts = np.asarray(pts, dtype=np.float64)
-    return PolyObj("polylines", pts, [0, len(pts)], np.arange(len(pts)))
+    p = PolyObj("polylines", pts, [0, len(pts)], np.arange(len(pts)))
+    p.name = f"L{id(p)}"  # (objects of equal names and attributes share a style)
+    return p
 
 
 def _scene(z_far: float = 0.0) -> IritList:
