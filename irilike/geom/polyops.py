@@ -136,7 +136,7 @@ def compute_planes(obj: PolyObj) -> np.ndarray:
     if big > 0 and math.isfinite(big) and not 1e-100 < big < 1e100:
         exp = math.frexp(big)[1]
         scaled = obj.copy()
-        scaled.verts = obj.verts * 2.0 ** -exp
+        scaled.verts = np.ldexp(obj.verts, -exp)  # (2.0 ** 1063 itself would overflow)
         nv = newell_vectors(scaled)
         centroids = np.ldexp(polygon_centroids(scaled), exp)
     else:
