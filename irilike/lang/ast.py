@@ -64,3 +64,4 @@ class FuncDef(Node):
     params: list[str]
     locals: list[str]
     body: list[Node] = field(default_factory=list)
+    source: str = ""   # the definition's own text, from 'function' to the end of its body

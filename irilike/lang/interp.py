@@ -13,11 +13,12 @@ import os
 import sys
 from typing import Any, Callable
 
-from . import ast
+from . import ast, progress
 from . import operators as ops
 from .builtins import REGISTRY, Builtin, type_name
 from .errors import ExitRequest, Interrupt, IritError, Source, Span
-from .parser import parse
+from .journal import Journal
+from .parser import parse_program
 from .state import State
 
 Code = Callable[[list], Any]
@@ -32,10 +33,10 @@ class UserFunction:
     """A function or procedure defined in the language."""
 
     TYPE_NAME = "function"
-    __slots__ = ("name", "nparams", "nslots", "body", "ret_slot", "is_procedure", "span")
+    __slots__ = ("name", "nparams", "nslots", "body", "ret_slot", "is_procedure", "span", "source")
 
     def __init__(self, name: str, nparams: int, nslots: int, body: Code, ret_slot: int,
-                 is_procedure: bool, span: Span):
+                 is_procedure: bool, span: Span, source: str = ""):
         self.name = name
         self.nparams = nparams
         self.nslots = nslots
@@ -43,6 +44,7 @@ class UserFunction:
         self.ret_slot = ret_slot
         self.is_procedure = is_procedure
         self.span = span
+        self.source = source  # its definition's text ("function(n): ..."), as written
 
     def summary(self) -> str:
         kind = "procedure" if self.is_procedure else "function"
@@ -171,7 +173,8 @@ class Compiler:
             return set_local
         cell = self.st.cell(name)
         if cell.const:
-            raise IritError(f"'{name}' is a constant and cannot be assigned", span)
+            raise IritError(f"'{name}' is a constant and cannot be assigned: pick another name "
+                            f"(help(\"{name}\") says what it is)", span)
 
         def set_global(f: list) -> Any:
             v = rhs(f)
@@ -368,6 +371,7 @@ class Compiler:
         nparams = len(node.params)
         is_proc = node.is_procedure
         span = node.span
+        source = node.source
 
         def body(f: list) -> Any:
             for c in body_items:
@@ -375,7 +379,7 @@ class Compiler:
             return f[ret_slot]
 
         def make(f: list) -> UserFunction:
-            return UserFunction("<anonymous>", nparams, nslots, body, ret_slot, is_proc, span)
+            return UserFunction("<anonymous>", nparams, nslots, body, ret_slot, is_proc, span, source)
         return make
 
     # calls ------------------------------------------------------------------
@@ -383,6 +387,8 @@ class Compiler:
         low = node.name.lower()
         if low in _CONTROL or low == "free":
             return getattr(self, "control_" + low)(node)
+        if low == "undo":  # code that undoes needs the journal (a script has none by default)
+            self.interp.enable_journal()
         name, span = node.name, node.span
         args = [self.compile(a) for a in node.args]
         arg_spans = [a.span for a in node.args]
@@ -591,6 +597,7 @@ class Interpreter:
         self.state = state if state is not None else State()
         self.state.hooks["interp"] = self
         self.depth = 0
+        self.running = 0   # run_text calls in progress (an include runs inside a statement)
         self.echo = True
         self.irit_echo = False
         if undefined is not None:
@@ -625,25 +632,36 @@ class Interpreter:
         return r
 
     def unknown_function_message(self, name: str) -> str:
-        known = self.state.hooks.get("is_irit_function")
+        hooks = self.state.hooks
+        known = hooks.get("is_irit_function")
         if known is not None and known(name):
             return f"'{name}' is an IRIT function irilike does not support yet"
-        return f"undefined function '{name}'"
+        value = self.state.get(name)
+        if value is not None:
+            return f"'{name}' is a variable (a {type_name(value)}), not a function"
+        return self._suggested(f"undefined function '{name}'", name, "function")
 
     def unknown_variable_message(self, name: str) -> str:
         known = self.state.hooks.get("is_irit_constant")
         if known is not None and known(name):
             return f"'{name}' is an IRIT constant irilike does not support yet"
-        return f"undefined variable '{name}'"
+        return self._suggested(f"undefined variable '{name}'", name, "variable")
+
+    def _suggested(self, message: str, name: str, kind: str) -> str:
+        """The message with the library's 'did you mean' (hook "suggest"), if it has one."""
+        hint = self.state.hooks.get("suggest")
+        extra = hint(self.state, name, kind) if hint is not None else None
+        return f"{message} ({extra})" if extra else message
 
     # running ------------------------------------------------------------------
     def compile_program(self, text: str, name: str, first_line: int = 1
-                        ) -> list[tuple[ast.Node, Code]]:
+                        ) -> list[tuple[ast.Node, Code, str]]:
+        """Each statement of ``text``: its node, its compiled code and its own text."""
         src = Source(name, text, first_line)
         try:
-            stmts = parse(src)
+            stmts, texts = parse_program(src)
             comp = Compiler(self)
-            return [(s, comp.compile(s)) for s in stmts]
+            return [(s, comp.compile(s), t) for s, t in zip(stmts, texts)]
         except RecursionError:
             # The parser and compiler recurse once per nesting level of the source.
             raise IritError("the source is nested too deeply (too many parentheses, operators "
@@ -655,17 +673,42 @@ class Interpreter:
         raises IritError on the first error."""
         echo = self.echo if echo is None else echo
         result = None
-        for node, code in self.compile_program(text, name, first_line):
-            try:
-                result = code([])
-            except RecursionError:
-                raise IritError("recursion too deep", node.span) from None
-            except (Interrupt, KeyboardInterrupt) as e:
-                raise _stopped(e, node.span) from None
-            if echo and not isinstance(node, ast.Assign) and result is not None \
-                    and result is not _UNDEF_REF[0] and not _is_silent(node):
-                self.echo_value(node, result)
+        program = self.compile_program(text, name, first_line)
+        # the journal (undo, the log) sees the session's own statements: an included
+        # file or a loaded workspace is part of the statement that ran it
+        journal = self.state.journal if not self.running else None
+        # the whole input is one task: long work inside it shows as a progress line
+        busy = progress.task("running") if not self.running else progress.QUIET
+        self.running += 1
+        try:
+            busy.__enter__()
+            for node, code, stmt in program:
+                before = journal.begin() if journal is not None else None
+                ok = False
+                try:
+                    result = code([])
+                    ok = True
+                except RecursionError:
+                    raise IritError("recursion too deep", node.span) from None
+                except (Interrupt, KeyboardInterrupt) as e:
+                    raise _stopped(e, node.span) from None
+                finally:
+                    if journal is not None:
+                        journal.end(before or [], stmt, node.span.where(), ok)
+                if echo and not isinstance(node, ast.Assign) and result is not None \
+                        and result is not _UNDEF_REF[0] and not _is_silent(node):
+                    self.echo_value(node, result)
+        finally:
+            self.running -= 1
+            busy.__exit__(None, None, None)
         return result
+
+    def enable_journal(self) -> Journal:
+        """Keep undo steps from now on (the shell, the notebook, a script calling undo)."""
+        st = self.state
+        if st.journal is None:
+            st.journal = Journal(st)
+        return st.journal
 
     def echo_value(self, node: ast.Node, value: Any) -> None:
         hook = self.state.hooks.get("echo")

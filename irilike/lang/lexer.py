@@ -29,6 +29,8 @@ class Token:
     kind: str
     value: float | str | None  # float for NUM, str for IDENT, OP and STR, None for EOF
     span: Span
+    pos: int = 0   # where the token starts and ends in the source text (offsets), so the
+    end: int = 0   # parser can hand out a statement's or a function's own text
 
     @property
     def text(self) -> str:
@@ -79,7 +81,7 @@ def tokenize(src: Source) -> list[Token]:
             value = float(m.group())
             if value - value != 0.0:  # 1e999 would smuggle infinity into the session
                 raise IritError(f"number {m.group()} is too large", span, kind="syntax error")
-            toks.append(Token(NUM, value, span))
+            toks.append(Token(NUM, value, span, pos, m.end()))
             pos = m.end()
         elif kind == "ident":
             word = m.group()
@@ -98,10 +100,10 @@ def tokenize(src: Source) -> list[Token]:
                         line_start = m.end() + skipped.rindex("\n") + 1
                     pos = close + 1
                     continue
-            toks.append(Token(IDENT, word, span))
+            toks.append(Token(IDENT, word, span, pos, m.end()))
             pos = m.end()
         elif kind == "op":
-            toks.append(Token(OP, m.group(), span))
+            toks.append(Token(OP, m.group(), span, pos, m.end()))
             pos = m.end()
         else:  # string literal: scan for the closing quote, honouring backslashes
             i = pos + 1
@@ -126,7 +128,7 @@ def tokenize(src: Source) -> list[Token]:
                     line_start = i + 1
                 out.append(c)
                 i += 1
-            toks.append(Token(STR, "".join(out), span))
+            toks.append(Token(STR, "".join(out), span, pos, i))
             pos = i
-    toks.append(Token(EOF, None, Span(src, line, pos - line_start + 1)))
+    toks.append(Token(EOF, None, Span(src, line, pos - line_start + 1), pos, pos))
     return toks

@@ -15,8 +15,11 @@ _COMPARE = ("==", "!=", "<", ">", "<=", ">=")
 
 class Parser:
     def __init__(self, src: Source):
+        self.text = src.text
         self.toks = tokenize(src)
         self.i = 0
+        # (start, end) offsets of each statement's text, ';' included (undo and the log show it)
+        self.bounds: list[tuple[int, int]] = []
 
     # helpers --------------------------------------------------------------
     def peek(self) -> Token:
@@ -44,12 +47,14 @@ class Parser:
             if self.at_op(";"):
                 self.next()
                 continue
+            first = self.peek()
             stmts.append(self.sequence())
             t = self.peek()
             if t.kind == EOF:
                 raise IritError("expected ';' at the end of the statement", t.span,
                                 kind="syntax error")
-            self.expect_op(";", "at the end of the statement")
+            end = self.expect_op(";", "at the end of the statement")
+            self.bounds.append((first.pos, end.end))
         return stmts
 
     def sequence(self) -> ast.Node:
@@ -167,12 +172,48 @@ class Parser:
         while k < len(items) - 1 and isinstance(item := items[k], ast.Name):
             locals_.append(item.name)
             k += 1
-        return ast.FuncDef(kw.span, is_procedure, params, locals_, items[k:])
+        # its own text, kept with the function (a saved workspace writes it back)
+        source = self.text[kw.pos:self.toks[self.i - 1].end]
+        return ast.FuncDef(kw.span, is_procedure, params, locals_, items[k:], source)
 
 
 def parse(src: Source) -> list[ast.Node]:
     """Parse a whole program into a list of statements."""
     return Parser(src).program()
+
+
+def parse_program(src: Source) -> tuple[list[ast.Node], list[str]]:
+    """The statements of a program and the text of each (from its first token to its ';')."""
+    p = Parser(src)
+    stmts = p.program()
+    return stmts, [src.text[a:b] for a, b in p.bounds]
+
+
+def needs_more(text: str) -> bool:
+    """Whether more lines could still make ``text`` a program: the parser ran into the end
+    of the text (``a = (1 +``, ``f = function(x):``, an open string or COMMENT block).
+    False when it parses, and when it fails before its end (``a = (1 + * 2;``, ``b = (2 +
+    ;``): no line after that can mend it, so it should run now and have its error
+    reported rather than wait."""
+    src = Source("<input>", text)
+    try:
+        p = Parser(src)
+    except IritError as e:
+        return e.message.startswith("unterminated")
+    eof = p.toks[-1]
+    try:
+        stmts = p.program()
+    except IritError as e:
+        return e.span is eof.span
+    except RecursionError:  # nested too deeply to parse: it never will
+        return False
+    return not stmts
+
+
+def ready_to_run(text: str) -> bool:
+    """Whether Enter (or the end of a line from a pipe) should run ``text`` now: it ends a
+    statement, or it can never become valid (its error is then reported at once)."""
+    return is_complete(text) or (bool(text.strip()) and not needs_more(text))
 
 
 def is_complete(text: str) -> bool:

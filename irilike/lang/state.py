@@ -11,6 +11,7 @@ import sys
 from typing import Any, Callable, TextIO
 
 from .errors import IritError
+from .journal import Journal
 from .limits import check_resolution
 
 
@@ -41,7 +42,11 @@ class State:
       ``include_dirs`` extra include directories;
       ``warn(msg)`` print a one-line warning;
       ``pending``  deferred work by key, done by ``flush()`` (the command line and the
-                   REPL call it after every script and input).
+                   REPL call it after every script and input);
+      ``journal``  the undo steps and session log (irilike.lang.journal), or None;
+      ``changing(obj)`` call before changing a value in place (undo keeps it as it was);
+      ``write_long(text)`` write text that may be long (a pager may show it);
+      ``baseline`` the variables' values at start-up (a saved workspace leaves them out).
     Variables: ``get(name)``, ``set(name, value)``, ``cell(name)``.
     """
 
@@ -61,6 +66,8 @@ class State:
         # deferred work (e.g. the view preview), done by flush() after each script or REPL input
         self.pending: dict[str, Callable[[], None]] = {}
         self._warned: set[str] = set()
+        self.journal: Journal | None = None
+        self.baseline: dict[str, Any] = {}
 
     # variables ------------------------------------------------------------
     def cell(self, name: str) -> Cell:
@@ -100,6 +107,20 @@ class State:
         while self.pending:
             key = next(iter(self.pending))
             self.pending.pop(key)()
+
+    def changing(self, obj: Any) -> None:
+        """``obj`` (a variable's own object) is about to be changed in place."""
+        j = self.journal
+        if j is not None:
+            j.changing(obj)
+
+    def write_long(self, text: str) -> None:
+        """Write output that may run over many lines (varlist, help, a big value): through
+        the front end's pager when it installed one (the shell on a terminal), else plainly."""
+        pager = self.hooks.get("pager")
+        if pager is not None and pager(text):
+            return
+        self.out.write(text)
 
     def warn(self, msg: str, once: bool = False) -> None:
         if once:
