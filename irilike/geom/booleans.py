@@ -32,12 +32,14 @@ operands' boundaries cross, chained into polylines.
 """
 from __future__ import annotations
 
+import threading
 import time
 from dataclasses import dataclass
 from typing import Any, Sequence
 
 import numpy as np
 
+from ..lang import progress
 from ..model.geom import POLYGONS, PolyObj, Surface
 from . import polyops
 from .chains import chain_edges
@@ -297,6 +299,54 @@ _COMPLEMENT_TABLE = {
 }
 
 
+def _evaluate(result: Any) -> Any:
+    """Run manifold3d's lazy work on ``result`` now (it is a lazy expression until read),
+    in a worker thread while this one waits: so a Ctrl-C (or --timeout) stops it within
+    moments, through manifold3d's cancellation, instead of after it, and the progress
+    line shows manifold3d's own estimate.  Returns the manifold to read back.
+
+    manifold3d before 4 has no ExecutionContext: the work then runs here, unstoppable."""
+    import manifold3d as m3d
+
+    ctx_type = getattr(m3d, "ExecutionContext", None)
+    if ctx_type is None:
+        result.status()
+        return result
+    ctx = ctx_type()
+    run = result.with_context(ctx)
+    done = threading.Event()
+    failure: list[BaseException] = []
+
+    def work() -> None:
+        try:
+            run.status()
+        except BaseException as e:  # handed to the waiting thread
+            failure.append(e)
+        finally:
+            done.set()
+
+    with progress.task("boolean", probe=ctx.progress):
+        worker = threading.Thread(target=work, name="irilike-boolean", daemon=True)
+        worker.start()
+        try:
+            while not done.wait(0.1):
+                pass
+        except BaseException:
+            # Ctrl-C or a timeout: cancel, and wait for the worker (it stops in moments;
+            # manifold3d must not be left running when the interpreter exits)
+            ctx.cancel()
+            while not done.is_set():
+                try:
+                    done.wait(0.1)
+                except BaseException:  # a second Ctrl-C: still wait for the worker
+                    continue
+            raise
+        worker.join()
+    if failure:
+        raise failure[0]
+    return run
+
+
 def _apply(op: str, a: Any, b: Any) -> Any:
     import manifold3d as m3d
 
@@ -355,6 +405,7 @@ def _from_manifold(result: Any, solids: list[_Solid], complement: bool, first: A
     import manifold3d as m3d
 
     t0 = time.perf_counter()
+    result = _evaluate(result)
     mesh = result.to_mesh64()
     t1 = time.perf_counter()
     if result.status() != m3d.Error.NoError:
@@ -430,7 +481,7 @@ def intersection_curves(a: Any, b: Any, op: str = UNION, resolution: int = DEFAU
     sa, sb = _solids([a, b], resolution)
     real_op, swap, _ = _COMPLEMENT_TABLE[(op, sa.inverted, sb.inverted)]
     x, y = (sb, sa) if swap else (sa, sb)
-    result = _apply(real_op, x.manifold, y.manifold)
+    result = _evaluate(_apply(real_op, x.manifold, y.manifold))
     mesh = result.to_mesh64()
     if result.status() != m3d.Error.NoError:
         raise BooleanError(f"the Boolean operation failed in manifold3d: {_status_text(result.status())}")
