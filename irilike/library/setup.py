@@ -16,7 +16,7 @@ from . import constants
 
 _LOADED = False
 # Built-in modules; every module of this package except these helpers registers built-ins.
-_NOT_BUILTINS = {"setup", "constants", "compat_names"}
+_NOT_BUILTINS = {"setup", "constants", "compat_names", "suggest"}
 
 
 def load_builtin_modules() -> None:
@@ -49,6 +49,8 @@ def new_interpreter(state: State | None = None, *, load_init: bool = True) -> In
     from . import compat_names
     st.hooks["is_irit_function"] = compat_names.is_irit_function
     st.hooks["is_irit_constant"] = compat_names.is_irit_constant
+    from .suggest import suggest
+    st.hooks["suggest"] = suggest
     if load_init:
         path = os.path.join(stdlib_dir(), "init.irs")
         if os.path.isfile(path):
@@ -58,6 +60,8 @@ def new_interpreter(state: State | None = None, *, load_init: bool = True) -> In
                 interp.run_file(path)
             finally:
                 interp.echo = saved
+    # what start-up defined: a saved workspace holds only what differs from it
+    st.baseline = {k: c.value for k, c in st.cells.items() if c.value is not None}
     return interp
 
 
@@ -68,5 +72,5 @@ def echo(interp: Interpreter, node: ast.Node, value: Any) -> None:
     if interp.irit_echo:
         out.write(irit_echo(node, value))
     else:
-        out.write(format_value(value) + "\n")
+        interp.state.write_long(format_value(value) + "\n")  # a big list: the shell may page it
     out.flush() if hasattr(out, "flush") else None
