@@ -12,8 +12,7 @@ from __future__ import annotations
 import os
 from typing import Any
 
-KEYWORDS = ("function", "procedure", "for", "if", "while", "return", "include", "free", "exit",
-            "local")
+KEYWORDS = ("function", "procedure", "for", "if", "while", "return", "include", "free", "exit")
 
 #: (function, argument position) whose string argument names an attribute
 _ATTR_ARGS = {"attrib": 1, "getattr": 1, "rmattr": 1, "attrprop": 1}

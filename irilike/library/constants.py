@@ -48,6 +48,32 @@ def freeform_constants() -> dict[str, float]:
     return out
 
 
+def constant_help(name: str) -> str | None:
+    """What a predefined constant stands for (None for other names)."""
+    key = name.upper()
+    if key == "PI":
+        return "the number pi"
+    if key in ("ON", "OFF", "TRUE", "FALSE"):
+        return "a truth value (1 or 0), for flags such as iritstate(\"InterCrv\", on)"
+    if key in TYPE_CONSTANTS:
+        return "an object type number, as thisobj(\"name\") gives it"
+    if key in COLOR_CONSTANTS:
+        return "a colour number, for color(obj, c)"
+    if key in GEOM_CONSTANTS:
+        return "a freeform type, for coerce(obj, type)"
+    ff = freeform_constants()
+    if key not in ff:
+        return None
+    if len(key) == 2 and key[0] in "EP" and key[1].isdigit():
+        kind = "Euclidean" if key[0] == "E" else "rational, the weight first"
+        return f"a control-point type of {key[1]} coordinates ({kind}), for ctlpt({key}, ...)"
+    if key.startswith("KV_"):
+        return "a knot-vector kind, for cbspline and sbspline"
+    if key.startswith("PARAM_"):
+        return "a parametrization, for cinterp"
+    return "a direction of a surface (ROW: along v, COL: along u), for cmesh, sdivide, ..."
+
+
 def axes_object() -> PolyObj:
     """The three unit axes as polylines."""
     o = np.zeros(3)

@@ -10,8 +10,10 @@ from typing import Any
 from ..lang.builtins import ANY, NUM, REGISTRY, STR, P, builtin, type_name
 from ..lang.errors import ExitRequest, IritError
 from ..model.values import UNDEF
-from .constants import TYPE_CONSTANTS
+from .compat_names import is_irit_constant, is_irit_function
+from .constants import TYPE_CONSTANTS, constant_help
 from .printing import format_value
+from .suggest import suggest
 
 
 @builtin("exit", P("status", NUM, 0.0), group="misc",
@@ -43,83 +45,132 @@ def _help(st, name: str) -> None:
 
 
 def show_help(st, name: str) -> None:
-    """Write help(name)'s text to the session's output (an IritError for an unknown name)."""
-    out = st.out
+    """Write help(name)'s text to the session's output (an IritError for an unknown name);
+    a long one (help("")) through the shell's pager."""
+    st.write_long(help_text(st, name))
+
+
+def help_text(st, name: str) -> str:
+    """help(name)'s text: what the name is (a built-in, keyword, attribute, constant, a
+    function defined in the language, a variable) and what it does; IritError if unknown."""
     if not name.strip():
-        groups: dict[str, list[str]] = {}
-        for bi in REGISTRY.values():
-            groups.setdefault(bi.group, []).append(bi.name)
-        for g in sorted(groups):
-            names = sorted(groups[g], key=str.lower)
-            out.write(f"{g}:\n")
-            line = "  "
-            for n in names:
-                if len(line) + len(n) > 78:
-                    out.write(line.rstrip() + "\n")
-                    line = "  "
-                line += n + " "
-            out.write(line.rstrip() + "\n")
-        # the functions defined in the language (stdlib/init.irs, included files, yours)
-        funcs = sorted((c.name for c in st.cells.values()
-                        if c.value is not None and type_name(c.value) == "function"), key=str.lower)
-        if funcs:
-            out.write("defined in the language:\n")
-            out.write(textwrap.fill(" ".join(funcs), 78, initial_indent="  ",
-                                    subsequent_indent="  ") + "\n")
-        out.write('help("name") shows one of them; help("for") and help("HeatWave") explain '
-                  'keywords and attributes.\n')
-        return
-    b = REGISTRY.get(name.lower())
-    if b is None:
-        key = name.strip().lower()
-        if key in KEYWORD_HELP:
-            out.write(KEYWORD_HELP[key] + "\n")
-            return
-        if key in ATTRIBUTE_HELP:
-            out.write(f"attribute {name}: {ATTRIBUTE_HELP[key]} (set with "
-                      f"attrib(obj, \"{name}\", value))\n")
-            return
-        fn = st.get(name)
-        if fn is not None and type_name(fn) == "function":
+        return _index(st)
+    key = name.strip().lower()
+    b = REGISTRY.get(key)
+    value = st.get(name)
+    if b is not None:
+        text = textwrap.fill(b.help, 78, subsequent_indent="  ") + "\n"
+        also = f"; '{name}' is also a variable, {_now(value)}" if value is not None else ""
+        return text + f"  ({b.name} is a built-in function{also})\n"
+    if key in KEYWORD_HELP:
+        kind = "" if key == "local" else f"\n  ({key} is a keyword of the language)"
+        return textwrap.fill(KEYWORD_HELP[key], 78, subsequent_indent="  ") + kind + "\n"
+    if key in ATTRIBUTE_HELP:
+        return _wrapped(f"attribute {name}: {ATTRIBUTE_HELP[key]} (set with "
+                        f"attrib(obj, \"{name}\", value))")
+    cell = st.cells.get(key)
+    if cell is not None and cell.const:
+        what = constant_help(key) or "a predefined constant"
+        return _wrapped(f"{cell.name}: a constant, {_now(value, 'its value')}: {what}; a constant "
+                        "cannot be assigned (pick another name for a variable)")
+    if value is not None and type_name(value) == "function":
+        if st.baseline.get(key) is value:  # defined at start-up: the standard library's
             doc = _stdlib_comment(st, name)
-            out.write(f"{name}: {fn.summary()}, defined in the language"
-                      + (f"{doc}\n" if doc else "\n"))
-            return
-        if fn is not None or key in VARIABLE_HELP:
-            what = VARIABLE_HELP.get(key)
-            now = f"now a {type_name(fn)}" if fn is not None else "not set"
-            if type(fn) is float:
-                now += f" ({fn:g})"
-            elif type(fn) is str:
-                now += f" ({fn!r})"
-            out.write(f"{name}: {what + '; ' if what else 'a variable, '}{now}\n")
-            return
-        raise IritError(f"help: '{name}' is not a built-in, keyword, function or variable "
-                        "(help(\"\") lists the built-ins)", arg=0)
-    out.write(textwrap.fill(b.help, 78, subsequent_indent="  ") + "\n")
+            return f"{name}: {value.summary()}, defined in the language{doc}\n"
+        src = getattr(value, "source", "")
+        shown = "\n".join(("    " + ln) for ln in src.splitlines()[:12]) if src else ""
+        more = "\n    ..." if src.count("\n") >= 12 else ""
+        return (f"{name}: a variable holding your {value.summary()}"
+                + (f":\n    {name} = {shown.lstrip()}{more}\n" if src else "\n"))
+    if value is not None or key in VARIABLE_HELP:
+        what = VARIABLE_HELP.get(key)
+        now = _now(value)
+        if what:
+            return _wrapped(f"{name}: a predefined variable: {what}; {now}")
+        return _wrapped(f"{name}: a variable, {now}")
+    if is_irit_function(key):
+        return f"{name}: an IRIT function irilike does not support yet\n"
+    if is_irit_constant(key):
+        return f"{name}: an IRIT constant irilike does not support yet\n"
+    hint = suggest(st, name, "function") or suggest(st, name, "variable")
+    raise IritError(f"help: '{name}' is not a built-in, keyword, function or variable"
+                    + (f" ({hint})" if hint else "") + " (help(\"\") lists the built-ins)", arg=0)
+
+
+def _wrapped(text: str) -> str:
+    return textwrap.fill(text, 78, subsequent_indent="  ") + "\n"
+
+
+def _now(value: Any, what: str = "now") -> str:
+    """'now a number (3)': a variable's current value in a few words."""
+    if value is None:
+        return "not set"
+    now = f"{what} a {type_name(value)}" if what == "now" else f"{what} {format_value(value)}"
+    if what == "now" and type(value) is float:
+        now += f" ({value:g})"
+    elif what == "now" and type(value) is str:
+        now += f" ({value!r})"
+    return now
+
+
+def _index(st) -> str:
+    """help("")'s list: the built-ins by topic and the functions defined in the language."""
+    lines: list[str] = []
+    groups: dict[str, list[str]] = {}
+    for bi in REGISTRY.values():
+        groups.setdefault(bi.group, []).append(bi.name)
+    for g in sorted(groups):
+        names = sorted(groups[g], key=str.lower)
+        lines.append(f"{g}:")
+        line = "  "
+        for n in names:
+            if len(line) + len(n) > 78:
+                lines.append(line.rstrip())
+                line = "  "
+            line += n + " "
+        lines.append(line.rstrip())
+    # the functions defined in the language (stdlib/init.irs, included files, yours)
+    funcs = sorted((c.name for c in st.cells.values()
+                    if c.value is not None and type_name(c.value) == "function"), key=str.lower)
+    if funcs:
+        lines.append("defined in the language:")
+        lines.append(textwrap.fill(" ".join(funcs), 78, initial_indent="  ", subsequent_indent="  "))
+    lines.append('help("name") shows one of them; help("for") and help("HeatWave") explain '
+                 'keywords and attributes.')
+    return "\n".join(lines) + "\n"
 
 
 # the language's keywords (LANGUAGE.md), for help("for") and friends
 KEYWORD_HELP = {
     "for": "for (i = start, step, end, statements): run the statements with i = start, "
-           "start + step, ... while i has not passed end (the body may hold several "
-           "statements separated by ';').",
-    "while": "while (condition, statements): run the statements as long as the condition "
-             "is non-zero.",
+           "start + step, ... while i has not passed end. Statements in the body are "
+           "separated by ':' (a ';' would end the whole for), e.g. "
+           "`for (i = 1, 1, 3, x = i * i: printf(\"%d\\n\", list(x)))`.",
+    "while": "while (condition, statements): run the statements (separated by ':') as long "
+             "as the condition is non-zero, e.g. `n = 1: while (n < 100, n = n * 2)`.",
     "if": "if (condition, then-statements [, else-statements]): a zero condition is false, "
-          "anything else true.",
-    "function": "name = function(a, b): local x, y: statements; return = value;: a function "
-                "returning the value last given to 'return'; 'local' names its own "
-                "variables (the others are globals).",
-    "procedure": "name = procedure(a, b): statements;: like function, without a value.",
-    "return": "return = value: inside a function, the value it gives back.",
-    "local": "local x, y: inside a function or procedure, variables of its own.",
+          "anything else true; statements in a branch are separated by ':', e.g. "
+          "`x = 5: if (x > 3, y = 1: z = 2, y = 0)`.",
+    "function": "name = function(a, b): x: y: statements: return = value;: a function of a "
+                "and b returning the value last given to 'return'. Bare names leading the "
+                "body (x, y) are its local variables, other names are globals; statements "
+                "are separated by ':' and the definition ends with ';', e.g. "
+                "`sq = function(a): t: t = a * a: return = t;` then `sq(3)`.",
+    "procedure": "name = procedure(a, b): statements;: like function, without a value, e.g. "
+                 "`hello = procedure(n): printf(\"hello %d\\n\", list(n));` then `hello(2)`.",
+    "return": "return = value: inside a function, the value it gives back, e.g. "
+              "`twice = function(x): return = 2 * x;`.",
+    "local": "a function's local variables are the bare names leading its body (there is no "
+             "'local' keyword), e.g. `f = function(a): t: t = a + 1: return = t * t;`; any "
+             "other name the body uses is a global.",
     "include": "include(\"file.irs\"): run another script here (searched next to the "
-               "including script, in the include directories and in stdlib/).",
-    "free": "free(name): forget a variable.",
-    "exit": "exit() or exit(status): leave irilike (the REPL or the script).",
+               "including script, in the include directories and in stdlib/), e.g. "
+               "`include(\"platonic.irs\")`.",
+    "free": "free(name): forget a variable, e.g. `x = 1: free(x)`.",
+    "exit": "exit() or exit(status): leave irilike (the REPL or the script), e.g. `exit(0)`.",
     "comment": "COMMENT X ... X: IRIT's block comment: everything up to the next X (any "
-               "character); '#' starts a comment to the end of the line.",
+               "character); '#' starts a comment to the end of the line, e.g. "
+               "`COMMENT ! skipped ! x = 1`.",
 }
 
 # attributes the illustrator reads (ILLUSTRATION.md), for help("HeatWave") and friends
@@ -232,10 +283,9 @@ def _iritstate(st, name: str, value: Any) -> Any:
 @builtin("varlist", group="misc",
          help="varlist(): list the variables of the session with their types.")
 def _varlist(st) -> None:
-    for _key, c in sorted(st.cells.items()):
-        if c.value is None or c.const:
-            continue
-        st.out.write(f"{c.name:<20} {format_value(c.value).splitlines()[0]}\n")
+    lines = [f"{c.name:<20} {format_value(c.value).splitlines()[0]}\n"
+             for _key, c in sorted(st.cells.items()) if c.value is not None and not c.const]
+    st.write_long("".join(lines))
 
 
 @builtin("thisobj", P("name", STR), group="misc",
