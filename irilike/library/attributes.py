@@ -15,11 +15,14 @@ from ..model.geom import PolyObj
 from ..model.values import UNDEF, IObj, IritList, copy_value
 
 
-def _carrier(obj: Any, fname: str, i: int = 0) -> IObj:
-    """The object that will hold attributes, or a user error."""
+def _carrier(obj: Any, fname: str, i: int = 0, st: Any = None) -> IObj:
+    """The object that will hold attributes, or a user error; with ``st``, the object is
+    about to change in place (undo keeps a copy of it as it is)."""
     if not isinstance(obj, IObj):
         raise IritError(f"{fname}: a {type_name(obj)} cannot carry attributes "
                         "(only objects such as points, polygons, curves and lists can)", arg=i)
+    if st is not None:
+        st.changing(obj)
     return obj
 
 
@@ -34,7 +37,7 @@ def _attr_name(name: str, fname: str, i: int = 1) -> str:
          help="attrib(obj, name, value): attach an attribute (any value) to an object; names "
               "ignore case. An attribute on a list reaches every item inside it.")
 def _attrib(st, obj, name, value) -> None:
-    _carrier(obj, "attrib").set_attr(_attr_name(name, "attrib"), copy_value(value))
+    _carrier(obj, "attrib", st=st).set_attr(_attr_name(name, "attrib"), copy_value(value))
 
 
 @builtin("getattr", P("object", ANY), P("name", STR), group="attributes",
@@ -51,13 +54,13 @@ def _getattr(st, obj, name) -> Any:
          help="rmattr(obj, name): remove the named attribute from the object (nothing happens "
               "when it is not there).")
 def _rmattr(st, obj, name) -> None:
-    _carrier(obj, "rmattr").del_attr(_attr_name(name, "rmattr"))
+    _carrier(obj, "rmattr", st=st).del_attr(_attr_name(name, "rmattr"))
 
 
 @builtin("cpattr", P("dest", ANY), P("src", ANY), group="attributes",
          help="cpattr(dest, src): replace all attributes of dest by copies of those of src.")
 def _cpattr(st, dest, src) -> None:
-    d = _carrier(dest, "cpattr", 0)
+    d = _carrier(dest, "cpattr", 0, st)
     s = _carrier(src, "cpattr", 1)
     d.attrs = {k: (n, copy_value(v)) for k, (n, v) in s.attrs.items()}
 
@@ -69,7 +72,7 @@ def _cpattr(st, dest, src) -> None:
 def _color(st, obj, c) -> None:
     if c != int(c) or c < 0:
         raise IritError(f"color: the colour must be a non-negative whole number, got {c:g}", arg=1)
-    _carrier(obj, "color").set_attr("color", float(c))
+    _carrier(obj, "color", st=st).set_attr("color", float(c))
 
 
 @builtin("awidth", P("object", ANY), P("width", NUM), group="attributes",
@@ -78,7 +81,7 @@ def _color(st, obj, c) -> None:
 def _awidth(st, obj, w) -> None:
     if w < 0:
         raise IritError(f"awidth: the width must not be negative, got {w:g}", arg=1)
-    _carrier(obj, "awidth").set_attr("width", float(w))
+    _carrier(obj, "awidth", st=st).set_attr("width", float(w))
 
 
 @builtin("adwidth", P("object", ANY), P("dwidth", NUM), group="attributes",
@@ -86,7 +89,7 @@ def _awidth(st, obj, w) -> None:
 def _adwidth(st, obj, w) -> None:
     if w < 0:
         raise IritError(f"adwidth: the width must not be negative, got {w:g}", arg=1)
-    _carrier(obj, "adwidth").set_attr("dwidth", float(w))
+    _carrier(obj, "adwidth", st=st).set_attr("dwidth", float(w))
 
 
 @builtin("setname", P("list", IritList), P("index", NUM), P("name", STR), group="attributes",
@@ -98,6 +101,7 @@ def _setname(st, lst, index, name) -> None:
     item = lst.items[i]
     if not isinstance(item, IObj):
         raise IritError(f"setname: item {i} is a {type_name(item)}, which has no name", arg=0)
+    st.changing(lst)
     item.name = name
 
 
@@ -129,5 +133,6 @@ def _pattrib(st, poly, index, name, value) -> Any:
     old = here.get(key)
     here[key] = (old[0] if old else name, value)
     new[i] = here
+    st.changing(poly)
     poly.corner_attrs = new
     return poly.copy()

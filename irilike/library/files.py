@@ -88,6 +88,54 @@ def check_finite(value: Any, what: str, arg: int | None = None) -> None:
                         "(an overflow upstream); nothing was written", arg=arg)
 
 
+def reports_files(st: Any) -> bool:
+    """Whether save, illustrate and friends say what they wrote: iritstate("ReportFiles")
+    when set, else in the shell's own statements (a script, also one the shell includes,
+    stays quiet: IRIT's scripts write hundreds of files)."""
+    v = st.states.get("reportfiles")
+    if type(v) is float:
+        return bool(v)
+    return bool(st.interactive) and not st.include_stack
+
+
+def report_written(st: Any, text: str) -> None:
+    """One line about a file written (or read), when reports_files says so."""
+    if reports_files(st):
+        print(text, file=st.err)
+
+
+def file_size(path: str) -> str:
+    """A file's size for people ("12.3 kB"), '' when it cannot be read."""
+    try:
+        n = os.path.getsize(path)
+    except OSError:
+        return ""
+    for unit, k in (("GB", 1e9), ("MB", 1e6), ("kB", 1e3)):
+        if n >= k:
+            return f"{n / k:.1f} {unit}"
+    return f"{n} bytes"
+
+
+def describe_counts(value: Any) -> str:
+    """What a value holds, counted: "1 object: 96 polygons", "3 objects: 2 curves, 1 surface"."""
+    from ..lang.builtins import type_name
+    from ..model.geom import Curve, PolyObj, Surface
+    leaves = [leaf for leaf, _ in walk(value)]
+    polys = {"polygons": 0, "polylines": 0, "points": 0}
+    kinds: dict[str, int] = {}
+    for leaf in leaves:
+        if isinstance(leaf, PolyObj):
+            polys[leaf.kind] += leaf.n_records
+        key = ("curve" if isinstance(leaf, Curve) else "surface" if isinstance(leaf, Surface)
+               else None if isinstance(leaf, PolyObj) else type_name(leaf))
+        if key is not None:
+            kinds[key] = kinds.get(key, 0) + 1
+    parts = [f"{n} {k if n == 1 else k + 's'}" for k, n in kinds.items()]
+    parts += [f"{n} {k if n != 1 else k[:-1]}" for k, n in polys.items() if n]
+    n = len(leaves)
+    return f"{n} object{'s' if n != 1 else ''}" + (f": {', '.join(parts)}" if parts else "")
+
+
 def _set_view(st: Any, value: Any) -> None:
     """A loaded VIEW_MAT / PRSP_MAT sets the session's view matrices."""
     for leaf, _ in walk(value):
@@ -108,13 +156,14 @@ def _save(st: Any, name: str, obj: Any) -> None:
         from ..io.mesh import save_mesh
 
         save_mesh(path, obj)
-        return None
-    from ..io.itd import save_itd
+    else:
+        from ..io.itd import save_itd
 
-    try:
-        save_itd(path, obj)
-    except IritError as e:
-        raise IritError(f"save: {e.message}", arg=1 if "cannot write a" in e.message else 0) from None
+        try:
+            save_itd(path, obj)
+        except IritError as e:
+            raise IritError(f"save: {e.message}", arg=1 if "cannot write a" in e.message else 0) from None
+    report_written(st, f"save: wrote {path} ({file_size(path)}): {describe_counts(obj)}")
     return None
 
 

@@ -681,6 +681,8 @@ def _ffcompat(st: Any, a: Any, b: Any) -> Any:
         raise IritError("ffcompat: expects two curves or two surfaces", arg=1)
     x, y = ff.ffcompat(a, b)
     # in place, as IRIT does: the variables' objects take the new representation
+    st.changing(a)
+    st.changing(b)
     for dst, src in ((a, x), (b, y)):
         for slot in (Curve.__slots__ if isinstance(dst, Curve) else Surface.__slots__):
             setattr(dst, slot, getattr(src, slot))

@@ -181,6 +181,7 @@ def _nref(st, lst: IritList, i: float) -> Any:
          help="snoc(item, list): append item at the end of list, changing the list in place.")
 def _snoc(st, item: Any, lst: IritList) -> None:
     check_list(len(lst.items) + 1)
+    st.changing(lst)
     lst.items.append(copy_value(item))
 
 
