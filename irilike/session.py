@@ -84,6 +84,8 @@ class Session:
             set_preview(self.state, False)
         self._seen_display = self.display_version
         self.lock = threading.RLock()  # held while text runs: other threads wait for a quiet moment
+        self._log_path: str | None = None
+        self._log_written = -1
 
     @staticmethod
     def prepare_process(debug: bool = False) -> None:
@@ -113,6 +115,7 @@ class Session:
                 return Outcome(False, error=report_error(e, self.debug, self.state.err if errors is None else errors))
             finally:
                 self._notify()
+                self._write_log(errors)
             return Outcome(flushed is None, error=flushed)
 
     def flush(self, errors: TextIO | None = None) -> str | None:
@@ -124,9 +127,50 @@ class Session:
         return None
 
     def is_complete(self, text: str) -> bool:
-        """True when ``text`` ends a statement (Enter would run it in the shell)."""
-        from .lang.parser import is_complete
-        return is_complete(text)
+        """True when Enter should run ``text`` in the shell: it ends a statement, or it can
+        never become one (``a = (1 + * 2;``: its error is reported at once)."""
+        from .lang.parser import ready_to_run
+        return ready_to_run(text)
+
+    # keeping a session ------------------------------------------------------------
+    def enable_undo(self) -> None:
+        """Keep undo steps and the log of statements that succeeded (savelog) from now on:
+        the shell and the notebook do (a pass over the variables per statement)."""
+        j = self.interp.enable_journal()
+        if j.log is None:
+            j.log = []
+
+    def start_log(self, path: str) -> None:
+        """Keep ``path`` up to date, after every run, with the statements that succeeded
+        since the session began, as a script that replays them; OSError if it cannot be
+        written now."""
+        self.enable_undo()
+        self._log_path = path
+        self._log_written = -1
+        self._write_log(None, strict=True)
+
+    def _write_log(self, errors: TextIO | None, strict: bool = False) -> None:
+        path = self._log_path
+        j = self.state.journal
+        if path is None or j is None or j.log is None or len(j.log) == self._log_written:
+            return
+        from .io.atomic import atomic_write
+        from .library.workspace import log_text
+        try:
+            atomic_write(path, log_text(self.state, path))
+        except OSError as e:
+            if strict:
+                raise
+            print(f"warning: the session log {path} was not written: {e.strerror or e}",
+                  file=self.state.err if errors is None else errors)
+            return
+        self._log_written = len(j.log)
+
+    def show_progress(self, stream: TextIO | None) -> None:
+        """Draw a progress line on ``stream`` (a terminal) for work that takes more than
+        2 s (Booleans, tessellation, loading, illustration); None turns it off."""
+        from .lang import progress
+        progress.set_stream(stream)
 
     # display -----------------------------------------------------------------
     @property

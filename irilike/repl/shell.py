@@ -8,8 +8,7 @@ from typing import Any, Iterable
 
 from ..completion import complete
 from ..lang.builtins import REGISTRY
-from ..lang.errors import IritError
-from ..lang.parser import is_complete
+from ..lang.parser import is_complete, needs_more
 from ..session import Session
 
 HISTORY = os.path.join(os.path.expanduser("~"), ".irilike_history")
@@ -86,8 +85,10 @@ def make_session(session: Session, input=None, output=None, history: bool = True
     def _(event) -> None:
         buf = event.current_buffer
         text = buf.document.text
-        # An empty continuation line submits anyway, so an unbalanced '(' can't trap the user.
-        if not text.strip() or is_complete(text) or text.endswith("\n"):
+        # A statement that can never become valid runs now to have its error reported
+        # (session.is_complete); an empty continuation line submits anyway, so an
+        # unbalanced '(' can't trap the user.
+        if not text.strip() or session.is_complete(text) or text.endswith("\n"):
             buf.validate_and_handle()
         else:
             buf.insert_text("\n")
@@ -116,6 +117,12 @@ def run_repl(session: Session, input=None, output=None, history: bool = True) ->
     if input is None and output is None and sys.stdin is not None and not sys.stdin.isatty():
         return run_lines(session, sys.stdin)
     prompt = make_session(session, input=input, output=output, history=history)
+    session.enable_undo()
+    terminal = input is not None or (sys.stdout.isatty() and sys.stdin.isatty())
+    if terminal:
+        st.hooks["pager"] = lambda text: _page(prompt, text)
+    if input is None and sys.stderr.isatty():
+        session.show_progress(sys.stderr)
     if input is None:
         print(BANNER.format(version=__version__), file=st.out)
     while True:
@@ -152,6 +159,20 @@ def _trim_width_cache() -> None:
         cache.clear()
 
 
+def _page(prompt: Any, text: str) -> bool:
+    """Show ``text`` in the pager when it does not fit the screen; False: write it plainly."""
+    from .pager import fits, page
+    try:
+        rows = prompt.output.get_size().rows
+    except Exception:  # no size to be had: write it plainly
+        return False
+    if fits(text, rows):
+        return False
+    out = getattr(prompt.app, "output", None) if hasattr(prompt, "app") else None
+    page(text, input=prompt.input, output=out if out is not None else prompt.output)
+    return True
+
+
 def run_lines(session: Session, stream) -> int:
     """The shell on input that is not a terminal (a pipe, a file): no prompts and no line
     editing; each statement runs as soon as it is complete, errors are reported with
@@ -159,6 +180,7 @@ def run_lines(session: Session, stream) -> int:
     statement (scripts have them inside function bodies); unfinished input at the end
     runs too, so that its syntax error is reported rather than lost."""
     session.state.interactive = True
+    session.enable_undo()
     buf: list[str] = []
     first = 0
     for line_no, raw in enumerate(stream, 1):
@@ -168,7 +190,9 @@ def run_lines(session: Session, stream) -> int:
             first = line_no
         buf.append(raw)
         text = "".join(buf)
-        if is_complete(text) or (raw.rstrip().endswith(";") and _hopeless(text)):
+        # (an unfinished statement is parsed again only at a ';', so that a long
+        # function body read line by line is not parsed once per line)
+        if is_complete(text) or (raw.rstrip().endswith(";") and not needs_more(text)):
             buf = []
             status = run_input(session, text, first)
             if status is not None:
@@ -178,21 +202,6 @@ def run_lines(session: Session, stream) -> int:
         if status is not None:
             return status
     return 0
-
-
-def _hopeless(text: str) -> bool:
-    """An unfinished statement that more lines cannot mend: the parser stops at an error
-    before the end of the text (e.g. 'b = (2 + ;'), so it should run now and report it
-    instead of swallowing the lines after it."""
-    from ..lang.errors import Source
-    from ..lang.parser import parse
-    try:
-        parse(Source("<stdin>", text))
-    except IritError as e:
-        return "end of input" not in e.message
-    except RecursionError:
-        return True
-    return True
 
 
 def run_input(session: Session, text: str, first_line: int = 1) -> int | None:
