@@ -35,7 +35,7 @@ from __future__ import annotations
 import threading
 import time
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
@@ -196,7 +196,7 @@ def _status_text(status: Any) -> str:
     return words.get(name, f"was rejected by manifold3d ({name})")
 
 
-def _solids(objs: Sequence[Any], resolution: int) -> list[_Solid]:
+def _solids(objs: Sequence[Any], resolution: int, task: Any = progress.QUIET) -> list[_Solid]:
     """Check and convert every operand (polygon objects or surfaces)."""
     n = len(objs)
     labels = [operand_label(i, n) for i in range(n)]
@@ -221,7 +221,7 @@ def _solids(objs: Sequence[Any], resolution: int) -> list[_Solid]:
             box = ((np.min([v.min(axis=0) for v in others], axis=0),
                     np.max([v.max(axis=0) for v in others], axis=0)) if others else None)
             polys[i] = polyops.cap_planar_holes(polys[i], away_from=box)
-    return [_solid(polys[i], arrays[i], i, labels[i]) for i in range(n)]
+    return [_solid(polys[i], arrays[i], i, labels[i], task) for i in range(n)]
 
 
 def _sheet_prism(poly: PolyObj, polys: list[PolyObj]) -> PolyObj | None:
@@ -248,7 +248,8 @@ def _sheet_prism(poly: PolyObj, polys: list[PolyObj]) -> PolyObj | None:
     return prism
 
 
-def _solid(poly: PolyObj, arrays: tuple[np.ndarray, np.ndarray, np.ndarray], i: int, label: str) -> _Solid:
+def _solid(poly: PolyObj, arrays: tuple[np.ndarray, np.ndarray, np.ndarray], i: int, label: str,
+           task: Any = progress.QUIET) -> _Solid:
     import manifold3d as m3d  # lazy: heavy import
 
     verts, tris, src = arrays
@@ -261,8 +262,11 @@ def _solid(poly: PolyObj, arrays: tuple[np.ndarray, np.ndarray, np.ndarray], i: 
     verts64 = np.ascontiguousarray(verts, dtype=np.float64)
 
     def build(t: np.ndarray) -> Any:
-        return m3d.Manifold(m3d.Mesh64(vert_properties=verts64, tri_verts=np.ascontiguousarray(t, dtype=np.uint64),
-                                       run_index=run_index, run_original_id=run_id, face_id=face_id))
+        mesh = m3d.Mesh64(vert_properties=verts64, tri_verts=np.ascontiguousarray(t, dtype=np.uint64),
+                          run_index=run_index, run_original_id=run_id, face_id=face_id)
+        # (ingesting a big mesh takes long too; the context's ingest gives the same manifold)
+        return _cancellable(lambda ctx: m3d.Manifold(mesh) if ctx is None else ctx.from_mesh(mesh),
+                            task, f"boolean: {label}")
 
     man = build(tris)
     if man.status() != m3d.Error.NoError:
@@ -299,52 +303,66 @@ _COMPLEMENT_TABLE = {
 }
 
 
-def _evaluate(result: Any) -> Any:
-    """Run manifold3d's lazy work on ``result`` now (it is a lazy expression until read),
-    in a worker thread while this one waits: so a Ctrl-C (or --timeout) stops it within
-    moments, through manifold3d's cancellation, instead of after it, and the progress
-    line shows manifold3d's own estimate.  Returns the manifold to read back.
+def _cancellable(call: Callable[[Any], Any], task: Any, label: str) -> Any:
+    """``call(ctx)`` in a worker thread under a manifold3d ExecutionContext ``ctx`` while
+    this thread waits: manifold3d works in C++, where a Ctrl-C (or --timeout) would wait
+    until it is done (16 s for a Boolean at resolution 1500); this way it cancels through
+    the context within moments, and the progress line shows the context's own fraction.
 
-    manifold3d before 4 has no ExecutionContext: the work then runs here, unstoppable."""
+    With a manifold3d before 4 (no ExecutionContext) ``call(None)`` runs here, unstoppable."""
     import manifold3d as m3d
 
     ctx_type = getattr(m3d, "ExecutionContext", None)
     if ctx_type is None:
-        result.status()
-        return result
+        return call(None)
     ctx = ctx_type()
-    run = result.with_context(ctx)
     done = threading.Event()
+    box: list[Any] = []
     failure: list[BaseException] = []
 
     def work() -> None:
         try:
-            run.status()
+            box.append(call(ctx))
         except BaseException as e:  # handed to the waiting thread
             failure.append(e)
         finally:
             done.set()
 
-    with progress.task("boolean", probe=ctx.progress):
-        worker = threading.Thread(target=work, name="irilike-boolean", daemon=True)
-        worker.start()
-        try:
-            while not done.wait(0.1):
-                pass
-        except BaseException:
-            # Ctrl-C or a timeout: cancel, and wait for the worker (it stops in moments;
-            # manifold3d must not be left running when the interpreter exits)
-            ctx.cancel()
-            while not done.is_set():
-                try:
-                    done.wait(0.1)
-                except BaseException:  # a second Ctrl-C: still wait for the worker
-                    continue
-            raise
-        worker.join()
+    task.rename(label)
+    task.watch(ctx.progress)
+    worker = threading.Thread(target=work, name="irilike-manifold", daemon=True)
+    worker.start()
+    try:
+        while not done.wait(0.1):
+            pass
+    except BaseException:
+        # Ctrl-C or a timeout: cancel, and wait for the worker (it stops in moments;
+        # manifold3d must not be left running when the interpreter exits)
+        ctx.cancel()
+        while not done.is_set():
+            try:
+                done.wait(0.1)
+            except BaseException:  # a second Ctrl-C: still wait for the worker
+                continue
+        raise
+    finally:
+        task.watch(None)
+    worker.join()
     if failure:
         raise failure[0]
-    return run
+    return box[0]
+
+
+def _evaluate(result: Any, task: Any = progress.QUIET) -> Any:
+    """Run manifold3d's lazy work on ``result`` now (a Boolean is done when first read),
+    stoppable (see _cancellable); returns the manifold to read back."""
+    def run(ctx: Any) -> Any:
+        r = result if ctx is None else result.with_context(ctx)
+        r.status()
+        return r
+    out = _cancellable(run, task, "boolean")
+    task.rename("boolean: reading the result")
+    return out
 
 
 def _apply(op: str, a: Any, b: Any) -> Any:
@@ -360,12 +378,13 @@ def boolean(a: Any, b: Any, op: str, resolution: int = DEFAULT_RESOLUTION,
     if op not in _OPS:
         raise ValueError(f"unknown Boolean operation {op!r}")
     t0 = time.perf_counter()
-    sa, sb = _solids([a, b], resolution)
-    t1 = time.perf_counter()
-    real_op, swap, complement = _COMPLEMENT_TABLE[(op, sa.inverted, sb.inverted)]
-    x, y = (sb, sa) if swap else (sa, sb)
-    result = _apply(real_op, x.manifold, y.manifold)
-    out = _from_manifold(result, [sa, sb], complement, first=a, timing=timing)
+    with progress.task("boolean: operands") as task:
+        sa, sb = _solids([a, b], resolution, task)
+        t1 = time.perf_counter()
+        real_op, swap, complement = _COMPLEMENT_TABLE[(op, sa.inverted, sb.inverted)]
+        x, y = (sb, sa) if swap else (sa, sb)
+        result = _apply(real_op, x.manifold, y.manifold)
+        out = _from_manifold(result, [sa, sb], complement, first=a, timing=timing, task=task)
     if timing is not None:
         timing.convert_in = t1 - t0
     return out
@@ -380,32 +399,33 @@ def union_all(objs: Sequence[Any], resolution: int = DEFAULT_RESOLUTION,
     if not objs:
         raise BooleanError("nothing to unite")
     t0 = time.perf_counter()
-    solids = _solids(objs, resolution)
-    t1 = time.perf_counter()
-    if any(s.inverted for s in solids):
-        # Complements do not batch; fold pairwise through the complement table.
-        acc = solids[0].manifold
-        acc_inv = solids[0].inverted
-        for s in solids[1:]:
-            real_op, swap, comp = _COMPLEMENT_TABLE[(UNION, acc_inv, s.inverted)]
-            x, y = (s.manifold, acc) if swap else (acc, s.manifold)
-            acc, acc_inv = _apply(real_op, x, y), comp
-        out = _from_manifold(acc, solids, acc_inv, first=objs[0], timing=timing)
-    else:
-        result = m3d.Manifold.batch_boolean([s.manifold for s in solids], m3d.OpType.Add)
-        out = _from_manifold(result, solids, False, first=objs[0], timing=timing)
+    with progress.task("boolean: operands") as task:
+        solids = _solids(objs, resolution, task)
+        t1 = time.perf_counter()
+        if any(s.inverted for s in solids):
+            # Complements do not batch; fold pairwise through the complement table.
+            acc = solids[0].manifold
+            acc_inv = solids[0].inverted
+            for s in solids[1:]:
+                real_op, swap, comp = _COMPLEMENT_TABLE[(UNION, acc_inv, s.inverted)]
+                x, y = (s.manifold, acc) if swap else (acc, s.manifold)
+                acc, acc_inv = _apply(real_op, x, y), comp
+            out = _from_manifold(acc, solids, acc_inv, first=objs[0], timing=timing, task=task)
+        else:
+            result = m3d.Manifold.batch_boolean([s.manifold for s in solids], m3d.OpType.Add)
+            out = _from_manifold(result, solids, False, first=objs[0], timing=timing, task=task)
     if timing is not None:
         timing.convert_in = t1 - t0
     return out
 
 
 def _from_manifold(result: Any, solids: list[_Solid], complement: bool, first: Any,
-                   timing: Timing | None = None) -> PolyObj:
+                   timing: Timing | None = None, task: Any = progress.QUIET) -> PolyObj:
     """Read the result back (this is when manifold3d does the work) into a PolyObj."""
     import manifold3d as m3d
 
     t0 = time.perf_counter()
-    result = _evaluate(result)
+    result = _evaluate(result, task)
     mesh = result.to_mesh64()
     t1 = time.perf_counter()
     if result.status() != m3d.Error.NoError:
@@ -478,10 +498,11 @@ def intersection_curves(a: Any, b: Any, op: str = UNION, resolution: int = DEFAU
 
     if op not in _OPS:
         raise ValueError(f"unknown Boolean operation {op!r}")
-    sa, sb = _solids([a, b], resolution)
-    real_op, swap, _ = _COMPLEMENT_TABLE[(op, sa.inverted, sb.inverted)]
-    x, y = (sb, sa) if swap else (sa, sb)
-    result = _evaluate(_apply(real_op, x.manifold, y.manifold))
+    with progress.task("boolean: operands") as task:
+        sa, sb = _solids([a, b], resolution, task)
+        real_op, swap, _ = _COMPLEMENT_TABLE[(op, sa.inverted, sb.inverted)]
+        x, y = (sb, sa) if swap else (sa, sb)
+        result = _evaluate(_apply(real_op, x.manifold, y.manifold), task)
     mesh = result.to_mesh64()
     if result.status() != m3d.Error.NoError:
         raise BooleanError(f"the Boolean operation failed in manifold3d: {_status_text(result.status())}")
