@@ -10,6 +10,7 @@ import os
 import sys
 from typing import Any, Callable
 
+from ..lang import progress
 from ..lang.errors import IritError
 from ..model.values import IritList
 from .options import UsageError, describe, parse_illustrt, parse_irit2ps, split_flags
@@ -75,7 +76,8 @@ def _filter_main(prog: str, argv: list[str], parse: Callable, usage: str,
         return _usage(f"{prog}: no data file given", usage)
     rep = Report()
     try:
-        work(opts, files, rep)
+        with progress.task(prog) as rep.task:
+            work(opts, files, rep)
     except (IritError, OSError) as e:
         return _fail(prog, e)
     if opts.verbose:

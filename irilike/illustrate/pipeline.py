@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from ..lang import progress
 from ..lang.errors import IritError
 from .halo import HaloStats, halo
 from .options import IllustrtOptions, Irit2psOptions, occluder_resolution
@@ -34,13 +35,12 @@ OUTPUT_DECIMALS = 7
 
 @dataclass
 class Report:
-    """Stage times (seconds) and counts, printed by -m."""
+    """Stage times (seconds) and counts, printed by -m; each stage done also moves the run's
+    progress task on (irilike.lang.progress: a line on a terminal once a run passes 2 s)."""
 
     times: list[tuple[str, float]] = field(default_factory=list)
     counts: dict[str, int] = field(default_factory=dict)
-    progress: Any = None        # a terminal stream: a stage bar once a run passes 2 s
-    started: float = field(default_factory=time.perf_counter)
-    _shown: bool = False
+    task: Any = progress.QUIET  # the progress task of the run
     notes: list[str] = field(default_factory=list)   # lines for the user (plotter travel)
 
     STAGES = ("scene", "halo", "hidden", "split", "sort", "style", "write")
@@ -48,19 +48,9 @@ class Report:
     def stage(self, name: str, t0: float) -> float:
         t = time.perf_counter()
         self.times.append((name, t - t0))
-        if self.progress is not None and t - self.started > 2.0:
-            done = [n for n, _ in self.times]
-            k = len(done)
-            bar = "#" * k + "." * max(0, len(self.STAGES) - k)
-            self.progress.write(f"\r[{bar}] {name:6s} done, {t - self.started:6.1f} s ")
-            self.progress.flush()
-            self._shown = True
+        self.task.advance()
+        self.task.rename(f"illustrate ({name} done)")
         return t
-
-    def finish(self) -> None:
-        if self._shown and self.progress is not None:
-            self.progress.write("\n")
-            self.progress.flush()
 
     def text(self) -> str:
         lines = [f"  {name:10s} {sec * 1000:9.1f} ms" for name, sec in self.times]
@@ -279,6 +269,12 @@ def render_bytes(value: Any, fmt: str, iopts: IllustrtOptions, popts: Irit2psOpt
     return postscript_text(st, title).encode("ascii")
 
 
+def expected_stages(iopts: IllustrtOptions) -> int:
+    """How many stages a run of both filters with these options goes through (hidden
+    lines may also come from an object's own attribute: then one more)."""
+    return 4 + bool(iopts.hidden) + bool(iopts.split) + bool(iopts.sort)
+
+
 def render(value: Any, out: str | None, iopts: IllustrtOptions, popts: Irit2psOptions,
            default_view: np.ndarray | None = None, title: str = "irilike",
            verbose: bool = False, err: Any = None, rng: np.random.Generator | None = None
@@ -286,11 +282,9 @@ def render(value: Any, out: str | None, iopts: IllustrtOptions, popts: Irit2psOp
     """Both filters in one process: the same drawing as the pipe, without the text round trip."""
     rep = Report()
     stream = err if err is not None else sys.stderr
-    if getattr(stream, "isatty", lambda: False)():
-        rep.progress = stream
-    d = illustrt_stage(value, iopts, default_view, rep, rng=rng)
-    irit2ps_stage(d, popts, out, title, rep)
-    rep.finish()
+    with progress.task("illustrate", total=expected_stages(iopts)) as rep.task:
+        d = illustrt_stage(value, iopts, default_view, rep, rng=rng)
+        irit2ps_stage(d, popts, out, title, rep)
     if verbose or iopts.verbose or popts.verbose:
         print(rep.text(), file=stream)
     elif rep.notes:

@@ -39,6 +39,7 @@ from irilike.io.itd_tokens import (
     _Tokens,
     _word_keys,
 )
+from irilike.lang import progress
 from irilike.lang.errors import IritError
 from irilike.model.geom import Curve, PolyObj, Surface
 from irilike.model.recattrs import RecordAttrs
@@ -62,6 +63,7 @@ class _Parser:
         self.cur = 0  # token being parsed, for messages about Python-level failures
         self.polys: list[_PolyStub] = []
         self.obj_attrs = False  # whether some attribute holds an object (stubs may hide there)
+        self.task: Any = progress.QUIET  # the progress of the load (tokens walked)
 
     def err(self, t: int, what: str) -> IritError:
         t = min(max(t, 0), len(self.tk.starts) - 1)
@@ -80,7 +82,9 @@ class _Parser:
             if tk.kinds[t] != OPEN or tk.word(t + 1) != "OBJECT":
                 raise self.err(t, f"expected '[OBJECT', found {self.describe(t)}")
             v = self.parse_object(t)
-            t = int(tk.match[t]) + 1
+            nxt = int(tk.match[t]) + 1
+            self.task.advance(nxt - t)
+            t = nxt
             if v is _SKIP:
                 continue
             if isinstance(v, IritList) and (v.name or "").upper() == "MATRICES":
@@ -88,6 +92,7 @@ class _Parser:
             else:
                 out.append(v)
         done: dict[int, PolyObj] = {}
+        self.task.stage("load: polygons")
         while self.polys:  # attributes of records may hold polygonal objects: rounds
             batch, self.polys = self.polys, []
             done.update(self.build_polys(batch))
@@ -881,8 +886,16 @@ def read_bytes_itd(data: bytes, source_name: str = "<string>",
                    warnings: list[str] | None = None) -> list[Any]:
     """Parse the bytes of a data file into its top-level objects."""
     warns: list[str] = [] if warnings is None else warnings
-    tk = _Tokens(data, source_name)
-    p = _Parser(tk, warns)
+    with progress.task("load: scanning") as task:
+        tk = _Tokens(data, source_name)
+        p = _Parser(tk, warns)
+        p.task = task
+        task.stage("load: objects", int(len(tk.kinds)))
+        return _parse_file(p)
+
+
+def _parse_file(p: "_Parser") -> list[Any]:
+    """The parser's run over the file, with its errors as the file's."""
     try:
         return p.parse_file()
     except IritError:
@@ -908,7 +921,7 @@ def loads_itd(text: str, source_name: str = "<string>",
 def load_itd(path: str, warnings: list[str] | None = None) -> list[Any]:
     """Read a .itd or .itd.gz file (gzip is recognised by its magic bytes)."""
     try:
-        with open(path, "rb") as f:
+        with progress.task("load: reading"), open(path, "rb") as f:
             data = f.read()
     except OSError as e:
         raise IritError(f"cannot read '{path}': {e.strerror or e}") from None

@@ -60,6 +60,14 @@ class Task:
         self.total = total
         self.done = 0
 
+    def rename(self, label: str) -> None:
+        """Say what the task is doing now (the count goes on)."""
+        self.label = label
+
+    def watch(self, probe: Callable[[], float] | None) -> None:
+        """Take the fraction done from ``probe`` from now on (None: from the count again)."""
+        self.probe = probe
+
     def fraction(self) -> float | None:
         """How much is done (0..1), None when the work cannot be counted."""
         if self.probe is not None:
@@ -99,6 +107,12 @@ class _Quiet:
     def stage(self, label: str, total: int | None = None) -> None:
         pass
 
+    def rename(self, label: str) -> None:
+        pass
+
+    def watch(self, probe: Callable[[], float] | None) -> None:
+        pass
+
     def fraction(self) -> float | None:
         return None
 
@@ -132,6 +146,32 @@ def set_stream(stream: TextIO | None) -> None:
         if stream is not None and _thread is None:
             _thread = threading.Thread(target=_draw_loop, name="irilike-progress", daemon=True)
             _thread.start()
+
+
+def clear() -> None:
+    """Erase the progress line if one is on the screen (before other output)."""
+    global _shown
+    if _shown:
+        with _cond:
+            if _shown:
+                _write("\r\x1b[K")
+                _shown = False
+
+
+class Clearing:
+    """A text stream that erases the progress line before each write, so a statement's
+    output (printf in a long loop, a warning) never lands behind the bar."""
+
+    def __init__(self, stream: TextIO) -> None:
+        self.stream = stream
+
+    def write(self, text: str) -> int:
+        if _shown:
+            clear()
+        return self.stream.write(text)
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self.stream, name)
 
 
 def line(now: float | None = None) -> str:

@@ -15,6 +15,7 @@ from ..geom import freeform as ff
 from ..geom import nurbs as nb
 from ..geom import tessellate as ts
 from ..lang import operators as ops
+from ..lang import progress
 from ..lang.builtins import ANY, NUM, P, builtin
 from ..lang.errors import IritError
 from ..model.geom import Curve, PolyObj, Surface
@@ -741,15 +742,19 @@ def _merge(polys: list[PolyObj], kind: str) -> PolyObj:
               "with normals TRUE each vertex gets the exact surface normal.")
 def _gpolygon(st: Any, obj: Any, normals: float) -> PolyObj:
     parts = []
-    for leaf in _leaves(obj):
-        if isinstance(leaf, Surface):
-            parts.append(ts.surface_triangles(leaf, st.resolution, bool(normals)))
-        elif isinstance(leaf, PolyObj) and leaf.kind == "polygons":
-            parts.append(leaf)
-        else:
-            raise IritError(f"gpolygon: expects surfaces, found {getattr(leaf, 'TYPE_NAME', 'number')}",
-                            arg=0)
-    out = _merge(parts, "polygons")      # normals kept only when every part has them
+    leaves = list(_leaves(obj))
+    with progress.task("tessellate", total=len(leaves)) as task:
+        for leaf in leaves:
+            if isinstance(leaf, Surface):
+                parts.append(ts.surface_triangles(leaf, st.resolution, bool(normals)))
+            elif isinstance(leaf, PolyObj) and leaf.kind == "polygons":
+                parts.append(leaf)
+            else:
+                raise IritError(f"gpolygon: expects surfaces, found {getattr(leaf, 'TYPE_NAME', 'number')}",
+                                arg=0)
+            task.advance()
+        task.rename("tessellate: welding")
+        out = _merge(parts, "polygons")      # normals kept only when every part has them
     src = obj if not isinstance(obj, IritList) else None
     return _keep(src, out) if src is not None else out
 
@@ -759,19 +764,22 @@ def _gpolygon(st: Any, obj: Any, normals: float) -> PolyObj:
               "the current resolution; optimal TRUE samples curves adaptively (chordal tolerance).")
 def _gpolyline(st: Any, obj: Any, optimal: float) -> PolyObj:
     parts = []
-    for leaf in _leaves(obj):
-        if isinstance(leaf, Curve) and optimal:
-            k, kn, p = nb.curve_arrays(leaf)
-            box = nb.pad3(nb.euclidean_ctlpts(leaf.ptype, p))
-            tol = 1e-3 * max(1e-12, float(np.linalg.norm(box.max(0) - box.min(0))))
-            pts = ts.curve_polyline_adaptive(leaf, tol)
-            parts.append(PolyObj("polylines", pts, [0, len(pts)], np.arange(len(pts))))
-        elif isinstance(leaf, FF):
-            parts.append(ts.freeform_polylines(leaf, st.resolution))
-        else:
-            raise IritError(f"gpolyline: expects curves or surfaces, found "
-                            f"{getattr(leaf, 'TYPE_NAME', 'number')}", arg=0)
-    out = _merge(parts, "polylines")
+    leaves = list(_leaves(obj))
+    with progress.task("tessellate", total=len(leaves)) as task:
+        for leaf in leaves:
+            if isinstance(leaf, Curve) and optimal:
+                k, kn, p = nb.curve_arrays(leaf)
+                box = nb.pad3(nb.euclidean_ctlpts(leaf.ptype, p))
+                tol = 1e-3 * max(1e-12, float(np.linalg.norm(box.max(0) - box.min(0))))
+                pts = ts.curve_polyline_adaptive(leaf, tol)
+                parts.append(PolyObj("polylines", pts, [0, len(pts)], np.arange(len(pts))))
+            elif isinstance(leaf, FF):
+                parts.append(ts.freeform_polylines(leaf, st.resolution))
+            else:
+                raise IritError(f"gpolyline: expects curves or surfaces, found "
+                                f"{getattr(leaf, 'TYPE_NAME', 'number')}", arg=0)
+            task.advance()
+        out = _merge(parts, "polylines")
     return _keep(obj, out) if not isinstance(obj, IritList) else out
 
 
