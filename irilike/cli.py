@@ -42,6 +42,12 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--no-echo", action="store_true", help="do not echo bare expression values")
     p.add_argument("--compat-report", action="store_true",
                    help="list the IRIT functions the scripts use and which are missing; run nothing")
+    p.add_argument("--log", metavar="FILE",
+                   help="keep FILE up to date with the statements that succeeded (scripts, -e and "
+                        "the shell's), as a script that replays the session")
+    p.add_argument("--report-files", action="store_true",
+                   help="say what save, illustrate, savews ... wrote also in scripts (the shell "
+                        "always does; iritstate(\"ReportFiles\", on) is the same)")
     p.add_argument("--version", action="version", version=f"irilike {__version__}")
     return p
 
@@ -109,6 +115,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     interp = session.interp
     interp.irit_echo = args.irit_echo
     interp.echo = not args.no_echo
+    if args.report_files:
+        interp.state.states["reportfiles"] = 1.0
+    if sys.stderr.isatty():
+        session.show_progress(sys.stderr)  # a sign of life for long work, on a terminal only
+    if args.log:
+        try:
+            session.start_log(args.log)
+        except OSError as e:
+            print(f"irilike: cannot write the log {args.log}: {e.strerror or e}", file=sys.stderr)
+            return 1
     if not args.scripts and not args.exprs and not args.interactive and not sys.stdin.isatty():
         args.scripts = ["-"]  # `irilike < script.irs` runs the script (use -i for the shell)
     try:
@@ -175,14 +191,17 @@ def _subcommand(name: str, argv: list[str]) -> int:
     if fn is None:
         print(f"irilike {name}: not supported yet in this build", file=sys.stderr)
         return 2
+    from .lang import progress
     from .lang.errors import IritError
+    if sys.stderr.isatty():
+        progress.set_stream(sys.stderr)
     try:
         return int(fn(argv) or 0)
     except IritError as e:
         print(f"irilike {name}: {e.format(caret=False)}", file=sys.stderr)
         return 1
-    except KeyboardInterrupt:
-        print(f"irilike {name}: interrupted", file=sys.stderr)
+    except KeyboardInterrupt:  # the shell's words for it
+        print(f"irilike {name}: stopped: interrupted", file=sys.stderr)
         return 1
     except Exception as e:  # an internal failure: one line, no traceback unless IRILIKE_DEBUG
         print(f"irilike {name}: internal error: {type(e).__name__}: {e}", file=sys.stderr)

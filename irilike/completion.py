@@ -4,8 +4,9 @@ Outside strings: built-ins, keywords and the session's names (variables and
 the functions of the standard library and of the user).  Inside a string:
 attribute names in the name argument of ``attrib``/``getattr``/``rmattr``
 (the drawing attributes, and those the object already carries), file names in
-the file argument of ``load``/``save``/``include``/``illustrate`` and friends,
-and nothing elsewhere (a string is text, not a name).
+the file argument of ``load``/``save``/``include``/``illustrate``/``savews`` and
+friends, what help knows in ``help("``, the states in ``iritstate("``, and
+nothing elsewhere (a string is text, not a name).
 """
 from __future__ import annotations
 
@@ -16,9 +17,10 @@ KEYWORDS = ("function", "procedure", "for", "if", "while", "return", "include", 
 
 #: (function, argument position) whose string argument names an attribute
 _ATTR_ARGS = {"attrib": 1, "getattr": 1, "rmattr": 1, "attrprop": 1}
-#: ... and names a file
-_FILE_ARGS = {"load": 0, "save": 0, "include": 0, "illustrate": 1, "loadlist": 0,
-              "chdir": 0, "logfile": 0}
+#: ... and names a file (illustrate's is the first when it draws the display list)
+_FILE_ARGS: dict[str, tuple[int, ...]] = {
+    "load": (0,), "save": (0,), "include": (0,), "illustrate": (0, 1), "loadlist": (0,),
+    "chdir": (0,), "logfile": (0,), "savews": (0,), "loadws": (0,), "savelog": (0,)}
 
 #: how the drawing attributes are usually spelled (they are case-insensitive)
 _ATTR_SPELLING = {"depthcue": "DepthCue", "widthcue": "WidthCue", "speedwave": "SpeedWave",
@@ -128,6 +130,18 @@ def _first_arg_name(text: str, paren: int) -> str | None:
     return arg if arg.replace("_", "a").isalnum() and not arg[:1].isdigit() else None
 
 
+def _starting(words: list[str], typed: str) -> list[str]:
+    """The words that start with what was typed (case-insensitively), each once."""
+    low = typed.lower()
+    seen: set[str] = set()
+    out = []
+    for w in words:
+        if w.lower().startswith(low) and w.lower() not in seen:
+            seen.add(w.lower())
+            out.append(w)
+    return out
+
+
 def complete(state: Any, text: str, cursor: int) -> tuple[int, list[str]]:
     """(start of the text to replace, candidates) for the input ``text`` at ``cursor``."""
     before = text[:cursor]
@@ -145,8 +159,14 @@ def complete(state: Any, text: str, cursor: int) -> tuple[int, list[str]]:
             words = attribute_words(state, _first_arg_name(before, paren))
             low = typed.lower()
             return start, [w for w in words if w.lower().startswith(low)]
-        if _FILE_ARGS.get(fn) == argno:
+        if argno in _FILE_ARGS.get(fn, ()):
             return start, file_words(typed)
+        if fn == "help" and argno == 0:  # what help knows: names, keywords, attributes
+            words = identifier_words(state) + attribute_words(state, None)
+            return start, _starting(words, typed)
+        if fn == "iritstate" and argno == 0:
+            from .library.session import IRITSTATES
+            return start, _starting(list(IRITSTATES), typed)
         return start, []
     k = cursor
     while k > 0 and (before[k - 1].isalnum() or before[k - 1] == "_"):

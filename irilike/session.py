@@ -14,9 +14,9 @@ import sys
 import threading
 import traceback
 from dataclasses import dataclass
-from typing import Any, Callable, TextIO
+from typing import Any, Callable, TextIO, cast
 
-from .lang.errors import ExitRequest, Interrupt, IritError
+from .lang.errors import ExitRequest, Interrupt, IritError, Source, Span
 
 
 @dataclass(frozen=True, slots=True)
@@ -111,7 +111,14 @@ class Session:
                     flushed = self.flush(errors)
             except ExitRequest as e:
                 return Outcome(False, exit_status=e.status)
-            except (IritError, Interrupt, KeyboardInterrupt, RecursionError, Exception) as e:
+            except (Interrupt, KeyboardInterrupt) as e:
+                # outside any statement (parsing, the preview): located at the input all
+                # the same, as every Ctrl-C is
+                why = e.why if isinstance(e, Interrupt) else "interrupted"
+                where = IritError(why, Span(Source(name, text, first_line), 1, 1), kind="stopped")
+                return Outcome(False, error=report_error(where, self.debug,
+                                                         self.state.err if errors is None else errors))
+            except (IritError, RecursionError, Exception) as e:
                 return Outcome(False, error=report_error(e, self.debug, self.state.err if errors is None else errors))
             finally:
                 self._notify()
@@ -168,9 +175,16 @@ class Session:
 
     def show_progress(self, stream: TextIO | None) -> None:
         """Draw a progress line on ``stream`` (a terminal) for work that takes more than
-        2 s (Booleans, tessellation, loading, illustration); None turns it off."""
+        2 s (Booleans, tessellation, loading, illustration); None turns it off.  The
+        session's output then erases the line before it is written."""
         from .lang import progress
         progress.set_stream(stream)
+        st = self.state
+        if stream is not None:
+            if not isinstance(st.out, progress.Clearing):
+                st.out = cast(TextIO, progress.Clearing(st.out))
+            if not isinstance(st.err, progress.Clearing):
+                st.err = cast(TextIO, progress.Clearing(st.err))
 
     # display -----------------------------------------------------------------
     @property

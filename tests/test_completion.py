@@ -50,8 +50,8 @@ def test_file_names_in_load_and_illustrate(session, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     assert _words(session, 'load("pa')[1] == ["part.itd", "parts/"]
     assert _words(session, 'illustrate(list(mybox), "ot')[1] == ["other.ps"]
-    # the first argument of illustrate is objects, not a file
-    assert _words(session, 'illustrate("ot')[1] == []
+    # illustrate("out.ps", ...) draws the display list: a file name first
+    assert _words(session, 'illustrate("ot')[1] == ["other.ps"]
     (tmp_path / "parts" / "a.itd").write_text("")
     assert _words(session, 'save("parts/')[1] == ["parts/a.itd"]
 

@@ -78,6 +78,10 @@ class IrilikeKernel(Kernel):
         self.irilike = Session(out=cast(TextIO, self._out), err=cast(TextIO, self._err), debug=debug,
                                preview=False)
         self.irilike.on_illustrate(self._show_illustration)
+        # a notebook is a session as the shell's is: undo and savelog work, and save,
+        # illustrate ... say what they wrote under the cell (besides the drawing)
+        self.irilike.enable_undo()
+        self.irilike.state.interactive = True
         self._shown = self.irilike.display_version
         for name in _REFUSED:
             self.control_handlers.pop(name, None)
@@ -137,7 +141,7 @@ class IrilikeKernel(Kernel):
             elif code.strip():
                 error, payload = self._run(code, name)
         except KeyboardInterrupt:  # between the session's statements (drawing, sending)
-            error = "stopped: interrupted"
+            error = f"{name}: stopped: interrupted"
         except Exception as e:  # the kernel's own failure: told as the cell's error, the kernel goes on
             log.exception("a cell failed inside the kernel")
             error = f"internal error: {type(e).__name__}: {e}"

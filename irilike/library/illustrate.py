@@ -22,6 +22,7 @@ from typing import Any
 from ..lang.builtins import ANY, NUM, STR, P, builtin
 from ..lang.errors import IritError
 from ..model.values import IObj, IritList, Matrix, copy_value
+from .files import report_written, reports_files
 
 DEFAULT_OUT = "illustrate.ps"
 DEFAULT_PREVIEW = "preview.svg"
@@ -69,15 +70,52 @@ def draw_bytes(st, value: Any, fmt: str, iflags: str = "", pflags: str = "",
 
 
 def run_illustration(st, value: Any, out: str, iflags: str = "", pflags: str = "",
-                     flag_args: tuple[int, int] = (2, 3)) -> None:
-    """Parse both flag strings and render ``value`` to ``out`` (EPS, or .pdf .svg .png by name)."""
+                     flag_args: tuple[int, int] = (2, 3)) -> Any:
+    """Parse both flag strings and render ``value`` to ``out`` (EPS, or .pdf .svg .png by
+    name); returns the run's Report (stage times and counts)."""
     from ..illustrate.pipeline import render
     iopts, popts = parse_flags(iflags, pflags, flag_args)
     try:
-        render(value, out, iopts, popts, _default_view(st), title=os.path.basename(out),
-               err=st.err, rng=_rng(st))
+        return render(value, out, iopts, popts, _default_view(st), title=os.path.basename(out),
+                      err=st.err, rng=_rng(st))
     except OSError as e:
         raise IritError(f"illustrate: cannot write '{out}': {e.strerror or e}", arg=1) from None
+
+
+_VIEW_NAMES = ("view_mat", "prsp_mat")
+
+
+def ignored_matrices(value: Any) -> list[tuple[str | None, str]]:
+    """(name, where in the list) of each matrix in a value to draw that does not set the
+    view: as in IRIT only an object named VIEW_MAT (or PRSP_MAT) does."""
+    found: list[tuple[str | None, str]] = []
+
+    def visit(v: Any, where: str) -> None:
+        if isinstance(v, IritList):
+            for i, item in enumerate(v.items):
+                visit(item, f"{where}, item {i + 1}" if where else f"item {i + 1}")
+        elif isinstance(v, Matrix) and (v.name or "").lower() not in _VIEW_NAMES:
+            found.append((v.name, where or "the object drawn"))
+    visit(value, "")
+    return found
+
+
+def _warn_ignored_matrices(st, value: Any) -> None:
+    """One warning per call for matrices that draw nothing and set no view (a view meant
+    through list(m, b) or list(view_mat * scale(...), b) would otherwise be lost silently)."""
+    ignored = ignored_matrices(value)
+    if not ignored:
+        return
+    what = "; ".join(f"'{n}' ({w})" if n else f"an unnamed one ({w})" for n, w in ignored)
+    name = next((n for n, _ in ignored if n), None)
+    fix = f"view_mat = {name};" if name and len(ignored) == 1 else "view_mat = <the matrix>;"
+    st.warn(f"illustrate: ignored the matri{'x' if len(ignored) == 1 else 'ces'} {what} of the "
+            "list: only the variable view_mat (the object named VIEW_MAT, as in IRIT) sets the "
+            f"view; to view through a matrix, assign it first ({fix}) and draw "
+            "list(view_mat, ...)")
+
+
+_FORMAT_NAMES = {".svg": "SVG", ".pdf": "PDF", ".png": "PNG"}
 
 
 @dataclass(frozen=True, slots=True)
@@ -106,7 +144,8 @@ class Illustration:
               "pen-plotter SVG instead: a layer per pen, pieces joined into long paths ordered "
               "to shorten the pen-up travel (reported). The two "
               "flag strings take IRIT's illustrt and irit2ps flags, e.g. \"-s -l 0.02 -t 0.03\" "
-              "and \"-W 0.04 -d\". A view_mat inside the list sets the view. With no objects, "
+              "and \"-W 0.04 -d\". A view_mat inside the list sets the view (only it: another matrix "
+              "there is ignored, with a warning). With no objects, "
               "or a file name first, the display list is drawn. Beyond IRIT, illustrt also takes "
               "our own -H (remove hidden lines), -h width (draw hidden lines thin with that "
               "width) and -S (add silhouette curves); per object, the attribute hidden "
@@ -125,7 +164,18 @@ def _illustrate(st, objects: Any, file: Any, iflags: str, pflags: str) -> None:
     if objects is None:
         objects = _display_value(st)
     out = file if file else DEFAULT_OUT
-    run_illustration(st, objects, out, iflags or "", pflags or "", flag_args)
+    _warn_ignored_matrices(st, objects)
+    rep = run_illustration(st, objects, out, iflags or "", pflags or "", flag_args)
+    if reports_files(st):
+        from .files import file_size
+        c = rep.counts if rep is not None else {}
+        kind = _FORMAT_NAMES.get(os.path.splitext(out)[1].lower(), "EPS")
+        if "-L" in (pflags or "").split():
+            kind = "plotter SVG"
+        n = c.get("objects", 0)
+        report_written(st, f"illustrate: wrote {out} ({kind}, {file_size(out)}): {n} object{'s' if n != 1 else ''}, "
+                           f"{c.get('polylines', 0)} polylines, {c.get('crossings', 0)} crossings, "
+                           f"{c.get('pieces', 0)} pieces drawn")
     listener = st.hooks.get("illustrated")  # a front end showing drawings (Session.on_illustrate)
     if listener is not None:
         listener(Illustration(out, objects, iflags or "", pflags or "", _default_view(st)))

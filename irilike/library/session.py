@@ -70,8 +70,8 @@ def help_text(st, name: str) -> str:
                         f"attrib(obj, \"{name}\", value))")
     cell = st.cells.get(key)
     if cell is not None and cell.const:
-        what = constant_help(key) or "a predefined constant"
-        return _wrapped(f"{cell.name}: a constant, {_now(value, 'its value')}: {what}; a constant "
+        kind = constant_help(key) or "a predefined constant"
+        return _wrapped(f"{cell.name}: a constant, {_now(value, 'its value')}: {kind}; a constant "
                         "cannot be assigned (pick another name for a variable)")
     if value is not None and type_name(value) == "function":
         if st.baseline.get(key) is value:  # defined at start-up: the standard library's
@@ -83,10 +83,9 @@ def help_text(st, name: str) -> str:
         return (f"{name}: a variable holding your {value.summary()}"
                 + (f":\n    {name} = {shown.lstrip()}{more}\n" if src else "\n"))
     if value is not None or key in VARIABLE_HELP:
-        what = VARIABLE_HELP.get(key)
         now = _now(value)
-        if what:
-            return _wrapped(f"{name}: a predefined variable: {what}; {now}")
+        if key in VARIABLE_HELP:
+            return _wrapped(f"{name}: a predefined variable: {VARIABLE_HELP[key]}; {now}")
         return _wrapped(f"{name}: a variable, {now}")
     if is_irit_function(key):
         return f"{name}: an IRIT function irilike does not support yet\n"
@@ -254,17 +253,23 @@ _NOT_MODELLED = {
 }
 
 
+#: the states iritstate knows, as usually spelled (completion offers them)
+IRITSTATES = ("RandomInit", "EchoSource", "ViewFile", "ReportFiles", "DumpLevel", "InterCrv",
+              "BoolFreeform", "PrimType", "PrimRatSrfs", "PolySort", "Coplanar", "BspProdMethod",
+              "CmpObjEps", "FloatFrmt", "Triangulate", "GMEps")
+_KNOWN_STATES = {n.lower() for n in IRITSTATES}
+
+
 @builtin("iritstate", P("name", STR), P("value", ANY, None), group="misc",
          help="iritstate(\"name\", value): set an interpreter state and return its old value. "
               "Known states: RandomInit (seed of random), EchoSource, ViewFile (the preview file "
-              "of view), DumpLevel, InterCrv, BoolFreeform, PrimType, PrimRatSrfs, PolySort, "
+              "of view), ReportFiles (on: save, illustrate, savews ... say what they wrote, "
+              "also in scripts; off: never; by default only the shell's own statements do), "
+              "DumpLevel, InterCrv, BoolFreeform, PrimType, PrimRatSrfs, PolySort, "
               "Coplanar, BspProdMethod. Unknown names give a warning, not an error.")
 def _iritstate(st, name: str, value: Any) -> Any:
     key = name.lower()
-    known = {"randominit", "echosource", "viewfile", "dumplevel", "intercrv", "boolfreeform",
-             "primtype", "primratsrfs", "polysort", "coplanar", "bspprodmethod", "cmpobjeps",
-             "floatfrmt", "triangulate", "gmeps"}
-    if key not in known:
+    if key not in _KNOWN_STATES:
         st.warn(f"iritstate: unknown state '{name}' (accepted, ignored)", once=True)
     elif key in _NOT_MODELLED and value is not None:
         st.warn(f"iritstate: '{name}' is accepted but not modelled: {_NOT_MODELLED[key]}", once=True)

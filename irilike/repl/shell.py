@@ -212,6 +212,6 @@ def run_input(session: Session, text: str, first_line: int = 1) -> int | None:
     try:
         outcome = session.run(text, "<stdin>", first_line=first_line)
     except KeyboardInterrupt:  # Ctrl-C between statements, outside the interpreter
-        print("stopped: interrupted", file=session.state.err)
+        print(f"<stdin>:{first_line}: stopped: interrupted", file=session.state.err)
         return None
     return outcome.exit_status

@@ -37,9 +37,10 @@ def test_nbconvert_executes_the_teapot_notebook(jupyter_env, tmp_path):
     assert done.returncode == 0, done.stderr
     nb = nbformat.read(tmp_path / "executed.ipynb", as_version=4)
     outputs = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs]
-    assert [o.output_type for o in outputs] == ["stream", "display_data"]
+    assert [o.output_type for o in outputs] == ["stream", "stream", "display_data"]
     assert outputs[0].text.startswith("32\nBezier surface: orders 4x4")
-    data = outputs[1].data
+    assert outputs[1].name == "stderr" and outputs[1].text.startswith("illustrate: wrote fig01.ps (EPS, ")
+    data = outputs[2].data
     assert data["text/plain"] == "<drawing of fig01.ps>"
     assert data["image/svg+xml"].startswith("<?xml") and data["image/svg+xml"].count("<line") > 5000
     if shutil.which("gs"):

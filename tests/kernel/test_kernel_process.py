@@ -149,7 +149,9 @@ def test_illustrate_shows_the_file_s_drawing_inline(kernel):
                              'illustrate(list(view_mat, d), "d.ps", "-s -l 0.02 -t 0.03", "-W 0.02 -d");\n'
                              'printf("after\\n");')
     assert reply["status"] == "ok"
-    assert _types(msgs) == ["stream", "display_data", "stream"]      # in the order it happened
+    # in the order it happened; a notebook says what was written, as the shell does
+    assert _types(msgs) == ["stream", "stream", "display_data", "stream"]
+    assert "illustrate: wrote d.ps (EPS, " in _stdout(msgs, "stderr")
     (data,) = _drawings(msgs)
     assert data["text/plain"] == "<drawing of d.ps>"
     svg = data["image/svg+xml"]
