@@ -189,7 +189,8 @@ def _undo(st: Any, steps: float) -> None:
     text = text if len(text) <= 60 else text[:57] + "..."
     more = f" and {len(done) - 1} before it" if len(done) > 1 else ""
     shown = ", ".join(names) if names else "nothing"
-    print(f"undo: {shown} restored (undid `{text}` at {last.where}{more})", file=st.out)
+    where = last.where.rsplit(":", 1)[0]  # file:line (the column says little here)
+    print(f"undo: {shown} restored (undid `{text}` at {where}{more})", file=st.out)
     # the log replays only statements that succeeded: undoing a failed one (whose partial
     # changes the replay never made) is no step there
     failed = sum(1 for s in done if not s.ok)
