@@ -35,6 +35,7 @@ _stack: list["Task"] = []
 _cond = threading.Condition()
 _thread: threading.Thread | None = None
 _shown = False      # a line is on the screen (erased when the outermost task ends)
+_held = 0           # while above zero (the user reads a pager, pause() waits) nothing is drawn
 
 
 class Task:
@@ -148,6 +149,23 @@ def set_stream(stream: TextIO | None) -> None:
             _thread.start()
 
 
+class hold:
+    """A ``with`` block during which no line is drawn (the line is erased first): the
+    screen is the user's, e.g. a pager or a prompt, while the work's clock runs on."""
+
+    def __enter__(self) -> "hold":
+        global _held
+        with _cond:
+            _held += 1
+        clear()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        global _held
+        with _cond:
+            _held -= 1
+
+
 def clear() -> None:
     """Erase the progress line if one is on the screen (before other output)."""
     global _shown
@@ -219,7 +237,7 @@ def _draw_loop() -> None:
                 _cond.wait()
         time.sleep(INTERVAL)
         with _cond:
-            if not _stack or _stream is None:
+            if not _stack or _stream is None or _held:
                 continue
             now = time.perf_counter()
             if now - _stack[0].t0 < SHOW_AFTER:

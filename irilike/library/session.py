@@ -7,6 +7,7 @@ import textwrap
 import time as _time
 from typing import Any
 
+from ..lang import progress
 from ..lang.builtins import ANY, NUM, REGISTRY, STR, P, builtin, type_name
 from ..lang.errors import ExitRequest, IritError
 from ..model.values import UNDEF
@@ -310,10 +311,11 @@ def _thisobj(st, name: str) -> float:
 def _pause(st, _: Any) -> None:
     if st.interactive and sys.stdin.isatty():
         st.flush()  # the user looks at the preview while we wait: draw it first
-        try:
-            input("press Enter to continue ")
-        except EOFError:
-            pass
+        with progress.hold():  # no progress line over the question
+            try:
+                input("press Enter to continue ")
+            except EOFError:
+                pass
 
 
 def _sleep(st, ms: float) -> None:

@@ -35,7 +35,12 @@ def page(text: str, input: Any = None, output: Any = None) -> None:
 
     def height() -> int:
         info = body.render_info
-        return max(1, info.window_height if info is not None else 20)
+        if info is not None:
+            return max(1, info.window_height)
+        try:  # keys before the first drawing: the screen less the status bar
+            return max(1, app.output.get_size().rows - 1)
+        except Exception:
+            return 20
 
     def go(top: int) -> None:
         state["top"] = max(0, min(top, max(0, len(lines) - height())))

@@ -7,6 +7,7 @@ import sys
 from typing import Any, Iterable
 
 from ..completion import complete
+from ..lang import progress
 from ..lang.builtins import REGISTRY
 from ..lang.parser import is_complete, needs_more
 from ..session import Session
@@ -169,7 +170,8 @@ def _page(prompt: Any, text: str) -> bool:
     if fits(text, rows):
         return False
     out = getattr(prompt.app, "output", None) if hasattr(prompt, "app") else None
-    page(text, input=prompt.input, output=out if out is not None else prompt.output)
+    with progress.hold():  # the screen is the pager's while the user reads
+        page(text, input=prompt.input, output=out if out is not None else prompt.output)
     return True
 
 
