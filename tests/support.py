@@ -50,3 +50,46 @@ def need_tool(command: str, package: str) -> str:
 def need_gs() -> str:
     """The Ghostscript executable; skip (or fail under CI) when absent."""
     return need_tool("gs", "ghostscript")
+
+
+def same_value(a, b, where: str = "value") -> str | None:
+    """None when ``a`` and ``b`` are the same value exactly (type, name, attributes and every
+    array, element for element), else where they first differ; functions compare by source."""
+    import numpy as np
+    if type(a) is not type(b):
+        return f"{where}: {type(a).__name__} vs {type(b).__name__}"
+    if isinstance(a, float):
+        same = a == b and (a != 0.0 or str(a) == str(b))   # -0.0 is not 0.0
+        return None if same else f"{where}: {a!r} vs {b!r}"
+    if isinstance(a, (str, int, bool)) or a is None:
+        return None if a == b else f"{where}: {a!r} vs {b!r}"
+    if isinstance(a, np.ndarray):
+        ok = a.dtype == b.dtype and a.shape == b.shape and np.array_equal(a, b)
+        return None if ok else f"{where}: arrays differ ({a.dtype}{a.shape} vs {b.dtype}{b.shape})"
+    if isinstance(a, (list, tuple)):
+        if len(a) != len(b):
+            return f"{where}: {len(a)} vs {len(b)} items"
+        for i, (x, y) in enumerate(zip(a, b)):
+            d = same_value(x, y, f"{where}[{i}]")
+            if d:
+                return d
+        return None
+    if isinstance(a, dict):
+        if list(a) != list(b):
+            return f"{where}: keys {list(a)} vs {list(b)}"
+        for k in a:
+            d = same_value(a[k], b[k], f"{where}.{k}")
+            if d:
+                return d
+        return None
+    if getattr(type(a), "TYPE_NAME", None) == "function":
+        return None if a.source == b.source and a.name.lower() == b.name.lower() \
+            else f"{where}: function {a.name} {a.source!r} vs {b.name} {b.source!r}"
+    slots = [s for c in type(a).__mro__ for s in getattr(c, "__slots__", ()) if not s.startswith("_")]
+    if not slots:
+        return None if a is b or a == b else f"{where}: {a!r} vs {b!r}"
+    for s in slots:
+        d = same_value(getattr(a, s, None), getattr(b, s, None), f"{where}.{s}")
+        if d:
+            return d
+    return None

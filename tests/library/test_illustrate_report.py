@@ -1,0 +1,57 @@
+"""illustrate: the line saying what was written, and the warning for ignored matrices."""
+from __future__ import annotations
+
+import io
+
+import pytest
+
+from irilike.library.illustrate import ignored_matrices
+from irilike.session import Session
+
+
+@pytest.fixture()
+def shell(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    s = Session(out=io.StringIO(), err=io.StringIO(), preview=False)
+    s.state.interactive = True
+    s.run("b = box(point(0, 0, 0), 1, 1, 1); m = rotx(30);")
+    return s
+
+
+def test_the_shell_says_what_illustrate_wrote(shell, tmp_path):
+    shell.run('illustrate(list(view_mat, b), "d.ps", "-t 0.03", "-W 0.02");')
+    line = shell.state.err.getvalue().strip()
+    size = (tmp_path / "d.ps").stat().st_size
+    assert line.startswith("illustrate: wrote d.ps (EPS, ") and "1 object, 6 polylines" in line
+    assert f"{size / 1000:.1f} kB" in line or f"{size} bytes" in line
+    shell.run('illustrate(list(view_mat, b), "d.svg");')
+    assert "illustrate: wrote d.svg (SVG, " in shell.state.err.getvalue()
+
+
+def test_a_script_says_nothing(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    s = Session(out=io.StringIO(), err=io.StringIO(), preview=False)
+    s.run('b = box(point(0, 0, 0), 1, 1, 1); illustrate(list(view_mat, b), "d.ps");')
+    assert s.state.err.getvalue() == "" and (tmp_path / "d.ps").exists()
+
+
+def test_matrices_other_than_view_mat_are_named_once_per_call(shell):
+    shell.run('illustrate(list(m, b), "a.ps");')
+    err = shell.state.err.getvalue()
+    assert err.count("warning:") == 1
+    assert "ignored the matrix 'm' (item 1)" in err and "(view_mat = m;)" in err
+    shell.run('illustrate(list(view_mat * scale(vector(2, 2, 2)), b, list(m)), "b.ps");')
+    err = shell.state.err.getvalue()
+    assert err.count("warning:") == 2
+    assert "an unnamed one (item 1); 'm' (item 3, item 1)" in err
+    shell.run('illustrate(list(view_mat, prsp_mat, b), "c.ps");')
+    assert shell.state.err.getvalue().count("warning:") == 2     # the view's own: no warning
+
+
+def test_ignored_matrices_of_values():
+    s = Session(load_init=False)
+    s.run("m = rotx(3); v = view_mat;")
+    assert ignored_matrices(s.get("view_mat")) == []
+    # a copy of the view in another variable takes that variable's name: no longer the view
+    assert ignored_matrices(s.get("v")) == [("v", "the object drawn")]
+    assert ignored_matrices(s.get("m")) == [("m", "the object drawn")]
