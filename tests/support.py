@@ -56,7 +56,10 @@ def same_value(a, b, where: str = "value") -> str | None:
     """None when ``a`` and ``b`` are the same value exactly (type, name, attributes and every
     array, element for element), else where they first differ; functions compare by source."""
     import numpy as np
-    if type(a) is not type(b):
+
+    from irilike.io.workspace import saved_class
+    ta, tb = type(a), type(b)
+    if ta is not tb and (saved_class(ta) or ta) is not (saved_class(tb) or tb):
         return f"{where}: {type(a).__name__} vs {type(b).__name__}"
     if isinstance(a, float):
         same = a == b and (a != 0.0 or str(a) == str(b))   # -0.0 is not 0.0

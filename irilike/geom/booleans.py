@@ -27,6 +27,12 @@ planar polygon becomes the prism behind it (the half-space it bounds), and
 planar holes lying outside the other operands' extent get cap polygons (an
 uncapped cylinder through a box).  Anything else is reported as open.
 
+Results stay manifold3d's own objects (``LazySolid``) until something needs their
+polygons (drawing, saving, measuring, printing, a changed array): a running
+``m = m + ...`` builds one CSG tree, which manifold3d evaluates once, and the
+polygons come back once, with every leaf operand's provenance, exactly as a
+batch of the same operations would give them.
+
 ``intersection_curves`` gives IRIT's InterCrv result: the edges where the
 operands' boundaries cross, chained into polylines.
 """
@@ -41,6 +47,7 @@ import numpy as np
 
 from ..lang import progress
 from ..model.geom import POLYGONS, PolyObj, Surface
+from ..model.values import IObj
 from . import polyops
 from .chains import chain_edges
 
@@ -83,6 +90,91 @@ class Timing:
     convert_in: float = 0.0    # our checks and conversion, plus building manifold3d's meshes
     manifold: float = 0.0      # manifold3d computing the operation (it is lazy: on read-back)
     convert_out: float = 0.0   # reading the result back into a PolyObj
+
+
+class _Lazy:
+    """What a Boolean result is before its polygons are read back.
+
+    ``recipe`` says how ``manifold`` was built from the operands' own meshes: a leaf
+    manifold, ``("op", op, (a, b))`` or ``("add", (a, b, ...))`` of recipes.  A Ctrl-C
+    cancels manifold3d's evaluation, and manifold3d keeps every node it was evaluating
+    cancelled for good; the tree is then built again from the recipe (``_rebuild``)."""
+
+    __slots__ = ("manifold", "leaves", "complement", "poly", "recipe")
+
+    def __init__(self, manifold: Any, leaves: list[_Solid], complement: bool, recipe: Any) -> None:
+        self.manifold = manifold          # the plain solid (the complement of it when complement)
+        self.leaves = leaves              # the original operands, left to right
+        self.complement = complement
+        self.poly: PolyObj | None = None  # the polygons, once read back
+        self.recipe = recipe
+
+
+_ARRAYS = ("verts", "offsets", "index", "planes", "normals", "internal", "source", "rec_attrs",
+           "corner_attrs")
+_SLOTS = {name: PolyObj.__dict__[name] for name in _ARRAYS}
+
+
+def _lazy_property(name: str) -> property:
+    slot = _SLOTS[name]
+
+    def get(self: "LazySolid") -> Any:
+        if not self._filled:
+            self.materialize()
+        return slot.__get__(self, PolyObj)
+
+    def put(self: "LazySolid", value: Any) -> None:
+        if not self._filled:
+            self.materialize()
+        slot.__set__(self, value)
+        self._lazy = None            # the arrays may now differ from the manifold
+
+    return property(get, put)
+
+
+class LazySolid(PolyObj):
+    """A Boolean result held as manifold3d's object; a PolyObj whose arrays are read
+    back from it on first use (see the module text)."""
+
+    __slots__ = ("_lazy", "_filled")
+
+    def __init__(self, lazy: _Lazy, first: Any) -> None:
+        IObj.__init__(self)
+        self.kind = POLYGONS
+        self._lazy: _Lazy | None = lazy
+        self._filled = False
+        if isinstance(first, (PolyObj, Surface)):
+            self.copy_attrs_from(first)
+
+    def live(self) -> _Lazy | None:
+        """The manifold3d form, while the polygons are still its own."""
+        return self._lazy
+
+    def materialize(self) -> None:
+        """Read the polygons back (once for every copy of this result)."""
+        lazy = self._lazy
+        assert lazy is not None
+        if lazy.poly is None:
+            lazy.poly = _read_back(lazy)
+        for name in _ARRAYS:
+            _SLOTS[name].__set__(self, getattr(lazy.poly, name))
+        self._filled = True
+
+    def copy(self) -> "LazySolid":
+        new = object.__new__(LazySolid)
+        new.kind = POLYGONS
+        new._lazy = self._lazy
+        new._filled = self._filled
+        if self._filled:
+            for name in _ARRAYS:
+                _SLOTS[name].__set__(new, _SLOTS[name].__get__(self, PolyObj))
+        new.attrs = dict(self.attrs)
+        new.name = self.name
+        return new
+
+
+for _name in _ARRAYS:
+    setattr(LazySolid, _name, _lazy_property(_name))
 
 
 def operand_label(i: int, n: int) -> str:
@@ -372,22 +464,72 @@ def _apply(op: str, a: Any, b: Any) -> Any:
     return m3d.Manifold.batch_boolean([a, b], opt)
 
 
+@dataclass
+class _Part:
+    """An operand as manifold3d sees it: its solid, whether it is a complement, and the
+    original operands (leaves) its triangles come from."""
+
+    manifold: Any
+    inverted: bool
+    leaves: list[_Solid]
+    recipe: Any  # how manifold is built (see _Lazy)
+
+
+def _parts(objs: Sequence[Any], resolution: int, task: Any = progress.QUIET) -> list[_Part]:
+    """Every operand ready for manifold3d: Boolean results still in manifold3d's form as
+    they are, the others checked and converted (``_solids``)."""
+    live = [o.live() if isinstance(o, LazySolid) else None for o in objs]
+    if not any(live):
+        return [_Part(s.manifold, s.inverted, [s], s.manifold) for s in _solids(objs, resolution, task)]
+    n = len(objs)
+    labels = [operand_label(i, n) for i in range(n)]
+    rest = [i for i, lz in enumerate(live) if lz is None]
+    polys = {i: _as_polyobj(objs[i], labels[i], i, resolution) for i in rest}
+    try:
+        arrays = _mesh_arrays_many([polys[i] for i in rest], [labels[i] for i in rest])
+    except _OpenOperand:
+        # an open operand is closed against the others' extent: read them all back
+        return [_Part(s.manifold, s.inverted, [s], s.manifold) for s in _solids(objs, resolution, task)]
+    parts = []
+    for i, lz in enumerate(live):
+        if lz is not None:
+            # (an empty result stays an operand, as in IRIT: asking would make manifold3d
+            # evaluate every step of a running union at once)
+            parts.append(_Part(lz.manifold, lz.complement, lz.leaves, lz.recipe))
+        else:
+            s = _solid(polys[i], arrays[rest.index(i)], i, labels[i], task)
+            parts.append(_Part(s.manifold, s.inverted, [s], s.manifold))
+    return parts
+
+
 def boolean(a: Any, b: Any, op: str, resolution: int = DEFAULT_RESOLUTION,
             timing: Timing | None = None) -> PolyObj:
-    """``a op b`` for op in union / intersection / difference; keeps ``a``'s attributes."""
+    """``a op b`` for op in union / intersection / difference; keeps ``a``'s attributes.
+
+    The result is a ``LazySolid``: its polygons are read back when first needed (at
+    once when ``timing`` is given, so that it measures every stage)."""
     if op not in _OPS:
         raise ValueError(f"unknown Boolean operation {op!r}")
     t0 = time.perf_counter()
     with progress.task("boolean: operands") as task:
-        sa, sb = _solids([a, b], resolution, task)
-        t1 = time.perf_counter()
-        real_op, swap, complement = _COMPLEMENT_TABLE[(op, sa.inverted, sb.inverted)]
-        x, y = (sb, sa) if swap else (sa, sb)
-        result = _apply(real_op, x.manifold, y.manifold)
-        out = _from_manifold(result, [sa, sb], complement, first=a, timing=timing, task=task)
+        pa, pb = _parts([a, b], resolution, task)
+    t1 = time.perf_counter()
+    real_op, swap, complement = _COMPLEMENT_TABLE[(op, pa.inverted, pb.inverted)]
+    x, y = (pb, pa) if swap else (pa, pb)
+    result = _apply(real_op, x.manifold, y.manifold)
+    out = LazySolid(_Lazy(result, pa.leaves + pb.leaves, complement, ("op", real_op, (x.recipe, y.recipe))),
+                    first=a)
     if timing is not None:
         timing.convert_in = t1 - t0
+        _materialize_timed(out, timing)
     return out
+
+
+def _materialize_timed(out: LazySolid, timing: Timing) -> None:
+    lazy = out.live()
+    assert lazy is not None
+    lazy.poly = _read_back(lazy, timing)
+    out.materialize()
 
 
 def union_all(objs: Sequence[Any], resolution: int = DEFAULT_RESOLUTION,
@@ -400,33 +542,78 @@ def union_all(objs: Sequence[Any], resolution: int = DEFAULT_RESOLUTION,
         raise BooleanError("nothing to unite")
     t0 = time.perf_counter()
     with progress.task("boolean: operands") as task:
-        solids = _solids(objs, resolution, task)
-        t1 = time.perf_counter()
-        if any(s.inverted for s in solids):
-            # Complements do not batch; fold pairwise through the complement table.
-            acc = solids[0].manifold
-            acc_inv = solids[0].inverted
-            for s in solids[1:]:
-                real_op, swap, comp = _COMPLEMENT_TABLE[(UNION, acc_inv, s.inverted)]
-                x, y = (s.manifold, acc) if swap else (acc, s.manifold)
-                acc, acc_inv = _apply(real_op, x, y), comp
-            out = _from_manifold(acc, solids, acc_inv, first=objs[0], timing=timing, task=task)
-        else:
-            result = m3d.Manifold.batch_boolean([s.manifold for s in solids], m3d.OpType.Add)
-            out = _from_manifold(result, solids, False, first=objs[0], timing=timing, task=task)
+        parts = _parts(objs, resolution, task)
+    t1 = time.perf_counter()
+    leaves = [leaf for p in parts for leaf in p.leaves]
+    if any(p.inverted for p in parts):
+        # Complements do not batch; fold pairwise through the complement table.
+        acc, acc_inv, recipe = parts[0].manifold, parts[0].inverted, parts[0].recipe
+        for p in parts[1:]:
+            real_op, swap, comp = _COMPLEMENT_TABLE[(UNION, acc_inv, p.inverted)]
+            x, y = (p.manifold, acc) if swap else (acc, p.manifold)
+            acc, acc_inv = _apply(real_op, x, y), comp
+            recipe = ("op", real_op, (p.recipe, recipe) if swap else (recipe, p.recipe))
+        out = LazySolid(_Lazy(acc, leaves, acc_inv, recipe), first=objs[0])
+    else:
+        result = m3d.Manifold.batch_boolean([p.manifold for p in parts], m3d.OpType.Add)
+        out = LazySolid(_Lazy(result, leaves, False, ("add", tuple(p.recipe for p in parts))),
+                        first=objs[0])
     if timing is not None:
         timing.convert_in = t1 - t0
+        _materialize_timed(out, timing)
     return out
 
 
+def _read_back(lazy: _Lazy, timing: Timing | None = None) -> PolyObj:
+    """A Boolean result's polygons (manifold3d evaluates it now).  Interrupted (Ctrl-C,
+    a time limit), the result is built again from its operands for the next try; a tree
+    that holds a node an earlier interruption left cancelled is built again and read."""
+    import manifold3d as m3d
+
+    try:
+        return _from_manifold(lazy.manifold, lazy.leaves, lazy.complement, first=None, timing=timing)
+    except m3d.ManifoldCancelled:
+        lazy.manifold = _rebuild(lazy.recipe)
+        return _from_manifold(lazy.manifold, lazy.leaves, lazy.complement, first=None, timing=timing)
+    except BaseException:
+        lazy.manifold = _rebuild(lazy.recipe)
+        raise
+
+
+def _rebuild(recipe: Any) -> Any:
+    """The manifold of a recipe (see _Lazy), made anew from the leaves: no node of it is
+    shared with the tree built before.  Iterative: a running union is a deep recipe."""
+    import manifold3d as m3d
+
+    if type(recipe) is not tuple:
+        return recipe
+    made: dict[int, Any] = {}
+    stack: list[tuple[Any, bool]] = [(recipe, False)]
+    while stack:
+        node, ready = stack.pop()
+        if id(node) in made:
+            continue
+        kids = node[2] if node[0] == "op" else node[1]
+        if not ready:
+            stack.append((node, True))
+            stack.extend((k, False) for k in kids if type(k) is tuple and id(k) not in made)
+            continue
+        ms = [made[id(k)] if type(k) is tuple else k for k in kids]
+        made[id(node)] = (_apply(node[1], ms[0], ms[1]) if node[0] == "op"
+                          else m3d.Manifold.batch_boolean(ms, m3d.OpType.Add))
+    return made[id(recipe)]
+
+
 def _from_manifold(result: Any, solids: list[_Solid], complement: bool, first: Any,
-                   timing: Timing | None = None, task: Any = progress.QUIET) -> PolyObj:
-    """Read the result back (this is when manifold3d does the work) into a PolyObj."""
+                   timing: Timing | None = None) -> PolyObj:
+    """Read the result back (this is when manifold3d does the work, stoppable and with a
+    progress line: wherever a LazySolid's polygons are first needed) into a PolyObj."""
     import manifold3d as m3d
 
     t0 = time.perf_counter()
-    result = _evaluate(result, task)
-    mesh = result.to_mesh64()
+    with progress.task("boolean") as task:
+        result = _evaluate(result, task)
+        mesh = result.to_mesh64()
     t1 = time.perf_counter()
     if result.status() != m3d.Error.NoError:
         raise BooleanError(f"the Boolean operation failed in manifold3d: {_status_text(result.status())}")

@@ -69,6 +69,16 @@ def _slots(cls: type) -> list[str]:
     return out
 
 
+def saved_class(t: type) -> type | None:
+    """The model class a value of class ``t`` is saved as: ``t`` itself, or a base class
+    of it when ``t`` adds only private state (a Boolean result still held by manifold3d,
+    geom.booleans.LazySolid, is saved as the PolyObj it stands for); None if neither."""
+    if _CLASSES.get(t.__name__) is t:
+        return t
+    base = next((c for c in t.__mro__[1:] if _CLASSES.get(c.__name__) is c), None)
+    return base if base is not None and _slots(base) == _slots(t) else None
+
+
 class _Encoder:
     def __init__(self) -> None:
         self.arrays: list[np.ndarray] = []
@@ -103,7 +113,10 @@ class _Encoder:
             return {"function": src, "name": str(getattr(v, "name", ""))}
         name = t.__name__
         if _CLASSES.get(name) is not t:
-            raise Unsavable(f"a {getattr(t, 'TYPE_NAME', name)}")
+            base = saved_class(t)
+            if base is None:
+                raise Unsavable(f"a {getattr(t, 'TYPE_NAME', name)}")
+            t, name = base, base.__name__
         return {"object": name, "slots": {s: self.enc(getattr(v, s)) for s in _slots(t) if hasattr(v, s)}}
 
 

@@ -26,10 +26,22 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:
     from .state import Cell, State
 
+class _Pending:
+    """What ``Cell.peek`` gives for a predefined value not made yet (state.LazyCell)."""
+
+    __slots__ = ()
+
+    def __repr__(self) -> str:
+        return "PENDING"
+
+
+PENDING: Any = _Pending()
+
 #: undo steps kept (each holds references to the values its statement replaced)
 UNDO_STEPS = 20
 
-_value = operator.attrgetter("value")
+# (peek: the predefined matrices are not made by merely noting them)
+_value = operator.methodcaller("peek")
 # a statement that is just a call of undo (the log may write another for it)
 _BARE_UNDO = re.compile(r"\s*undo\s*\(\s*[0-9.]*\s*\)\s*;\s*", re.I)
 
@@ -85,10 +97,11 @@ class Journal:
             self._undone = False
             return
         cells = self.state.cells.values()
-        changed = [(c, old) for c, old in zip(cells, before) if c.value is not old]
+        changed = [(c, old) for c, old in zip(cells, before) if c.peek() is not old
+                   and not (old is PENDING and c.at_start())]  # (made by a first read)
         if len(cells) > len(before):  # variables that came into being (compiled) in it
             changed += [(c, None) for c in itertools.islice(cells, len(before), None)
-                        if c.value is not None]
+                        if c.peek() is not None]
         if changed or objects:
             self.steps.append(Step(text, where, changed, list(objects.values()) if objects else [], ok))
             if not ok and self.log is not None:
@@ -112,7 +125,7 @@ class Journal:
             return None
         step = self.steps.pop()
         for cell, old in step.cells:
-            cell.value = old
+            cell.restore(old)
         for obj, before in reversed(step.objects):
             _restore(obj, before)
         self._undone = True

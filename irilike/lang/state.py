@@ -11,7 +11,7 @@ import sys
 from typing import Any, Callable, TextIO
 
 from .errors import IritError
-from .journal import Journal
+from .journal import PENDING, Journal
 from .limits import check_resolution
 
 
@@ -25,8 +25,62 @@ class Cell:
         self.value = value
         self.const = const
 
+    def peek(self) -> Any:
+        """The value without making it (a LazyCell not read yet gives ``PENDING``)."""
+        return self.value
+
+    def restore(self, old: Any) -> None:
+        """Put back a value ``peek`` gave (undo)."""
+        self.value = old
+
+    def at_start(self) -> bool:
+        """(For a LazyCell: whether it holds its start-up value; a plain cell cannot say.)"""
+        return False
+
 
 _UNSET = None  # a Cell whose value is None is undefined
+_CELL_VALUE = Cell.__dict__["value"]
+
+
+class LazyCell(Cell):
+    """A variable whose first value is made when something first reads it (the
+    predefined matrices: a session that draws nothing never builds them)."""
+
+    __slots__ = ("_make", "_pending", "_first")
+
+    def __init__(self, name: str, make: Callable[[], Any]) -> None:
+        super().__init__(name)
+        self._make: Callable[[], Any] = make
+        self._pending = True
+        self._first: Any = None
+
+    @property  # type: ignore[override]  # a slot in Cell, computed on first read here
+    def value(self) -> Any:
+        if self._pending:
+            v = self._make()
+            self._pending = False
+            self._first = v
+            _CELL_VALUE.__set__(self, v)
+        return _CELL_VALUE.__get__(self, Cell)
+
+    @value.setter
+    def value(self, v: Any) -> None:
+        self._pending = False
+        _CELL_VALUE.__set__(self, v)
+
+    def peek(self) -> Any:
+        return PENDING if self._pending else _CELL_VALUE.__get__(self, Cell)
+
+    def restore(self, old: Any) -> None:
+        if old is PENDING:  # back to the start-up value, made again when read
+            self._pending = True
+            _CELL_VALUE.__set__(self, None)
+        else:
+            self.value = old
+
+    def at_start(self) -> bool:
+        """Whether the variable still holds its start-up value (made or not)."""
+        return self._pending or _CELL_VALUE.__get__(self, Cell) is self._first
 
 
 class State:
@@ -83,6 +137,21 @@ class State:
 
     def set(self, name: str, value: Any) -> None:
         self.cell(name).value = value
+
+    def define_lazy(self, name: str, make: Callable[[], Any]) -> None:
+        """A variable whose value ``make()`` gives the first time it is read."""
+        self.cells[name.lower()] = LazyCell(name, make)
+
+    def at_start(self, key: str) -> bool:
+        """Whether the variable ``key`` (lower case) holds what start-up gave it: a saved
+        workspace leaves it out, help calls a function so the standard library's."""
+        c = self.cells.get(key)
+        if c is None:
+            return False
+        if isinstance(c, LazyCell):
+            return c.at_start()
+        v = c.value
+        return v is not None and self.baseline.get(key) is v
 
     def define_constant(self, name: str, value: Any) -> None:
         c = self.cell(name)

@@ -38,7 +38,7 @@ def workspace_variables(st: Any) -> list[tuple[str, Any]]:
     """(name, value) of each variable that differs from start-up, in definition order."""
     out = []
     for key, c in st.cells.items():
-        if c.const or c.value is None or st.baseline.get(key) is c.value:
+        if c.const or st.at_start(key) or c.value is None:
             continue
         out.append((c.name, c.value))
     return out
