@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import io
 
-from irilike.lang.journal import UNDO_STEPS
+from irilike.lang.journal import PENDING, UNDO_STEPS
 from irilike.session import Session
 
 
@@ -84,3 +84,20 @@ def test_statements_of_an_included_file_are_one_step(tmp_path, monkeypatch):
     assert s.state.journal.log == ['include("inc.irs");']
     s.run("undo();")
     assert s.get("p") is None and s.get("q") is None
+
+
+def test_the_journal_leaves_the_predefined_matrices_unmade_and_undo_restores_them():
+    s = _session()
+    view = s.state.cells["view_mat"]
+    s.run("a = 1;")
+    assert view.peek() is PENDING               # noting the variables made nothing
+    s.run("m = view_mat;")                      # a first read makes it: not a change of view_mat
+    assert view.at_start() and [c.name for c, _ in s.state.journal.steps[-1].cells] == ["m"]
+    s.run("view_mat = rotx(30);")
+    assert not view.at_start() and not s.state.at_start("view_mat")
+    s.run("undo();")
+    assert view.at_start() and s.get("view_mat").name == "VIEW_MAT"
+    prsp = s.state.cells["prsp_mat"]
+    s.run("prsp_mat = rotx(10);")               # assigned without ever being read
+    s.run("undo();")
+    assert prsp.peek() is PENDING and s.get("prsp_mat").name == "PRSP_MAT"

@@ -86,3 +86,24 @@ def test_the_session_log_replays_to_the_same_workspace(tmp_path, monkeypatch):
     assert c.run('loadws("replayed");').ok
     assert a.get("y") is None and a.get("k") == 1.0
     _compare(a, c)
+
+
+def test_irilike_log_writes_the_session_as_a_script(tmp_path):
+    # the shell of a new process (reading a pipe), logging: the failed and undone
+    # statements are not replayed, the rest replays to the same values
+    script = ("a = box(point(0, 0, 0), 1, 2, 3);\nb = a - sphere(point(0, 0, 0), 1);\nz = nope;\n"
+              "n = 5;\nn = 6;\nundo();\ng = function(x): return = x * n;\n"
+              'printf("%.9f %d\\n", list(volume(b), g(2)));\n')
+    r = subprocess.run([sys.executable, "-m", "irilike", "--log", "s.irs", "-i"], input=script,
+                       capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    assert r.returncode == 0 and "undefined variable 'nope'" in r.stderr
+    log = (tmp_path / "s.irs").read_text()
+    assert log.startswith("# irilike session log") and "nope" not in log
+    replay = subprocess.run([sys.executable, "-m", "irilike", "s.irs"], capture_output=True, text=True,
+                            timeout=120, cwd=tmp_path)
+    assert replay.returncode == 0 and replay.stderr == ""
+    # (the replay undoes too, and says so, naming the log's line)
+    assert replay.stdout.splitlines()[-1] == r.stdout.splitlines()[-1] == "5.497575316 10"
+    bad = subprocess.run([sys.executable, "-m", "irilike", "--log", str(tmp_path / "no" / "s.irs"), "-e",
+                          "exit();"], capture_output=True, text=True, timeout=60, cwd=tmp_path)
+    assert bad.returncode == 1 and "cannot write the log" in bad.stderr and "Traceback" not in bad.stderr
