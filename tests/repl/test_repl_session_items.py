@@ -88,3 +88,26 @@ def test_the_shell_says_what_it_wrote_and_an_included_script_does_not(tmp_path, 
     assert lines[0].startswith("save: wrote part.itd (") and lines[0].endswith("1 object: 6 polygons")
     assert lines[1].startswith("illustrate: wrote d.svg (SVG, ")
     assert len(lines) == 2 and (tmp_path / "mx.itd").exists()
+
+
+def test_help_for_and_the_ignored_matrix_warning_in_the_shell(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    keys = ('help("for");\nb = box(point(0, 0, 0), 1, 1, 1);\nm = rotx(30);\n'
+            'illustrate(list(m, b), "a.svg");\nillustrate(list(view_mat, b), "b.svg");\nexit();\n')
+    status, out, err, _, _ = drive(keys)
+    assert status == 0
+    assert "separated by ':'" in out and "separated by ';'" not in out
+    assert err.count("warning:") == 1 and "ignored the matrix 'm' (item 1)" in err
+    assert "(view_mat = m;)" in err and (tmp_path / "a.svg").exists()
+
+
+def test_help_index_and_a_big_list_are_paged_too():
+    # (a list shows its first 12 items: a long one is a list of lists)
+    keys = ['help("");\n', "q", "l = nil();\n"
+            "for (j = 1, 1, 5, r = nil(): for (i = 1, 1, 10, snoc(i * j, r)): snoc(r, l));\nl;\n",
+            "G", "q", 'printf("%d\\n", list(sizeof(l)));\nexit();\n']
+    status, out, err, s, screen = drive(keys)
+    assert status == 0 and err == ""
+    assert screen.count("Space: on, b: back, q: leave") >= 2 and "(END)" in screen
+    assert "defined in the language:" not in out and "[10] 50" not in out
+    assert out.strip().endswith("5")
