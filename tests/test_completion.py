@@ -61,3 +61,14 @@ def test_completion_after_a_finished_string_and_statement(session):
     assert "sphere" in _words(session, 'a = "x"; sph')[1]
     # a comment is not code
     assert _words(session, '# attrib(b, "wi')[1] == []
+
+
+def test_attribute_and_file_names_in_the_other_builtins_that_take_them(session, tmp_path, monkeypatch):
+    assert "width" in _words(session, 'x = getattr(mybox, "wi')[1]
+    assert "HeatWave" in _words(session, 'rmattr(mybox, "he')[1]
+    (tmp_path / "steps.irs").write_text("")
+    (tmp_path / "keep.iws").write_text("")
+    monkeypatch.chdir(tmp_path)
+    assert _words(session, 'include("st')[1] == ["steps.irs"]
+    assert _words(session, 'loadws("ke')[1] == ["keep.iws"]
+    assert _words(session, 'x = getattr(mybox, "st')[1] == []     # attributes, not files
