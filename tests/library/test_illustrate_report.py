@@ -55,3 +55,21 @@ def test_ignored_matrices_of_values():
     # a copy of the view in another variable takes that variable's name: no longer the view
     assert ignored_matrices(s.get("v")) == [("v", "the object drawn")]
     assert ignored_matrices(s.get("m")) == [("m", "the object drawn")]
+
+
+def test_a_script_says_what_it_wrote_when_asked(tmp_path, monkeypatch):
+    import subprocess
+    import sys
+    monkeypatch.chdir(tmp_path)
+    s = Session(out=io.StringIO(), err=io.StringIO(), preview=False)
+    s.run('iritstate("ReportFiles", on); b = box(point(0, 0, 0), 1, 1, 1); save("p", b);'
+          'iritstate("ReportFiles", off); save("q", b);')
+    lines = s.state.err.getvalue().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("save: wrote p.itd (")
+    (tmp_path / "w.irs").write_text('b = box(point(0, 0, 0), 1, 1, 1);\nillustrate(list(view_mat, b), "w.svg");\n')
+    quiet = subprocess.run([sys.executable, "-m", "irilike", "w.irs"], capture_output=True, text=True,
+                           timeout=120)
+    told = subprocess.run([sys.executable, "-m", "irilike", "--report-files", "w.irs"], capture_output=True,
+                          text=True, timeout=120)
+    assert quiet.returncode == told.returncode == 0 and quiet.stderr == ""
+    assert told.stderr.startswith("illustrate: wrote w.svg (SVG, ") and told.stderr.count("\n") == 1
