@@ -131,9 +131,29 @@ def _cache_dir() -> str:
     return os.path.join(base, "irilike")
 
 
+_PARSER_FILES = ("ast.py", "lexer.py", "parser.py")
+
+
+def code_fingerprint(lang_dir: str | None = None) -> str:
+    """A digest of the parser's own code (lang/ast.py, lexer.py, parser.py): a parse cached
+    by another build, whose nodes may have other fields, is not read (the version number
+    alone changes too seldom: a checkout or an upgrade in place keeps it)."""
+    import hashlib
+    lang_dir = lang_dir or os.path.dirname(ast.__file__)
+    h = hashlib.sha256()
+    for name in _PARSER_FILES:
+        try:
+            with open(os.path.join(lang_dir, name), "rb") as fh:
+                h.update(fh.read())
+        except OSError:
+            h.update(b"\0missing\0" + name.encode())
+        h.update(b"\0")
+    return h.hexdigest()
+
+
 def _parsed(path: str, text: str) -> list[ast.Node]:
     """The statements of a start-up file, from a cache of its parse checked against the
-    file's content (and this version of irilike), else parsed (and cached, if the
+    file's content (and this version of irilike and its parser's code), else parsed (and cached, if the
     cache directory is the user's own and writable)."""
     import hashlib
     import pickle
@@ -141,7 +161,7 @@ def _parsed(path: str, text: str) -> list[ast.Node]:
     from .. import __version__
     from ..lang.errors import Source
     from ..lang.parser import parse
-    key = hashlib.sha256(f"{__version__}\0{path}\0{text}".encode()).hexdigest()[:32]
+    key = hashlib.sha256(f"{__version__}\0{code_fingerprint()}\0{path}\0{text}".encode()).hexdigest()[:32]
     cache = os.path.join(_cache_dir(), f"init-{key}.pickle")
     try:
         stt = os.stat(cache)

@@ -56,3 +56,28 @@ def test_the_start_up_parse_cache_follows_the_file(tmp_path, monkeypatch):
         fh.write(b"not a pickle")
     os.chmod(cached[0], 0o666)
     assert len(setup._parsed("/x/init.irs", "a = 1;\nb = 2;\n")) == 2
+
+
+def test_a_parse_cached_by_another_build_of_the_parser_is_not_read(tmp_path, monkeypatch):
+    # a build whose nodes have other fields (FuncDef.source came after the cache) wrote
+    # the cache at the same path and version: its digest of the parser differs
+    import os
+    import shutil
+
+    from irilike.lang import ast
+    from irilike.library import setup
+    here = os.path.dirname(ast.__file__)
+    other = tmp_path / "lang"
+    other.mkdir()
+    for name in ("ast.py", "lexer.py", "parser.py"):
+        shutil.copy(os.path.join(here, name), other / name)
+    assert setup.code_fingerprint(str(other)) == setup.code_fingerprint()
+    with open(other / "ast.py", "a") as fh:
+        fh.write("# another field somewhere\n")
+    assert setup.code_fingerprint(str(other)) != setup.code_fingerprint()
+    # and the cache file's name follows the digest
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    setup._parsed("/x/init.irs", "a = 1;\n")
+    monkeypatch.setattr(setup, "_PARSER_FILES", ("ast.py", "lexer.py"))
+    setup._parsed("/x/init.irs", "a = 1;\n")
+    assert len(list((tmp_path / "cache" / "irilike").glob("init-*.pickle"))) == 2
