@@ -81,3 +81,16 @@ def test_a_parse_cached_by_another_build_of_the_parser_is_not_read(tmp_path, mon
     monkeypatch.setattr(setup, "_PARSER_FILES", ("ast.py", "lexer.py"))
     setup._parsed("/x/init.irs", "a = 1;\n")
     assert len(list((tmp_path / "cache" / "irilike").glob("init-*.pickle"))) == 2
+
+
+def test_the_shell_s_journal_makes_no_geometry_either():
+    # undo and the log on, as in the shell: noting the variables before each statement
+    # leaves the predefined matrices unmade (no numpy for numbers alone)
+    code = ("import sys, io\nfrom irilike.session import Session\n"
+            "s = Session(out=io.StringIO(), err=io.StringIO())\ns.enable_undo()\n"
+            "for t in ('a = 1;', 'a = a + 1;', 'f = function(x): return = x * a;', 'b = f(3);'):\n"
+            "    assert s.run(t).ok\n"
+            "print('numpy' in sys.modules, s.get('b'))\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == "False 6.0"
