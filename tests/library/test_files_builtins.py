@@ -95,17 +95,17 @@ def test_errors_are_user_errors(interp, tmp_path):
     with pytest.raises(IritError, match=r"bad.itd:2: point: expected 3 numbers"):
         run(interp, 'y = load("bad");')
     assert not interp.state.is_defined("y")
-    with pytest.raises(IritError, match="binary IRIT data files"):
-        run(interp, 'load("a.ibd");')
+    run(interp, 'save("a.ibd", list(1, 2)); z = load("a.ibd");')
+    assert [float(x) for x in interp.state.get("z").items] == [1.0, 2.0]
     with pytest.raises(IritError, match="file name is empty"):
         run(interp, 'save("", 1);')
 
 
 def test_unsupported_objects_warn_and_the_rest_loads(interp, tmp_path):
-    (tmp_path / "m.itd").write_text("[OBJECT T\n [TRIMSRF]]\n[OBJECT A [NUMBER 3]]\n")
+    (tmp_path / "m.itd").write_text("[OBJECT T\n [MODEL 1 1]]\n[OBJECT A [NUMBER 3]]\n")
     st = run(interp, 'a = load("m");')
     assert st.get("a") == 3.0
-    assert "m.itd:2: trimsrf objects are not supported yet" in interp.out.getvalue()
+    assert "m.itd:2: model objects are not supported yet" in interp.out.getvalue()
 
 
 def test_paths():
