@@ -113,3 +113,19 @@ def test_not_a_zip_and_missing_files(tmp_path):
         read_workspace(str(tmp_path / "x.iws"), lambda f: f)
     with pytest.raises(IritError, match="no such workspace file"):
         read_workspace(str(tmp_path / "nope.iws"), lambda f: f)
+
+
+def test_trimmed_surfaces_and_trivariates_come_back_exactly(tmp_path):
+    from irilike.model.geom import TrimSurface, Trivar
+    s = Session(out=io.StringIO(), err=io.StringIO())
+    assert s.run("s = sbspline(2, 2, list(list(ctlpt(E3, 0, 0, 0), ctlpt(E3, 0, 2, 0)),"
+                 " list(ctlpt(E3, 3, 0, 0), ctlpt(E3, 3, 2, 1))), list(list(KV_OPEN), list(KV_OPEN)));"
+                 " a = trimsrf(s, circle(vector(0.5, 0.5, 0), 0.2), false);").ok
+    tv = Trivar((2, 2, 2), "E1", np.arange(8.0).reshape(2, 2, 2, 1))
+    values = [("a", s.get("a")), ("tv", tv)]
+    path = str(tmp_path / "w.iws")
+    assert write_workspace(path, values)[1] == []
+    back = read_workspace(path, lambda f: f)
+    assert isinstance(back[0][1], TrimSurface) and isinstance(back[1][1], Trivar)
+    for (name, a), (_, b) in zip(values, back):
+        assert same_value(a, b, name) is None
