@@ -38,12 +38,14 @@ operands' boundaries cross, chained into polylines.
 """
 from __future__ import annotations
 
+import threading
 import time
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
+from ..lang import progress
 from ..model.geom import POLYGONS, PolyObj, Surface
 from ..model.values import IObj
 from . import polyops
@@ -91,15 +93,21 @@ class Timing:
 
 
 class _Lazy:
-    """What a Boolean result is before its polygons are read back."""
+    """What a Boolean result is before its polygons are read back.
 
-    __slots__ = ("manifold", "leaves", "complement", "poly")
+    ``recipe`` says how ``manifold`` was built from the operands' own meshes: a leaf
+    manifold, ``("op", op, (a, b))`` or ``("add", (a, b, ...))`` of recipes.  A Ctrl-C
+    cancels manifold3d's evaluation, and manifold3d keeps every node it was evaluating
+    cancelled for good; the tree is then built again from the recipe (``_rebuild``)."""
 
-    def __init__(self, manifold: Any, leaves: list[_Solid], complement: bool) -> None:
+    __slots__ = ("manifold", "leaves", "complement", "poly", "recipe")
+
+    def __init__(self, manifold: Any, leaves: list[_Solid], complement: bool, recipe: Any) -> None:
         self.manifold = manifold          # the plain solid (the complement of it when complement)
         self.leaves = leaves              # the original operands, left to right
         self.complement = complement
         self.poly: PolyObj | None = None  # the polygons, once read back
+        self.recipe = recipe
 
 
 _ARRAYS = ("verts", "offsets", "index", "planes", "normals", "internal", "source", "rec_attrs",
@@ -147,7 +155,7 @@ class LazySolid(PolyObj):
         lazy = self._lazy
         assert lazy is not None
         if lazy.poly is None:
-            lazy.poly = _from_manifold(lazy.manifold, lazy.leaves, lazy.complement, first=None)
+            lazy.poly = _read_back(lazy)
         for name in _ARRAYS:
             _SLOTS[name].__set__(self, getattr(lazy.poly, name))
         self._filled = True
@@ -280,7 +288,7 @@ def _status_text(status: Any) -> str:
     return words.get(name, f"was rejected by manifold3d ({name})")
 
 
-def _solids(objs: Sequence[Any], resolution: int) -> list[_Solid]:
+def _solids(objs: Sequence[Any], resolution: int, task: Any = progress.QUIET) -> list[_Solid]:
     """Check and convert every operand (polygon objects or surfaces)."""
     n = len(objs)
     labels = [operand_label(i, n) for i in range(n)]
@@ -305,7 +313,7 @@ def _solids(objs: Sequence[Any], resolution: int) -> list[_Solid]:
             box = ((np.min([v.min(axis=0) for v in others], axis=0),
                     np.max([v.max(axis=0) for v in others], axis=0)) if others else None)
             polys[i] = polyops.cap_planar_holes(polys[i], away_from=box)
-    return [_solid(polys[i], arrays[i], i, labels[i]) for i in range(n)]
+    return [_solid(polys[i], arrays[i], i, labels[i], task) for i in range(n)]
 
 
 def _sheet_prism(poly: PolyObj, polys: list[PolyObj]) -> PolyObj | None:
@@ -332,7 +340,8 @@ def _sheet_prism(poly: PolyObj, polys: list[PolyObj]) -> PolyObj | None:
     return prism
 
 
-def _solid(poly: PolyObj, arrays: tuple[np.ndarray, np.ndarray, np.ndarray], i: int, label: str) -> _Solid:
+def _solid(poly: PolyObj, arrays: tuple[np.ndarray, np.ndarray, np.ndarray], i: int, label: str,
+           task: Any = progress.QUIET) -> _Solid:
     import manifold3d as m3d  # lazy: heavy import
 
     verts, tris, src = arrays
@@ -345,8 +354,11 @@ def _solid(poly: PolyObj, arrays: tuple[np.ndarray, np.ndarray, np.ndarray], i: 
     verts64 = np.ascontiguousarray(verts, dtype=np.float64)
 
     def build(t: np.ndarray) -> Any:
-        return m3d.Manifold(m3d.Mesh64(vert_properties=verts64, tri_verts=np.ascontiguousarray(t, dtype=np.uint64),
-                                       run_index=run_index, run_original_id=run_id, face_id=face_id))
+        mesh = m3d.Mesh64(vert_properties=verts64, tri_verts=np.ascontiguousarray(t, dtype=np.uint64),
+                          run_index=run_index, run_original_id=run_id, face_id=face_id)
+        # (ingesting a big mesh takes long too; the context's ingest gives the same manifold)
+        return _cancellable(lambda ctx: m3d.Manifold(mesh) if ctx is None else ctx.from_mesh(mesh),
+                            task, f"boolean: {label}")
 
     man = build(tris)
     if man.status() != m3d.Error.NoError:
@@ -383,6 +395,68 @@ _COMPLEMENT_TABLE = {
 }
 
 
+def _cancellable(call: Callable[[Any], Any], task: Any, label: str) -> Any:
+    """``call(ctx)`` in a worker thread under a manifold3d ExecutionContext ``ctx`` while
+    this thread waits: manifold3d works in C++, where a Ctrl-C (or --timeout) would wait
+    until it is done (16 s for a Boolean at resolution 1500); this way it cancels through
+    the context within moments, and the progress line shows the context's own fraction.
+
+    With a manifold3d before 4 (no ExecutionContext) ``call(None)`` runs here, unstoppable."""
+    import manifold3d as m3d
+
+    ctx_type = getattr(m3d, "ExecutionContext", None)
+    if ctx_type is None:
+        return call(None)
+    ctx = ctx_type()
+    done = threading.Event()
+    box: list[Any] = []
+    failure: list[BaseException] = []
+
+    def work() -> None:
+        try:
+            box.append(call(ctx))
+        except BaseException as e:  # handed to the waiting thread
+            failure.append(e)
+        finally:
+            done.set()
+
+    task.rename(label)
+    task.watch(ctx.progress)
+    worker = threading.Thread(target=work, name="irilike-manifold", daemon=True)
+    worker.start()
+    try:
+        while not done.wait(0.1):
+            pass
+    except BaseException:
+        # Ctrl-C or a timeout: cancel, and wait for the worker (it stops in moments;
+        # manifold3d must not be left running when the interpreter exits)
+        ctx.cancel()
+        while not done.is_set():
+            try:
+                done.wait(0.1)
+            except BaseException:  # a second Ctrl-C: still wait for the worker
+                continue
+        raise
+    finally:
+        task.watch(None)
+    worker.join()
+    if failure:
+        raise failure[0]
+    return box[0]
+
+
+def _evaluate(result: Any, task: Any = progress.QUIET) -> Any:
+    """Run manifold3d's lazy work on ``result`` now (a Boolean is done when first read),
+    stoppable (see _cancellable); returns the manifold to read back."""
+    def run(ctx: Any) -> Any:
+        r = result if ctx is None else result.with_context(ctx)
+        r.status()
+        return r
+    out = _cancellable(run, task, "boolean")
+    task.rename("boolean: reading the result")
+    return out
+
+
 def _apply(op: str, a: Any, b: Any) -> Any:
     import manifold3d as m3d
 
@@ -398,14 +472,15 @@ class _Part:
     manifold: Any
     inverted: bool
     leaves: list[_Solid]
+    recipe: Any  # how manifold is built (see _Lazy)
 
 
-def _parts(objs: Sequence[Any], resolution: int) -> list[_Part]:
+def _parts(objs: Sequence[Any], resolution: int, task: Any = progress.QUIET) -> list[_Part]:
     """Every operand ready for manifold3d: Boolean results still in manifold3d's form as
     they are, the others checked and converted (``_solids``)."""
     live = [o.live() if isinstance(o, LazySolid) else None for o in objs]
     if not any(live):
-        return [_Part(s.manifold, s.inverted, [s]) for s in _solids(objs, resolution)]
+        return [_Part(s.manifold, s.inverted, [s], s.manifold) for s in _solids(objs, resolution, task)]
     n = len(objs)
     labels = [operand_label(i, n) for i in range(n)]
     rest = [i for i, lz in enumerate(live) if lz is None]
@@ -414,16 +489,16 @@ def _parts(objs: Sequence[Any], resolution: int) -> list[_Part]:
         arrays = _mesh_arrays_many([polys[i] for i in rest], [labels[i] for i in rest])
     except _OpenOperand:
         # an open operand is closed against the others' extent: read them all back
-        return [_Part(s.manifold, s.inverted, [s]) for s in _solids(objs, resolution)]
+        return [_Part(s.manifold, s.inverted, [s], s.manifold) for s in _solids(objs, resolution, task)]
     parts = []
     for i, lz in enumerate(live):
         if lz is not None:
             # (an empty result stays an operand, as in IRIT: asking would make manifold3d
             # evaluate every step of a running union at once)
-            parts.append(_Part(lz.manifold, lz.complement, lz.leaves))
+            parts.append(_Part(lz.manifold, lz.complement, lz.leaves, lz.recipe))
         else:
-            s = _solid(polys[i], arrays[rest.index(i)], i, labels[i])
-            parts.append(_Part(s.manifold, s.inverted, [s]))
+            s = _solid(polys[i], arrays[rest.index(i)], i, labels[i], task)
+            parts.append(_Part(s.manifold, s.inverted, [s], s.manifold))
     return parts
 
 
@@ -436,12 +511,14 @@ def boolean(a: Any, b: Any, op: str, resolution: int = DEFAULT_RESOLUTION,
     if op not in _OPS:
         raise ValueError(f"unknown Boolean operation {op!r}")
     t0 = time.perf_counter()
-    pa, pb = _parts([a, b], resolution)
+    with progress.task("boolean: operands") as task:
+        pa, pb = _parts([a, b], resolution, task)
     t1 = time.perf_counter()
     real_op, swap, complement = _COMPLEMENT_TABLE[(op, pa.inverted, pb.inverted)]
     x, y = (pb, pa) if swap else (pa, pb)
     result = _apply(real_op, x.manifold, y.manifold)
-    out = LazySolid(_Lazy(result, pa.leaves + pb.leaves, complement), first=a)
+    out = LazySolid(_Lazy(result, pa.leaves + pb.leaves, complement, ("op", real_op, (x.recipe, y.recipe))),
+                    first=a)
     if timing is not None:
         timing.convert_in = t1 - t0
         _materialize_timed(out, timing)
@@ -451,7 +528,7 @@ def boolean(a: Any, b: Any, op: str, resolution: int = DEFAULT_RESOLUTION,
 def _materialize_timed(out: LazySolid, timing: Timing) -> None:
     lazy = out.live()
     assert lazy is not None
-    lazy.poly = _from_manifold(lazy.manifold, lazy.leaves, lazy.complement, first=None, timing=timing)
+    lazy.poly = _read_back(lazy, timing)
     out.materialize()
 
 
@@ -464,33 +541,79 @@ def union_all(objs: Sequence[Any], resolution: int = DEFAULT_RESOLUTION,
     if not objs:
         raise BooleanError("nothing to unite")
     t0 = time.perf_counter()
-    parts = _parts(objs, resolution)
+    with progress.task("boolean: operands") as task:
+        parts = _parts(objs, resolution, task)
     t1 = time.perf_counter()
     leaves = [leaf for p in parts for leaf in p.leaves]
     if any(p.inverted for p in parts):
         # Complements do not batch; fold pairwise through the complement table.
-        acc, acc_inv = parts[0].manifold, parts[0].inverted
+        acc, acc_inv, recipe = parts[0].manifold, parts[0].inverted, parts[0].recipe
         for p in parts[1:]:
             real_op, swap, comp = _COMPLEMENT_TABLE[(UNION, acc_inv, p.inverted)]
             x, y = (p.manifold, acc) if swap else (acc, p.manifold)
             acc, acc_inv = _apply(real_op, x, y), comp
-        out = LazySolid(_Lazy(acc, leaves, acc_inv), first=objs[0])
+            recipe = ("op", real_op, (p.recipe, recipe) if swap else (recipe, p.recipe))
+        out = LazySolid(_Lazy(acc, leaves, acc_inv, recipe), first=objs[0])
     else:
         result = m3d.Manifold.batch_boolean([p.manifold for p in parts], m3d.OpType.Add)
-        out = LazySolid(_Lazy(result, leaves, False), first=objs[0])
+        out = LazySolid(_Lazy(result, leaves, False, ("add", tuple(p.recipe for p in parts))),
+                        first=objs[0])
     if timing is not None:
         timing.convert_in = t1 - t0
         _materialize_timed(out, timing)
     return out
 
 
+def _read_back(lazy: _Lazy, timing: Timing | None = None) -> PolyObj:
+    """A Boolean result's polygons (manifold3d evaluates it now).  Interrupted (Ctrl-C,
+    a time limit), the result is built again from its operands for the next try; a tree
+    that holds a node an earlier interruption left cancelled is built again and read."""
+    import manifold3d as m3d
+
+    try:
+        return _from_manifold(lazy.manifold, lazy.leaves, lazy.complement, first=None, timing=timing)
+    except m3d.ManifoldCancelled:
+        lazy.manifold = _rebuild(lazy.recipe)
+        return _from_manifold(lazy.manifold, lazy.leaves, lazy.complement, first=None, timing=timing)
+    except BaseException:
+        lazy.manifold = _rebuild(lazy.recipe)
+        raise
+
+
+def _rebuild(recipe: Any) -> Any:
+    """The manifold of a recipe (see _Lazy), made anew from the leaves: no node of it is
+    shared with the tree built before.  Iterative: a running union is a deep recipe."""
+    import manifold3d as m3d
+
+    if type(recipe) is not tuple:
+        return recipe
+    made: dict[int, Any] = {}
+    stack: list[tuple[Any, bool]] = [(recipe, False)]
+    while stack:
+        node, ready = stack.pop()
+        if id(node) in made:
+            continue
+        kids = node[2] if node[0] == "op" else node[1]
+        if not ready:
+            stack.append((node, True))
+            stack.extend((k, False) for k in kids if type(k) is tuple and id(k) not in made)
+            continue
+        ms = [made[id(k)] if type(k) is tuple else k for k in kids]
+        made[id(node)] = (_apply(node[1], ms[0], ms[1]) if node[0] == "op"
+                          else m3d.Manifold.batch_boolean(ms, m3d.OpType.Add))
+    return made[id(recipe)]
+
+
 def _from_manifold(result: Any, solids: list[_Solid], complement: bool, first: Any,
                    timing: Timing | None = None) -> PolyObj:
-    """Read the result back (this is when manifold3d does the work) into a PolyObj."""
+    """Read the result back (this is when manifold3d does the work, stoppable and with a
+    progress line: wherever a LazySolid's polygons are first needed) into a PolyObj."""
     import manifold3d as m3d
 
     t0 = time.perf_counter()
-    mesh = result.to_mesh64()
+    with progress.task("boolean") as task:
+        result = _evaluate(result, task)
+        mesh = result.to_mesh64()
     t1 = time.perf_counter()
     if result.status() != m3d.Error.NoError:
         raise BooleanError(f"the Boolean operation failed in manifold3d: {_status_text(result.status())}")
@@ -562,10 +685,11 @@ def intersection_curves(a: Any, b: Any, op: str = UNION, resolution: int = DEFAU
 
     if op not in _OPS:
         raise ValueError(f"unknown Boolean operation {op!r}")
-    sa, sb = _solids([a, b], resolution)
-    real_op, swap, _ = _COMPLEMENT_TABLE[(op, sa.inverted, sb.inverted)]
-    x, y = (sb, sa) if swap else (sa, sb)
-    result = _apply(real_op, x.manifold, y.manifold)
+    with progress.task("boolean: operands") as task:
+        sa, sb = _solids([a, b], resolution, task)
+        real_op, swap, _ = _COMPLEMENT_TABLE[(op, sa.inverted, sb.inverted)]
+        x, y = (sb, sa) if swap else (sa, sb)
+        result = _evaluate(_apply(real_op, x.manifold, y.manifold), task)
     mesh = result.to_mesh64()
     if result.status() != m3d.Error.NoError:
         raise BooleanError(f"the Boolean operation failed in manifold3d: {_status_text(result.status())}")
