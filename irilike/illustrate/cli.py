@@ -16,9 +16,9 @@ from .options import UsageError, describe, parse_illustrt, parse_irit2ps, split_
 
 USAGE_ILLUSTRT = ("usage: irilike illustrt [-I u[:v]] [-f opt n|tol] [-s] [-M] [-P] [-p] [-O] "
                   "[-l tau] [-a] [-t delta] [-o out] [-Z samez] [-m] [-z] "
-                  "[-H] [-h width] [-S] [-C angle] file.itd ... "
-                  "(-H remove hidden lines, -h draw them thin, -S silhouettes, -C draw polygons by their "
-                  "creases: irilike's own, not IRIT's)")
+                  "[-H] [-h width|dashed|gray] [-S] [-C angle] file.itd ... "
+                  "(-H remove hidden lines, -h draw them thin, dashed or grey, -S silhouettes, -C draw "
+                  "polygons by their creases: irilike's own, not IRIT's)")
 USAGE_IRIT2PS = ("usage: irilike irit2ps [-s size] [-I u[:v]] [-f opt n] [-M] [-W width] "
                  "[-w len width] [-b r g b] [-B x1 y1 x2 y2] [-c] [-i] [-o out] [-d [zmin zmax]] "
                  "[-D [zmin zmax]] [-p h|f|c size] [-u] [-z] [-O eps|pdf|svg|png] [-L page] [-r dpi] "

@@ -5,11 +5,11 @@ and the list of file arguments; a bad flag raises :class:`UsageError` (one
 line).  Boolean flags follow IRIT's convention: ``-x`` turns the option on and
 ``-x-`` turns it off.  illustrt also takes three flags of our own (IRIT has
 them in a separate tool, poly3d-h): ``-H`` remove hidden lines, ``-h width``
-keep them drawn thin with that width, ``-S`` add silhouette curves, ``-C angle``
-draw polygonal objects by their creases (edges turning by that many degrees or
-more), boundaries and smooth outlines only; irit2ps three too: ``-O fmt`` the
-output format, ``-L page`` pen-plotter SVG on a page, ``-r dpi`` the resolution
-of PNG output.
+keep them drawn thin with that width (``-h dashed`` or ``-h gray``: dashed or grey
+instead), ``-S`` add silhouette curves, ``-C angle`` draw polygonal objects by their
+creases (edges turning by that many degrees or more), boundaries and smooth
+outlines only; irit2ps three too: ``-O fmt`` the output format, ``-L page``
+pen-plotter SVG on a page, ``-r dpi`` the resolution of PNG output.
 """
 from __future__ import annotations
 
@@ -60,7 +60,7 @@ class IllustrtOptions:
     seed: int | None = None                         # random decorations
     illustrt_attrs: bool = True                     # act on IllustrtShadeBG, waves, NoProcess
     # our own flags (not IRIT's): hidden-line removal and silhouettes
-    hidden: str | None = None                       # -H "remove"; -h w "thin"
+    hidden: str | None = None                       # -H "remove"; -h w "thin"; -h dashed|gray
     hidden_width: float | None = None               # -h width of hidden pieces
     silhouettes: bool = False                       # -S
     crease: float | None = None                     # -C degrees: draw creases, boundaries, outlines only
@@ -224,7 +224,12 @@ def _parse(prog: str, argv: list[str], table: dict, opts: Any) -> list[str]:
         elif kind == "hremove":
             opts.hidden = None if off else "remove"
         elif kind == "hthin":
-            v = _num(prog, letter, need(1, letter)[0])
+            arg = need(1, letter)[0]
+            if arg.lower() in ("dashed", "gray", "grey"):
+                # the other styles of the hidden attribute, for every object that has none
+                opts.hidden, opts.hidden_width = ("dashed" if arg.lower() == "dashed" else "gray"), None
+                continue
+            v = _num(prog, letter, arg)
             if v <= 0:
                 raise UsageError(f"{prog}: -h expects a positive width for hidden lines")
             opts.hidden, opts.hidden_width = "thin", v
@@ -307,6 +312,27 @@ def _parse(prog: str, argv: list[str], table: dict, opts: Any) -> list[str]:
     return files
 
 
+def flag_spans(argv: list[str], prog: str) -> list[tuple[str, int, int]]:
+    """(letter, first, end) of each flag of a valid ``prog`` ("illustrt" or "irit2ps")
+    command line: ``argv[first:end]`` is the flag with its arguments (files are left out).
+    An editor of flag strings (a display device's toggles) drops or replaces flags by it."""
+    table = _ILLUSTRT if prog == "illustrt" else _IRIT2PS
+    spans = []
+    i, n = 0, len(argv)
+    while i < n:
+        a = argv[i]
+        if a == "-" or not a.startswith("-") or (len(a) > 1 and _is_number(a)) or a[1:2] not in table:
+            i += 1
+            continue
+        _name, kind, arity = table[a[1:2]]
+        end = i + 1 + (0 if a.endswith("-") and len(a) == 3 else arity)
+        if kind == "depth" and not a.endswith("-") and end < n and _is_number(argv[end]):
+            end += 2   # -d zmin zmax
+        spans.append((a[1:2], i, min(end, n)))
+        i = end
+    return spans
+
+
 def parse_illustrt(argv: list[str]) -> tuple[IllustrtOptions, list[str]]:
     """illustrt flags and the file arguments."""
     opts = IllustrtOptions()
@@ -363,8 +389,9 @@ _LIST_ILLUSTRT = [
     ("-m", "per-stage times and counts on stderr", lambda o: _onoff(o.verbose)),
     ("-z", "print this list", lambda o: ""),
     ("-H", "ours: remove hidden lines", lambda o: _onoff(o.hidden == "remove")),
-    ("-h width", "ours: draw hidden lines thin, with this width",
-     lambda o: f"{o.hidden_width:g}" if o.hidden == "thin" and o.hidden_width else "off"),
+    ("-h width|dashed|gray", "ours: draw hidden lines thin with this width, or dashed, or grey",
+     lambda o: f"{o.hidden_width:g}" if o.hidden == "thin" and o.hidden_width
+     else (o.hidden if o.hidden in ("dashed", "gray") else "off")),
     ("-S", "ours: add silhouette curves", lambda o: _onoff(o.silhouettes)),
     ("-C angle", "ours: polygons by creases of angle degrees, boundaries and outlines only",
      lambda o: "off" if o.crease is None else f"{o.crease:g}"),
