@@ -86,11 +86,23 @@ def hidden_lines(ps: PolylineSet, value: Any, matrix: np.ndarray, styles: StyleT
     return hidden_stage(ps, value, matrix, styles, resolution, stats)
 
 
+def within_budget(ps: PolylineSet, budget: int) -> PolylineSet:
+    """``ps`` with at most about ``budget`` segments: every k-th record, whole, so that a
+    huge scene still reads as its shape (a display device's quick picture)."""
+    n = ps.n_segments()
+    if n <= budget:
+        return ps
+    k = -(-n // max(int(budget), 1))
+    return ps.take(np.arange(0, ps.n_records, k))
+
+
 def illustrt_stage(value: Any, opts: IllustrtOptions, default_view: np.ndarray | None = None,
                    report: Report | None = None, hidden: str | None = None,
-                   rng: np.random.Generator | None = None) -> Drawing:
+                   rng: np.random.Generator | None = None, budget: int | None = None) -> Drawing:
     """Algorithms 1, 3 and 2 (and stage 4 when asked) on a scene: the processed, ordered
-    draw list.  ``hidden`` overrides the -H / -h mode of the options."""
+    draw list.  ``hidden`` overrides the -H / -h mode of the options; ``budget`` keeps
+    about that many of the scene's segments (``within_budget``; counts "scene segments"
+    and "budget segments" in the report)."""
     rep = report if report is not None else Report()
     t = time.perf_counter()
     m = scene_matrix(value, default_view, unit=opts.unit_matrix)
@@ -103,6 +115,10 @@ def illustrt_stage(value: Any, opts: IllustrtOptions, default_view: np.ndarray |
         check_drawable(part)
     rep.counts["objects"] = sc.counts.get("objects", 0)
     rep.counts["polylines"] = int(np.sum(main.is_line()))
+    if budget is not None:
+        rep.counts["scene segments"] = main.n_segments()
+        main = within_budget(main, budget)
+        rep.counts["budget segments"] = main.n_segments()
     t = rep.stage("scene", t)
     stats = HaloStats()
     if opts.trim > 0:
@@ -258,12 +274,14 @@ FORMATS = ("svg", "eps", "pdf")
 
 def render_bytes(value: Any, fmt: str, iopts: IllustrtOptions, popts: Irit2psOptions,
                  default_view: np.ndarray | None = None, title: str = "irilike",
-                 rng: np.random.Generator | None = None) -> bytes:
+                 rng: np.random.Generator | None = None, budget: int | None = None,
+                 report: Report | None = None) -> bytes:
     """Both filters in one process into memory: the file ``render`` would write, as bytes
-    ("svg" with irit2ps -L is the plotter SVG)."""
+    ("svg" with irit2ps -L is the plotter SVG); ``budget`` as in ``illustrt_stage``."""
     if fmt not in FORMATS:
         raise ValueError(f"unknown drawing format {fmt!r} (known: {', '.join(FORMATS)})")
-    d = illustrt_stage(value, iopts, default_view, Report(), rng=rng)
+    d = illustrt_stage(value, iopts, default_view, report if report is not None else Report(), rng=rng,
+                       budget=budget)
     check_drawable(d.ps)
     st = style_drawing(d.ps, d.styles, popts)
     if fmt == "svg" and popts.plotter is not None:

@@ -237,9 +237,9 @@ def surface_polylines(srf: Surface, opts: Any, attrs: dict,
         ns = max(2, int(opts.samples * res)) if opts.poly_opti == 0 else 32
         _check_samples(float(nu + nv) * ns, f"-I {opts.isolines[0]:g}:{opts.isolines[1]:g} with "
                        f"-f {ns} samples on a surface")
-        pts, off = _tess().surface_isocurves(srf, nu, nv, ns)
-        pts = np.asarray(pts, float).reshape(-1, 3)
-        uv = _tess().isocurve_params(srf, nu, nv, ns)
+        pts, off = _isocurves(srf, nu, nv, ns)
+        # the parameters only matter when cutting at the contour (their cost is the isocurves')
+        uv = _tess().isocurve_params(srf, nu, nv, ns) if facing is not None else np.full((len(pts), 2), np.nan)
         side = np.ones(len(off) - 1, dtype=np.int8)
         if facing is not None:
             pts, off, side, uv = _cut_at_contour(srf, (nu, nv, ns), pts, off, uv, *facing)
@@ -259,6 +259,57 @@ def surface_polylines(srf: Surface, opts: Any, attrs: dict,
     pts, off = _merge_csr(pts_list, off_list)
     return (pts, off, np.concatenate(side_list) if side_list else np.zeros(0, dtype=np.int8),
             np.concatenate(uv_list) if uv_list else np.zeros((0, 2)))
+
+
+class _IsocurveCache:
+    """The isocurves of recently drawn surfaces, by the identity of their arrays.
+
+    A display device draws the same surfaces again at every new view; their isocurves
+    do not depend on the view, and the arrays of a model value are never changed in
+    place, so the same arrays (kept alive by the key's references) give the same curves.
+    Bounded by points held; shared by threads (a lock)."""
+
+    MAX_POINTS = 2_000_000
+
+    def __init__(self) -> None:
+        import threading
+        from collections import OrderedDict
+        self._items: OrderedDict[tuple, tuple[tuple, np.ndarray, np.ndarray]] = OrderedDict()
+        self._points = 0
+        self._lock = threading.Lock()
+
+    def get(self, srf: Surface, nu: int, nv: int, ns: int) -> tuple[np.ndarray, np.ndarray]:
+        arrays = (srf.ctlpts, srf.knots_u, srf.knots_v)
+        key = (tuple(id(a) for a in arrays), srf.orders, srf.ptype, srf.periodic_u, srf.periodic_v, nu, nv, ns)
+        with self._lock:
+            hit = self._items.get(key)
+            if hit is not None and all(a is b for a, b in zip(hit[0], arrays)):
+                self._items.move_to_end(key)
+                return hit[1], hit[2]
+        pts, off = _tess().surface_isocurves(srf, nu, nv, ns)
+        pts = np.asarray(pts, float).reshape(-1, 3)
+        off = np.asarray(off, np.int64)
+        pts.flags.writeable = False   # shared by every drawing that gets it
+        off.flags.writeable = False
+        if len(pts) <= self.MAX_POINTS // 4:
+            with self._lock:
+                old = self._items.pop(key, None)
+                if old is not None:
+                    self._points -= len(old[1])
+                self._items[key] = (arrays, pts, off)
+                self._points += len(pts)
+                while self._points > self.MAX_POINTS:
+                    _k, (_a, p, _o) = self._items.popitem(last=False)
+                    self._points -= len(p)
+        return pts, off
+
+
+_ISOCURVES = _IsocurveCache()
+
+
+def _isocurves(srf: Surface, nu: int, nv: int, ns: int) -> tuple[np.ndarray, np.ndarray]:
+    """``surface_isocurves`` of a surface, from the cache when it was drawn lately."""
+    return _ISOCURVES.get(srf, nu, nv, ns)
 
 
 def _cut_at_contour(srf: Surface, grid: tuple[int, int, int], pts: np.ndarray, off: np.ndarray,
