@@ -78,6 +78,8 @@ class Session:
         self.debug = debug
         self._listeners: list[Callable[[int], None]] = []
         self._illustrate_listeners: list[Callable[[Any], None]] = []
+        self._call_listeners: list[Callable[[str], None]] = []
+        self._preview_listeners: list[Callable[[Any], None]] = []
         if not preview:
             # a front end that shows the display list itself (the notebook kernel): no file
             from .library.illustrate import set_preview
@@ -139,13 +141,91 @@ class Session:
         return list(self.state.display)
 
     def draw(self, fmt: str = "svg", items: list[Any] | None = None, iflags: str = "-t 0.02",
-             pflags: str = "-d", view: Any = None) -> bytes:
+             pflags: str = "-d", view: Any = None, budget: int | None = None,
+             info: dict | None = None) -> bytes:
         """The display list (or ``items``) as a drawing in memory, with the session's view
-        matrix unless ``view`` (a 4x4 array) is given; IritError for bad flags or geometry."""
+        matrix unless ``view`` (a 4x4 array) is given; IritError for bad flags or geometry.
+        ``budget`` draws about that many of the scene's segments at most (every k-th line,
+        whole); ``info`` then receives "segments" (the scene's) and "drawn"."""
         from .library.illustrate import draw_bytes
         from .model.values import IritList, copy_value
         objs = self.display_items() if items is None else items
-        return draw_bytes(self.state, IritList([copy_value(v) for v in objs]), fmt, iflags, pflags, view)
+        return draw_bytes(self.state, IritList([copy_value(v) for v in objs]), fmt, iflags, pflags, view,
+                          budget=budget, info=info)
+
+    def wireframe(self, items: list[Any] | None = None, iflags: str | None = None) -> tuple[Any, Any]:
+        """The lines of the display list (or ``items``) in world space, sampled as the illustrt
+        flags say (default: the display flags): (points (N, 3), offsets (M + 1,)) arrays, for
+        a display device that turns them itself."""
+        from .library.illustrate import wire_arrays
+        from .model.values import IritList
+        objs = self.display_items() if items is None else items
+        return wire_arrays(self.state, IritList(objs), self.display_flags()[0] if iflags is None else iflags)
+
+    # display devices ---------------------------------------------------------
+    def display_flags(self) -> tuple[str, str]:
+        """The illustrt and irit2ps flags the display list is drawn with (viewstate "Illustrt" /
+        "Irit2ps"; the preview file uses them too)."""
+        from .library.illustrate import view_flags
+        return view_flags(self.state)
+
+    def display_toggles(self) -> dict[str, str]:
+        """The display flags as toggles: depthcue, halo, hiddenlines, silhouettes -> value."""
+        from .library.illustrate import view_toggles
+        return view_toggles(self.state)
+
+    def set_display_option(self, name: str, value: Any) -> Any:
+        """Do what viewstate(name, value) does for "Illustrt", "Irit2ps" or a toggle, from any
+        thread (between statements), then redraw the preview and tell the display listeners;
+        returns the old value, IritError (nothing changed) for a bad name or value."""
+        from .library.illustrate import VIEW_TOGGLES, view_state
+        key = name.lower()
+        if key not in VIEW_TOGGLES and key not in ("illustrt", "irit2ps"):
+            raise IritError(f"unknown display option '{name}'")
+        with self.lock:
+            old = view_state(self.state, key, value)
+            self.flush()
+            self._notify()
+        return old
+
+    def iritstate(self, name: str) -> Any:
+        """The value iritstate(name) holds (None when never set)."""
+        return self.state.states.get(name.lower())
+
+    def on_display_call(self, listener: Callable[[str], None]) -> None:
+        """Call ``listener(builtin)`` inside every display call (view, viewobj, interact,
+        viewclear, viewremove) as it starts, on the thread running the text: a display device
+        starts itself there; it must not wait (an Exception in it is a warning)."""
+        self._call_listeners.append(listener)
+        self.state.hooks["display_call"] = self._display_call
+
+    def set_view_source(self, source: Callable[[], Any] | None) -> None:
+        """``interact`` in the interactive shell sets view_mat to ``source()`` (a 4x4 array, the
+        view a display device shows; None leaves view_mat); ``source`` must not wait."""
+        if source is None:
+            self.state.hooks.pop("view_source", None)
+        else:
+            self.state.hooks["view_source"] = source
+
+    def on_preview(self, listener: Callable[[Any], None]) -> None:
+        """Call ``listener(drawing)`` each time the SVG preview file was drawn (an
+        irilike.library.illustrate.PreviewDrawing: the bytes, display version, flags and
+        view), so that a display device shows the picture without drawing it again."""
+        self._preview_listeners.append(listener)
+        self.state.hooks["preview_drawn"] = self._preview_drawn
+
+    def _display_call(self, name: str) -> None:
+        self._tell(self._call_listeners, name, "display call")
+
+    def _preview_drawn(self, drawing: Any) -> None:
+        self._tell(self._preview_listeners, drawing, "preview")
+
+    def _tell(self, listeners: list[Callable[[Any], None]], arg: Any, what: str) -> None:
+        for fn in list(listeners):
+            try:
+                fn(arg)
+            except Exception as e:  # a front end's failure must not fail the user's statement
+                print(f"warning: {what} listener failed: {type(e).__name__}: {e}", file=self.state.err)
 
     def on_display(self, listener: Callable[[int], None]) -> None:
         """Call ``listener(version)`` after each run that changed the display list."""

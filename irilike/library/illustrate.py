@@ -8,6 +8,12 @@ The preview is lazy: a change to the display list only marks it dirty (an entry
 in ``st.pending``), and the file is drawn once when the session flushes, after
 each script or REPL input (irilike.cli, irilike.repl.shell), or at exit.  A
 loop calling viewobj 200 times thus draws one preview, not 200.
+
+The display list is drawn with the view flags (``view_flags``: viewstate "Illustrt"
+and "Irit2ps", or the toggles viewstate "DepthCue", "Halo", "HiddenLines" and
+"Silhouettes", which edit them), by the preview and by a display device (the live
+view of irilike.view, through the Session's hooks in ``st.hooks``: "display_call"
+at each display call, "view_source" for interact in the shell, "preview_drawn").
 """
 from __future__ import annotations
 
@@ -59,13 +65,131 @@ def parse_flags(iflags: str, pflags: str, flag_args: tuple[int, int] = (2, 3)) -
 
 
 def draw_bytes(st, value: Any, fmt: str, iflags: str = "", pflags: str = "",
-               view: Any = None) -> bytes:
+               view: Any = None, budget: int | None = None, info: dict | None = None,
+               title: str = "irilike") -> bytes:
     """``value`` drawn into memory as ``fmt`` ("svg", "eps" or "pdf") with the session's view
-    (or ``view``, a 4x4 array) and random seed."""
-    from ..illustrate.pipeline import render_bytes
+    (or ``view``, a 4x4 array) and random seed; with ``budget``, about that many segments of
+    the scene at most (``info`` gets "segments" in the scene and "drawn")."""
+    from ..illustrate.pipeline import Report, render_bytes
     iopts, popts = parse_flags(iflags, pflags, (0, 1))
-    return render_bytes(value, fmt, iopts, popts, _default_view(st) if view is None else view,
-                        rng=_rng(st))
+    rep = Report()
+    data = render_bytes(value, fmt, iopts, popts, _default_view(st) if view is None else view,
+                        title=title, rng=_rng(st), budget=budget, report=rep)
+    if info is not None:
+        info["segments"] = rep.counts.get("scene segments", rep.counts.get("segments", 0))
+        info["drawn"] = rep.counts.get("budget segments", info["segments"])
+    return data
+
+
+def wire_arrays(st, value: Any, iflags: str = "") -> tuple[Any, Any]:
+    """The lines of ``value`` in its own (world) space, as a display device turns them
+    while dragging: (points (N, 3) float64, offsets (M + 1,) int64), curves and surfaces
+    sampled as the illustrt flags ``iflags`` say (-I, -f, -M); no view, no haloing."""
+    import numpy as np
+
+    from ..illustrate.options import IllustrtOptions
+    from ..illustrate.polylines import concat
+    from ..illustrate.scene import build_scene
+    iopts, _ = parse_flags(iflags, "", (0, 1))
+    opts = IllustrtOptions(isolines=iopts.isolines, poly_opti=iopts.poly_opti, samples=iopts.samples,
+                           draw_mesh=iopts.draw_mesh, draw_surface=iopts.draw_surface,
+                           illustrt_attrs=False)
+    sc = build_scene(value, opts, np.eye(4), _rng(st))
+    ps = concat([sc.pre, sc.main, sc.post])
+    lines = np.flatnonzero(ps.is_line())
+    if len(lines) != ps.n_records:
+        ps = ps.take(lines)
+    return ps.points, ps.offsets
+
+
+# the view flags ------------------------------------------------------------------------
+DEFAULT_VIEW_ILLUSTRT = "-t 0.02"
+DEFAULT_VIEW_IRIT2PS = "-d"
+_VIEW_FLAG_KEYS = ("viewstate:illustrt", "viewstate:irit2ps")
+#: the halo gap the "Halo" toggle turns on, and the width of thin hidden lines
+HALO_DELTA = 0.02
+THIN_HIDDEN_WIDTH = 0.002
+#: the toggles (viewstate names, lower case) and their values
+VIEW_TOGGLES = {"depthcue": ("off", "width", "gray"), "halo": ("off", "on"),
+                "hiddenlines": ("off", "remove", "thin", "dashed", "gray"), "silhouettes": ("off", "on")}
+
+
+def view_flags(st) -> tuple[str, str]:
+    """The illustrt and irit2ps flags the display list is drawn with (preview, live view)."""
+    i = st.states.get(_VIEW_FLAG_KEYS[0])
+    p = st.states.get(_VIEW_FLAG_KEYS[1])
+    return (i if isinstance(i, str) else DEFAULT_VIEW_ILLUSTRT,
+            p if isinstance(p, str) else DEFAULT_VIEW_IRIT2PS)
+
+
+def view_toggles(st) -> dict[str, str]:
+    """The toggles' values as the view flags have them (see VIEW_TOGGLES)."""
+    iopts, popts = parse_flags(*view_flags(st), (1, 1))
+    return {"depthcue": "width" if popts.depth_width else ("gray" if popts.depth_gray else "off"),
+            "halo": "on" if iopts.trim > 0 else "off",
+            "hiddenlines": iopts.hidden or "off",
+            "silhouettes": "on" if iopts.silhouettes else "off"}
+
+
+def _toggle_value(name: str, value: Any) -> str:
+    """A toggle's value as one of VIEW_TOGGLES[name]: on/off numbers, or the names."""
+    allowed = VIEW_TOGGLES[name]
+    if type(value) is float:
+        if value == 0:
+            return "off"
+        if value == 1:
+            return allowed[1]
+    elif isinstance(value, str):
+        v = value.strip().lower()
+        v = {"grey": "gray", "on": allowed[1], "removed": "remove"}.get(v, v)
+        if v in allowed:
+            return v
+    raise IritError(f"viewstate: \"{name}\" takes {', '.join(repr(a) for a in allowed)} "
+                    f"(or 0 / 1); got {value!r}", arg=1)
+
+
+def _edit(flags: str, prog: str, drop: str, add: list[str]) -> str:
+    """``flags`` without the flags whose letters are in ``drop``, then ``add``."""
+    import shlex
+
+    from ..illustrate.options import flag_spans, split_flags
+    argv = split_flags(flags, prog)
+    cut = [(a, b) for letter, a, b in flag_spans(argv, prog) if letter in drop]
+    keep = [t for i, t in enumerate(argv) if not any(a <= i < b for a, b in cut)]
+    return shlex.join(keep + add)
+
+
+def set_view_toggle(st, name: str, value: Any) -> str:
+    """Set one toggle (a VIEW_TOGGLES name) by editing the view flags; the old value."""
+    key = name.lower()
+    v = _toggle_value(key, value)
+    old = view_toggles(st)[key]
+    iflags, pflags = view_flags(st)
+    if key == "depthcue":
+        pflags = _edit(pflags, "irit2ps", "dD", [] if v == "off" else ["-d" if v == "width" else "-D"])
+    elif key == "halo":
+        iopts, _ = parse_flags(iflags, pflags, (1, 1))
+        if v == "off" or iopts.trim <= 0:
+            iflags = _edit(iflags, "illustrt", "t", ["-t", "0" if v == "off" else f"{HALO_DELTA:g}"])
+    elif key == "hiddenlines":
+        add = {"off": [], "remove": ["-H"], "thin": ["-h", f"{THIN_HIDDEN_WIDTH:g}"],
+               "dashed": ["-h", "dashed"], "gray": ["-h", "gray"]}[v]
+        iflags = _edit(iflags, "illustrt", "Hh", add)
+    else:
+        iflags = _edit(iflags, "illustrt", "S", ["-S"] if v == "on" else [])
+    set_view_flags(st, iflags, pflags)
+    return old
+
+
+def set_view_flags(st, iflags: str | None = None, pflags: str | None = None) -> None:
+    """Set the view flags (None keeps one); an IritError for bad flags, nothing changed."""
+    cur = view_flags(st)
+    new = (cur[0] if iflags is None else iflags, cur[1] if pflags is None else pflags)
+    parse_flags(*new, (1, 1))
+    if new == cur:
+        return
+    mark_preview_dirty(st)   # the picture changes: preview and display devices redraw
+    st.states[_VIEW_FLAG_KEYS[0]], st.states[_VIEW_FLAG_KEYS[1]] = new
 
 
 def run_illustration(st, value: Any, out: str, iflags: str = "", pflags: str = "",
@@ -145,15 +269,42 @@ def write_preview(st, path: str | None = None, allow_empty: bool = False) -> str
     value = _display_value(st)
     if not st.display and not allow_empty:
         return None
+    iflags, pflags = view_flags(st)
     if path.lower().endswith(".png"):
         if shutil.which("gs") is None:
             path = os.path.splitext(path)[0] + ".svg"
         else:
             # the PNG writer: our EPS through Ghostscript, written atomically
-            run_illustration(st, value, path, "-t 0.02", "-d -r 100")
+            run_illustration(st, value, path, iflags, pflags + " -r 100")
             return path
-    run_illustration(st, value, path, "-t 0.02", "-d")
+    if not path.lower().endswith(".svg"):
+        run_illustration(st, value, path, iflags, pflags)
+        return path
+    # SVG drawn in memory first: a display device showing the same picture gets it too
+    from ..illustrate.output import write_output
+    data = draw_bytes(st, value, "svg", iflags, pflags, title=os.path.basename(path))
+    try:
+        write_output(path, data)
+    except OSError as e:
+        raise IritError(f"view: cannot write '{path}': {e.strerror or e}") from None
+    hook = st.hooks.get("preview_drawn")
+    if hook is not None:
+        from ..illustrate.view import ISOMETRIC, find_view_matrices
+        own = find_view_matrices(value)[0]   # a view_mat in the list wins, as in the drawing
+        view = own if own is not None else _default_view(st)
+        hook(PreviewDrawing(data, st.display_version, iflags, pflags, ISOMETRIC if view is None else view))
     return path
+
+
+@dataclass(frozen=True, slots=True)
+class PreviewDrawing:
+    """The preview just drawn (SVG), for a display device showing the same picture."""
+
+    svg: bytes          # the file's bytes
+    version: int        # st.display_version it shows
+    iflags: str         # the view flags it was drawn with
+    pflags: str
+    view: Any           # the view it was drawn at (4x4 array): a view_mat in the list, else the session's
 
 
 _PREVIEW = "view:preview"          # the key of the deferred preview in st.pending
@@ -232,10 +383,18 @@ def _flush_at_exit() -> None:
             print(f"view: the preview was not written: {e}", file=sys.stderr)
 
 
-def _show(st, obj: Any, clear: bool) -> None:
+def _display_call(st, name: str) -> None:
+    """Tell a display device (Session.on_display_call) that a display built-in runs."""
+    hook = st.hooks.get("display_call")
+    if hook is not None:
+        hook(name)
+
+
+def _show(st, obj: Any, clear: bool, name: str = "view") -> None:
     if type(obj) is float or type(obj) is str:
-        raise IritError(f"view shows geometry; got a {'number' if type(obj) is float else 'string'}",
+        raise IritError(f"{name} shows geometry; got a {'number' if type(obj) is float else 'string'}",
                         arg=0)
+    _display_call(st, name)
     # first: a preview file that has just changed is finished with what it showed
     mark_preview_dirty(st)
     if clear:
@@ -258,19 +417,32 @@ def _view(st, obj: Any, clear: float) -> None:
          help="viewobj(obj): add obj to the display list; the preview file is redrawn once the "
               "statement (script, REPL input) is done.")
 def _viewobj(st, obj: Any) -> None:
-    _show(st, obj, False)
+    _show(st, obj, False, "viewobj")
 
 
 @builtin("interact", P("object", ANY), group="display",
          help="interact(obj): like view(obj, 1): the display list becomes obj and the preview "
-              "file is written; in scripts it returns at once.")
+              "file is written; it never waits. In the interactive shell, with the live view "
+              "open in a browser, view_mat first becomes the view the page shows (turned with "
+              "the mouse there), so the next illustrate draws that view; in scripts view_mat "
+              "stays as it is.")
 def _interact(st, obj: Any) -> None:
-    _show(st, obj, True)
+    if type(obj) is float or type(obj) is str:
+        _show(st, obj, True, "interact")   # (the error)
+    _display_call(st, "interact")
+    source = st.hooks.get("view_source") if st.interactive else None
+    if source is not None:
+        m = source()
+        if m is not None:
+            from .constants import named_matrix
+            st.set("view_mat", named_matrix("VIEW_MAT", m))
+    _show(st, obj, True, "interact")
 
 
 @builtin("viewclear", group="display",
          help="viewclear(): empty the display list (a preview drawn before is blanked).")
 def _viewclear(st) -> None:
+    _display_call(st, "viewclear")
     mark_preview_dirty(st)  # before the change (see _show)
     st.display.clear()
 
@@ -305,16 +477,41 @@ def _viewremove(st, name: str) -> None:
     if not removed:
         st.warn(f"viewremove: no object called '{name}' is on display")
         return
+    _display_call(st, "viewremove")
     mark_preview_dirty(st)  # before the change (see _show)
     st.display[:] = kept
 
 
 @builtin("viewstate", P("name", STR), P("value", ANY, None), group="display",
-         help="viewstate(\"name\", value): set a display option (kept for IRIT scripts; the "
-              "preview ignores options it does not know) and return its old value.")
+         help="viewstate(\"name\", value): set a display option and return its old value. "
+              "\"Illustrt\" and \"Irit2ps\" are the flags the display list is drawn with (by "
+              "the preview file and the live view; default \"-t 0.02\" and \"-d\"), e.g. "
+              "viewstate(\"Illustrt\", \"-t 0.02 -H -S\"). Toggles edit them: \"DepthCue\" "
+              "(\"off\", \"width\" -d, \"gray\" -D), \"Halo\" (on/off: -t 0.02 or -t 0), "
+              "\"HiddenLines\" (\"off\", \"remove\" -H, \"thin\" -h 0.002, \"dashed\", "
+              "\"gray\") and \"Silhouettes\" (on/off: -S); 0 and 1 mean off and on. Other "
+              "names (IRIT's) are kept and ignored. iritstate(\"ViewIllustrt\") and "
+              "(\"ViewIrit2ps\") are the same flags.")
 def _viewstate(st, name: str, value: Any) -> Any:
-    key = "viewstate:" + name.lower()
-    old = st.states.get(key)
+    return view_state(st, name.lower(), value)
+
+
+def view_state(st, key: str, value: Any, arg: int = 1) -> Any:
+    """viewstate's work (and iritstate's ViewIllustrt / ViewIrit2ps): the old value."""
+    if key in ("illustrt", "irit2ps"):
+        old = view_flags(st)[key == "irit2ps"]
+        if value is not None:
+            if not isinstance(value, str):
+                raise IritError(f"viewstate: \"{key}\" takes a string of {key} flags", arg=arg)
+            try:
+                set_view_flags(st, value if key == "illustrt" else None, value if key == "irit2ps" else None)
+            except IritError as e:
+                raise IritError(e.message, arg=arg) from None
+        return old
+    if key in VIEW_TOGGLES:
+        return view_toggles(st)[key] if value is None else set_view_toggle(st, key, value)
+    k = "viewstate:" + key
+    old = st.states.get(k)
     if value is not None:
-        st.states[key] = value
+        st.states[k] = value
     return old

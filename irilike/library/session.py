@@ -188,8 +188,9 @@ def _stdlib_comment(st, name: str) -> str:
 
 
 # IRIT states irilike keeps (iritstate returns them) without acting on them, and why.
-# RandomInit, EchoSource, ViewFile and InterCrv are modelled; DumpLevel and PolySort
-# only concern IRIT's own display and dumps, so they are kept silently.
+# RandomInit, EchoSource, ViewFile, ViewOpen (the live view reads it), ViewIllustrt, ViewIrit2ps
+# and InterCrv are modelled; DumpLevel and PolySort only concern IRIT's own display and dumps,
+# so they are kept silently.
 _NOT_MODELLED = {
     "primtype": "primitives stay polygonal",
     "primratsrfs": "primitives stay polygonal",
@@ -206,11 +207,17 @@ _NOT_MODELLED = {
 @builtin("iritstate", P("name", STR), P("value", ANY, None), group="misc",
          help="iritstate(\"name\", value): set an interpreter state and return its old value. "
               "Known states: RandomInit (seed of random), EchoSource, ViewFile (the preview file "
-              "of view), DumpLevel, InterCrv, BoolFreeform, PrimType, PrimRatSrfs, PolySort, "
+              "of view), ViewOpen (on: the shell's live view opens a browser page when its "
+              "server starts, at the first display call), ViewIllustrt and ViewIrit2ps (the "
+              "flags the display list is drawn with, as viewstate \"Illustrt\" / \"Irit2ps\"), "
+              "DumpLevel, InterCrv, BoolFreeform, PrimType, PrimRatSrfs, PolySort, "
               "Coplanar, BspProdMethod. Unknown names give a warning, not an error.")
 def _iritstate(st, name: str, value: Any) -> Any:
     key = name.lower()
-    known = {"randominit", "echosource", "viewfile", "dumplevel", "intercrv", "boolfreeform",
+    if key in ("viewillustrt", "viewirit2ps"):
+        from .illustrate import view_state
+        return view_state(st, key[4:], value)
+    known = {"randominit", "echosource", "viewfile", "viewopen", "dumplevel", "intercrv", "boolfreeform",
              "primtype", "primratsrfs", "polysort", "coplanar", "bspprodmethod", "cmpobjeps",
              "floatfrmt", "triangulate", "gmeps"}
     if key not in known:
