@@ -40,6 +40,14 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--irit-echo", action="store_true",
                    help="echo bare expressions as IRIT does (header + data-file form)")
     p.add_argument("--no-echo", action="store_true", help="do not echo bare expression values")
+    p.add_argument("--view", action="store_true",
+                   help="start the live view at once: a local web page showing the display list as "
+                        "the illustration, turned by the mouse (it otherwise starts at the first "
+                        "view, viewobj or interact call); its address is printed")
+    p.add_argument("--open", action="store_true",
+                   help="open the live view in a browser when it starts (also iritstate(\"ViewOpen\", on))")
+    p.add_argument("--no-view", action="store_true",
+                   help="no live view: display calls only write the preview file")
     p.add_argument("--compat-report", action="store_true",
                    help="list the IRIT functions the scripts use and which are missing; run nothing")
     p.add_argument("--version", action="version", version=f"irilike {__version__}")
@@ -96,7 +104,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         # the interpreter reports non-finite results as errors itself.
         import warnings
         warnings.filterwarnings("ignore", category=RuntimeWarning)
-    from .lang.errors import ExitRequest
     from .lang.interp import set_recursion_limit
     set_recursion_limit()
     if args.compat_report:
@@ -111,6 +118,28 @@ def main(argv: Sequence[str] | None = None) -> int:
     interp.echo = not args.no_echo
     if not args.scripts and not args.exprs and not args.interactive and not sys.stdin.isatty():
         args.scripts = ["-"]  # `irilike < script.irs` runs the script (use -i for the shell)
+    if args.no_view and (args.view or args.open):
+        print("irilike: --no-view cannot go with --view or --open", file=sys.stderr)
+        return 2
+    live = None
+    if not args.no_view:
+        # (imported here: the server library loads only when the view starts)
+        from .view.live import LiveView
+        live = LiveView(session, open_browser=args.open)
+        live.attach()
+        if args.view:
+            live.start()
+    try:
+        return _run(session, args)
+    finally:
+        if live is not None:
+            live.stop()   # the server ends with the shell
+
+
+def _run(session: Session, args: argparse.Namespace) -> int:
+    """The scripts, -e statements and the shell of ``main``."""
+    from .lang.errors import ExitRequest
+    interp = session.interp
     try:
         for code in args.exprs:
             status = run_source(session, code, "<-e>", args.timeout)
