@@ -28,6 +28,7 @@ class LiveView:
         self.server: Any = None
         self._failed = False
         self._opened = False
+        self._opener: threading.Thread | None = None
 
     def attach(self) -> None:
         """Start at the first display call; let ``interact`` in the shell take the page's view."""
@@ -65,6 +66,10 @@ class LiveView:
         server, self.server = self.server, None
         if server is not None:
             server.stop()
+        if self._opener is not None:
+            # a browser asked for just before the end is at least started (its launcher
+            # may run as long as the browser: never longer than this)
+            self._opener.join(1.0)
 
     def current_view(self) -> Any:
         """The view a connected page shows (4x4 array), or None."""
@@ -95,4 +100,5 @@ class LiveView:
             except Exception as e:  # the shell goes on without a browser
                 print(f"view: the browser did not open: {e}", file=sys.stderr)
         # (a browser named in $BROWSER may run in the foreground: never wait for it)
-        threading.Thread(target=run, name="irilike-view-open", daemon=True).start()
+        self._opener = threading.Thread(target=run, name="irilike-view-open", daemon=True)
+        self._opener.start()

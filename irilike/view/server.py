@@ -228,10 +228,10 @@ class ViewServer:
         app.router.add_get("/view.css", self._static)
         app.router.add_get("/ws", self._websocket)
         app.router.add_get("/export.{fmt}", self._export)
-        runner = web.AppRunner(app, access_log=None, handle_signals=False)
+        runner = web.AppRunner(app, access_log=None, handle_signals=False, shutdown_timeout=1.0)
         await runner.setup()
         try:
-            site = web.TCPSite(runner, "127.0.0.1", self.port, shutdown_timeout=1.0)
+            site = web.TCPSite(runner, "127.0.0.1", self.port)
             await site.start()
             server = site._server
             sockets = getattr(server, "sockets", None) or []

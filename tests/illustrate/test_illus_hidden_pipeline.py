@@ -544,3 +544,19 @@ def test_a_solids_silhouette_behind_its_own_faces_is_hidden():
     hid = (ps.flags[rec] & FLAG_HIDDEN) != 0
     # measured: 0.907 of 4.575 hidden (the arm behind the other arm)
     assert ln[sil & hid].sum() > 0.15 * ln[sil].sum()
+
+
+def test_hidden_dashed_and_gray_as_flags_for_objects_without_the_attribute():
+    for arg, mode in (("dashed", "dashed"), ("gray", "gray"), ("grey", "gray"), ("0.003", "thin")):
+        o, _ = parse_illustrt(["-h", arg])
+        assert o.hidden == mode and (o.hidden_width is None) == (mode != "thin")
+    with pytest.raises(UsageError):
+        parse_illustrt(["-h", "dotted"])
+
+
+def test_flag_spans_give_each_flag_with_its_arguments():
+    from irilike.illustrate.options import flag_spans
+    argv = ["-I", "4", "-t", "0.02", "-H-", "-S", "-h", "dashed", "x.itd"]
+    assert flag_spans(argv, "illustrt") == [("I", 0, 2), ("t", 2, 4), ("H", 4, 5), ("S", 5, 6), ("h", 6, 8)]
+    argv = ["-d", "0", "1", "-W", "-2", "-D-", "-d"]
+    assert flag_spans(argv, "irit2ps") == [("d", 0, 3), ("W", 3, 5), ("D", 5, 6), ("d", 6, 7)]
