@@ -88,3 +88,39 @@ def test_nothing_imports_the_kernel_but_the_command_s_subcommand_lazily():
     assert not bad, "imports of irilike.kernel:\n" + "\n".join(bad)
     assert _kernel_imports(("cli.py",), "from .kernel.spec import main\n") == [(1, False)]
     assert _kernel_imports(("repl", "x.py"), "def f():\n    import irilike.kernel.kernel\n") == [(2, True)]
+
+
+def test_only_the_command_imports_the_live_view_and_only_lazily():
+    # the view is a front end: cli.py starts it inside main (so the server library loads
+    # only when it starts); the language, the session and the other front ends never import it
+    bad = []
+    for f in sorted(PKG.rglob("*.py")):
+        rel = f.relative_to(PKG).parts
+        if rel[0] == "view":
+            continue
+        tree = ast.parse(f.read_text())
+        lazy = {id(n) for fn in ast.walk(tree) if isinstance(fn, (ast.FunctionDef, ast.AsyncFunctionDef))
+                for n in ast.walk(fn)}
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom):
+                if node.level:
+                    base = list(rel[:-1])[:len(rel) - 1 - (node.level - 1)]
+                    target = base + (node.module.split(".") if node.module else [node.names[0].name])
+                else:
+                    target = (node.module or "").split(".")[1:] if (node.module or "").startswith("irilike.") else []
+                hit = target[:1] == ["view"]
+            elif isinstance(node, ast.Import):
+                hit = any(a.name.startswith("irilike.view") for a in node.names)
+            else:
+                continue
+            if hit and (rel != ("cli.py",) or id(node) not in lazy):
+                bad.append(f"{'/'.join(rel)}:{node.lineno}")
+    assert not bad, "imports of irilike.view:\n" + "\n".join(bad)
+
+
+def test_the_live_view_s_start_up_module_imports_no_server_library():
+    import subprocess
+    import sys
+    code = "import sys, irilike.view.live; print('aiohttp' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert out.stdout.strip() == "False", out.stderr
