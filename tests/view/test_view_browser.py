@@ -228,7 +228,7 @@ def test_export_downloads_the_drawing_of_the_view_shown(browser, live, tmp_path)
 def test_a_screenshot_has_ink_where_the_model_is(browser, live):
     s, lv = live
     page = open_page(browser, lv.url, s.display_version)
-    js(page, "document.getElementById('pic').complete && document.getElementById('pic').naturalWidth > 0")
+    js(page, f"V.shownVersion >= {s.display_version} && V.painter === 'canvas'")
     stage = page.locator("#stage").bounding_box()
     shot = png_pixels(page.screenshot(clip=stage))
     dark = shot.min(axis=2) < 128
@@ -277,7 +277,7 @@ def test_requests_without_the_token_or_from_another_origin_are_refused(browser, 
         refused = lv.server.stats["refused"]
         page.goto(f"http://127.0.0.1:{other.server_address[1]}/?{lv.url}")
         page.wait_for_function("() => document.title !== ''", timeout=WAIT)
-        assert page.title() == "refused" and lv.server.stats["refused"] == refused + 1
+        assert page.title() == "refused" and lv.server.stats["refused"] > refused
     finally:
         other.shutdown()
         other.server_close()

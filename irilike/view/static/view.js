@@ -9,14 +9,14 @@
 (() => {
   const token = new URLSearchParams(location.search).get("token") || "";
   const $ = (id) => document.getElementById(id);
-  const stage = $("stage"), pic = $("pic"), canvas = $("wire");
+  const stage = $("stage"), pic = $("pic"), picimg = $("picimg"), canvas = $("wire");
 
   // what the page knows; the tests and the benchmarks read it
   const S = window.irilikeView = {
     connected: false, ended: false, seq: 0, lost: 0, reordered: 0, messages: 0,
     version: -1, svgText: "", svgVersion: -1, pictures: 0, wires: 0, vseq: 0,
     view: null, sview: null, prsp: null, toggles: {}, flags: ["", ""], note: "", wireNote: "", error: "",
-    dragging: false, frames: 0, frameMs: [], frameAt: [], viewset: 0, wireSegments: 0,
+    shownVersion: -1, shownAt: 0, dragging: false, frames: 0, frameMs: [], frameAt: [], viewset: 0, wireSegments: 0,
   };
   let ws = null, retry = 500, wire = null, url = null, box = null;
 
@@ -62,23 +62,111 @@
   function placePicture() {
     if (!box) return;
     const g = geometry();
-    pic.style.left = (g.cx + box[0] * g.s) + "px";
-    pic.style.top = (g.cy + box[1] * g.s) + "px";
-    pic.style.width = (box[2] * g.s) + "px";
-    pic.style.height = (box[3] * g.s) + "px";
+    picimg.style.left = (g.cx + box[0] * g.s) + "px";
+    picimg.style.top = (g.cy + box[1] * g.s) + "px";
+    picimg.style.width = (box[2] * g.s) + "px";
+    picimg.style.height = (box[3] * g.s) + "px";
   }
-  function showPicture(text) {
+  function showPicture(text, ver) {
     const m = /viewBox="([-\d.e ]+)"/.exec(text.slice(0, 2000));
     box = m ? m[1].trim().split(/\s+/).map(Number) : [-1, -1, 2, 2];
+    const done = () => {
+      if (!S.dragging) canvas.style.display = "none";
+      S.shownVersion = ver; S.shownAt = Date.now();   // (wall clock: a benchmark's latency)
+    };
+    if (paint(text)) {           // our own writer's SVG: drawn here, several times faster than <img>
+      picimg.style.visibility = "hidden";
+      pic.style.visibility = "visible";
+      S.painter = "canvas";
+      done();
+      return;
+    }
     const next = URL.createObjectURL(new Blob([text], { type: "image/svg+xml" }));
-    pic.onload = () => {
+    picimg.onload = () => {      // anything else (the plotter's SVG): the browser draws it
       if (url) URL.revokeObjectURL(url);
       url = next;
-      if (!S.dragging) canvas.style.display = "none";
-      pic.style.visibility = "visible";
+      pic.style.visibility = "hidden";
+      picimg.style.visibility = "visible";
+      S.painter = "img";
+      done();
     };
-    pic.src = next;
+    picimg.src = next;
     placePicture();
+  }
+
+  // The SVG that irilike's writer makes (illustrate/svg.py) on a canvas: <line>, <path> (M L Z,
+  // stroked or filled, dashed), <circle>, a background <rect> and a clip rectangle, inside
+  // the one group that turns y up.  Anything else: false (the <img> draws it).
+  const ELEMENT = /<(\/?[A-Za-z?][\w:-]*)((?:[^>"]|"[^"]*")*)>/g, ATTR = /([\w:-]+)="([^"]*)"/g;
+  const NUMBER = /[MLZ]|-?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?/g;
+  function paint(text) {
+    const g = geometry(), dpr = window.devicePixelRatio || 1;
+    const W = Math.max(1, Math.round(g.w * dpr)), H = Math.max(1, Math.round(g.h * dpr));
+    if (pic.width !== W || pic.height !== H) { pic.width = W; pic.height = H; }
+    const ctx = pic.getContext("2d");
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
+    ctx.clearRect(0, 0, W, H);
+    const k = g.s * dpr, ox = g.cx * dpr, oy = g.cy * dpr;
+    let inGroup = false, inClip = false, clip = null, stroke = "", width = -1, m;
+    ELEMENT.lastIndex = 0;
+    ctx.lineCap = "round"; ctx.lineJoin = "round";
+    while ((m = ELEMENT.exec(text)) !== null) {
+      const name = m[1], a = {};
+      let t;
+      ATTR.lastIndex = 0;
+      while ((t = ATTR.exec(m[2])) !== null) a[t[1]] = t[2];
+      if (name === "?xml" || name === "title" || name === "/title" || name === "svg" || name === "/svg") continue;
+      if (name === "g") {
+        if (inGroup || a.transform !== "scale(1,-1)") return false;
+        inGroup = true;
+        ctx.setTransform(k, 0, 0, -k, ox, oy);
+        if (clip) { ctx.beginPath(); ctx.rect(clip[0], clip[1], clip[2], clip[3]); ctx.clip(); }
+        continue;
+      }
+      if (name === "/g") { inGroup = false; continue; }
+      if (name === "clipPath") { inClip = true; continue; }
+      if (name === "/clipPath") { inClip = false; continue; }
+      if (name === "rect") {
+        if (inClip) { clip = [+a.x, +a.y, +a.width, +a.height]; continue; }
+        if (inGroup) return false;
+        ctx.setTransform(k, 0, 0, k, ox, oy);   // the background, in the page's own y-down units
+        ctx.fillStyle = a.fill || "black";
+        ctx.fillRect(+a.x, +a.y, +a.width, +a.height);
+        continue;
+      }
+      if (!inGroup) return false;
+      const fill = a.fill && a.fill !== "none" ? a.fill : null;
+      const st = a.stroke && a.stroke !== "none" ? a.stroke : null;
+      if (st !== null) {
+        if (st !== stroke) { ctx.strokeStyle = st; stroke = st; }
+        const w = +(a["stroke-width"] || 1);
+        if (w !== width) { ctx.lineWidth = w; width = w; }
+      }
+      const dash = a["stroke-dasharray"];
+      if (dash) { ctx.setLineDash(dash.split(/[\s,]+/).map(Number)); ctx.lineDashOffset = +(a["stroke-dashoffset"] || 0); }
+      ctx.beginPath();
+      if (name === "line") {
+        ctx.moveTo(+a.x1, +a.y1);
+        ctx.lineTo(+a.x2, +a.y2);
+      } else if (name === "path") {
+        const d = (a.d || "").match(NUMBER) || [];
+        for (let i = 0; i < d.length;) {
+          const op = d[i++];
+          if (op === "M") ctx.moveTo(+d[i++], +d[i++]);
+          else if (op === "L") ctx.lineTo(+d[i++], +d[i++]);
+          else if (op === "Z") ctx.closePath();
+          else return false;
+        }
+      } else if (name === "circle") {
+        ctx.arc(+a.cx, +a.cy, +a.r, 0, 2 * Math.PI);
+      } else {
+        return false;
+      }
+      if (fill) { ctx.fillStyle = fill; ctx.fill(); }
+      if (st !== null) ctx.stroke();
+      if (dash) ctx.setLineDash([]);
+    }
+    return true;
   }
 
   // ---------------------------------------------------------------- the wireframe
@@ -130,20 +218,29 @@
     S.frameAt.push(now);
     if (S.frameMs.length > 2000) { S.frameMs.splice(0, 1000); S.frameAt.splice(0, 1000); }
   }
-  function line(buf, W, H, x0, y0, x1, y1, c) {   // clipped to the canvas, one pixel wide
-    let t0 = 0, t1 = 1;
-    const dx = x1 - x0, dy = y1 - y0;
-    const p = [-dx, dx, -dy, dy], q = [x0, W - 1 - x0, y0, H - 1 - y0];
-    for (let k = 0; k < 4; k++) {
-      if (p[k] === 0) { if (q[k] < 0) return; continue; }
-      const r = q[k] / p[k];
-      if (p[k] < 0) { if (r > t1) return; if (r > t0) t0 = r; } else { if (r < t0) return; if (r < t1) t1 = r; }
+  function line(buf, W, H, x0, y0, x1, y1, c) {   // one pixel wide, clipped to the canvas
+    const xm = W - 1, ym = H - 1;
+    if (x0 < 0 || x0 > xm || y0 < 0 || y0 > ym || x1 < 0 || x1 > xm || y1 < 0 || y1 > ym) {
+      // Liang-Barsky, on scalars (no arrays: this runs for every segment of every frame)
+      const dx = x1 - x0, dy = y1 - y0;
+      let t0 = 0, t1 = 1, r;
+      if (dx === 0) { if (x0 < 0 || x0 > xm) return; } else {
+        const a = -x0 / dx, b = (xm - x0) / dx;
+        if (dx > 0) { if (a > t0) t0 = a; if (b < t1) t1 = b; } else { if (b > t0) t0 = b; if (a < t1) t1 = a; }
+      }
+      if (dy === 0) { if (y0 < 0 || y0 > ym) return; } else {
+        const a = -y0 / dy, b = (ym - y0) / dy;
+        if (dy > 0) { if (a > t0) t0 = a; if (b < t1) t1 = b; } else { if (b > t0) t0 = b; if (a < t1) t1 = a; }
+      }
+      if (t0 > t1) return;
+      r = x0; x0 = r + t0 * dx; x1 = r + t1 * dx;
+      r = y0; y0 = r + t0 * dy; y1 = r + t1 * dy;
     }
-    const ax = x0 + t0 * dx, ay = y0 + t0 * dy, bx = x0 + t1 * dx, by = y0 + t1 * dy;
-    const steps = Math.max(Math.abs(bx - ax), Math.abs(by - ay)) | 0;
-    if (steps === 0) { buf[(ay | 0) * W + (ax | 0)] = c; return; }
-    const sx = (bx - ax) / steps, sy = (by - ay) / steps;
-    let x = ax + 0.5, y = ay + 0.5;
+    const adx = x1 > x0 ? x1 - x0 : x0 - x1, ady = y1 > y0 ? y1 - y0 : y0 - y1;
+    const steps = (adx > ady ? adx : ady) | 0;
+    if (steps === 0) { buf[(y0 | 0) * W + (x0 | 0)] = c; return; }
+    const sx = (x1 - x0) / steps, sy = (y1 - y0) / steps;
+    let x = x0 + 0.5, y = y0 + 0.5;
     for (let i = 0; i <= steps; i++, x += sx, y += sy) buf[(y | 0) * W + (x | 0)] = c;
   }
   let frameWanted = false;
@@ -155,6 +252,7 @@
   function showWire() {
     canvas.style.display = "block";
     pic.style.visibility = "hidden";
+    picimg.style.visibility = "hidden";
   }
 
   // ---------------------------------------------------------------- views
@@ -211,7 +309,7 @@
   stage.addEventListener("pointerdown", (e) => {
     if (!S.view) return;
     stage.focus();
-    stage.setPointerCapture(e.pointerId);
+    try { stage.setPointerCapture(e.pointerId); } catch (err) { /* a pointer the browser does not track */ }
     drag = { x: e.clientX, y: e.clientY, start: S.view.slice(), mode: (e.button === 2 || e.shiftKey) ? "pan" : "turn",
              rect: stage.getBoundingClientRect() };
     S.dragging = true;
@@ -307,7 +405,10 @@
   for (const name of ["halo", "silhouettes"]) {
     $("o-" + name).onchange = (e) => send({ t: "option", name, value: e.target.checked ? "on" : "off" });
   }
-  window.addEventListener("resize", () => { placePicture(); if (canvas.style.display === "block") drawWire(S.view); });
+  window.addEventListener("resize", () => {
+    if (S.svgText && S.painter === "canvas") paint(S.svgText); else placePicture();
+    if (canvas.style.display === "block") drawWire(S.view);
+  });
 
   // ---------------------------------------------------------------- the socket
   function send(msg) { if (ws && ws.readyState === 1) ws.send(JSON.stringify(msg)); }
@@ -354,8 +455,8 @@
       S.view = h.m;
       S.following = arraysEqual(h.m, S.sview);
       S.svgText = new TextDecoder().decode(new Uint8Array(data, body));
-      S.svgVersion = h.ver; S.pictures++; S.lastMs = h.ms; S.note = h.note; S.error = "";
-      showPicture(S.svgText);
+      S.svgVersion = h.ver; S.svgAt = Date.now(); S.pictures++; S.lastMs = h.ms; S.note = h.note; S.error = "";
+      showPicture(S.svgText, h.ver);
     } else if (h.t === "wire") {
       const pts = new Float32Array(data.slice(body, body + 12 * h.points));
       const off = new Uint32Array(data.slice(body + 12 * h.points, body + 12 * h.points + 4 * (h.records + 1)));
@@ -365,7 +466,7 @@
       }
       const centre = pts.length ? [0, 1, 2].map((k) => (lo[k] + hi[k]) / 2) : [0, 0, 0];
       wire = { points: pts, offsets: off, records: h.records, centre };
-      S.wires++; S.wireSegments = h.sent;
+      S.wires++; S.wireSegments = h.sent; S.wireVersion = h.ver;
       S.wireNote = h.sent < h.segments
         ? `the drag wireframe shows ${h.sent.toLocaleString()} of ${h.segments.toLocaleString()} segments` : "";
     } else if (h.t === "viewset") {
