@@ -269,7 +269,7 @@ class _IsocurveCache:
     place, so the same arrays (kept alive by the key's references) give the same curves.
     Bounded by points held; shared by threads (a lock)."""
 
-    MAX_POINTS = 2_000_000
+    MAX_POINTS = 500_000
 
     def __init__(self) -> None:
         import threading

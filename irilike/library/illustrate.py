@@ -407,15 +407,19 @@ def _show(st, obj: Any, clear: bool, name: str = "view") -> None:
 @builtin("view", P("object", ANY), P("clear", NUM, 1.0), group="display",
          help="view(obj, clear): show obj: it joins the display list (emptied first when clear "
               "is non-zero) and the list is drawn to the preview file (iritstate \"ViewFile\", "
-              "default preview.svg) once the statement (script, REPL input) is done. Never "
-              "waits for the user.")
+              "default preview.svg) once the statement (script, REPL input) is done, with the "
+              "flags of viewstate \"Illustrt\" / \"Irit2ps\". In the irilike shell the first "
+              "display call also starts the live view, a local web page (its address is printed; "
+              "irilike --open or iritstate(\"ViewOpen\", on) opens a browser) that shows the "
+              "list as the illustration, redraws after every statement and turns with the mouse; "
+              "irilike --no-view keeps only the file. Never waits for the user.")
 def _view(st, obj: Any, clear: float) -> None:
     _show(st, obj, bool(clear))
 
 
 @builtin("viewobj", P("object", ANY), group="display",
-         help="viewobj(obj): add obj to the display list; the preview file is redrawn once the "
-              "statement (script, REPL input) is done.")
+         help="viewobj(obj): add obj to the display list; the preview file (and the live view's "
+              "page, see view) is redrawn once the statement (script, REPL input) is done.")
 def _viewobj(st, obj: Any) -> None:
     _show(st, obj, False, "viewobj")
 

@@ -50,8 +50,9 @@ log = logging.getLogger("irilike.view")
 
 #: the largest message a page may send (its messages are a few hundred bytes)
 MAX_MESSAGE = 64 * 1024
-#: pictures kept for reuse (two tabs at one view, a page coming back to a view)
+#: pictures kept for reuse (two tabs at one view, a page coming back to a view), and their bytes
 CACHE_PICTURES = 8
+CACHE_BYTES = 64 * 2 ** 20
 #: toggles and flags a page may set (Session.set_display_option names), with their values
 PAGE_OPTIONS = {"depthcue": ("off", "width", "gray"), "halo": ("off", "on"),
                 "hiddenlines": ("off", "remove", "thin", "dashed", "gray"), "silhouettes": ("off", "on")}
@@ -142,6 +143,7 @@ class ViewServer:
         self._ready = threading.Event()
         self._failure: BaseException | None = None
         self._worker: _Worker | None = None
+        self._actions: _Worker | None = None     # what pages ask of the session, one at a time
         self._stopping: asyncio.Event | None = None
 
     # from the shell's side ----------------------------------------------------------
@@ -222,6 +224,7 @@ class ViewServer:
     async def _main(self) -> None:
         self._stopping = asyncio.Event()
         self._worker = _Worker()
+        self._actions = _Worker()
         app = web.Application(middlewares=[self._guard], client_max_size=MAX_MESSAGE)
         app.router.add_get("/", self._static)
         app.router.add_get("/view.js", self._static)
@@ -241,9 +244,12 @@ class ViewServer:
         finally:
             for page in list(self._pages):
                 page.outbox.put_nowait(None)
-                await page.ws.close(code=1001, message=b"the irilike session ended")
+            closing = [asyncio.wait_for(page.ws.close(code=1001, message=b"the irilike session ended"), 1.0)
+                       for page in list(self._pages)]
+            await asyncio.gather(*closing, return_exceptions=True)   # (a page gone quiet is not waited for)
             await runner.cleanup()
             self._worker.stop()
+            self._actions.stop()
 
     def _begin_stop(self) -> None:
         if self._stopping is not None:
@@ -424,22 +430,17 @@ class ViewServer:
         return matrix_list(m)
 
     def _in_thread(self, page: _Page, fn: Callable[[], Any], reply: str) -> None:
-        """Run ``fn`` (which takes the session's lock: it waits for a running statement) on a
-        thread of its own, then answer the page; the loop goes on meanwhile."""
-        loop = asyncio.get_running_loop()
+        """Run ``fn`` (which takes the session's lock: it waits for a running statement) on the
+        actions' thread, one after another, then answer the page; the loop goes on meanwhile."""
+        assert self._actions is not None
+        fut = self._actions.submit(fn)
 
-        def run() -> None:
-            try:
-                result, error = fn(), None
-            except Exception as e:  # a bad value: the page is told, the session goes on
-                result, error = None, _message(e)
-            header: dict[str, Any] = ({"t": "error", "msg": error} if error is not None
-                                      else {"t": reply, "value": result if reply == "viewset" else None})
-            try:
-                loop.call_soon_threadsafe(self._send, page, header)
-            except RuntimeError:
-                pass
-        threading.Thread(target=run, name="irilike-view-set", daemon=True).start()
+        def answer(f: "asyncio.Future[Any]") -> None:
+            error = f.exception()
+            header: dict[str, Any] = ({"t": "error", "msg": _message(error)} if error is not None
+                                      else {"t": reply, "value": f.result() if reply == "viewset" else None})
+            self._send(page, header)
+        fut.add_done_callback(answer)
 
     def _note_shown(self, m: np.ndarray) -> None:
         with self._shown_lock:
@@ -463,7 +464,8 @@ class ViewServer:
     def _remember(self, key: tuple, svg: bytes, info: dict[str, int], ms: float) -> None:
         self._pictures[key] = (svg, info, ms)
         self._pictures.move_to_end(key)
-        while len(self._pictures) > CACHE_PICTURES:
+        while len(self._pictures) > 1 and (len(self._pictures) > CACHE_PICTURES or
+                                           sum(len(v[0]) for v in self._pictures.values()) > CACHE_BYTES):
             self._pictures.popitem(last=False)
 
     async def _picture(self, snap: Snapshot, view: np.ndarray) -> tuple[bytes, dict[str, int], float]:

@@ -182,6 +182,24 @@ def test_a_reloaded_page_and_a_second_tab_get_the_current_picture(browser, live)
     b.close()
 
 
+def test_a_page_whose_socket_drops_reconnects_with_its_own_view(browser, live):
+    s, lv = live
+    page = open_page(browser, lv.url, s.display_version)
+    page.focus("#stage")
+    page.keyboard.press("PageUp")                     # turned away from the session's view
+    js(page, "V.vseq >= 1 && V.pictures >= 2")
+    turned = V(page)["view"]
+    pages = lv.server.stats["pages"]
+    page.evaluate("() => window.irilikeView.drop()")
+    js(page, "!V.connected")
+    js(page, "V.connected")
+    assert lv.server.stats["pages"] == pages + 1
+    s.run("viewobj(b * trans(vector(0, 1, 0)));")
+    js(page, f"V.svgVersion >= {s.display_version}")
+    assert np.allclose(V(page)["view"], turned) and V(page)["lost"] == 0
+    page.close()
+
+
 def test_the_toggles_and_standard_views(browser, live):
     s, lv = live
     page = open_page(browser, lv.url, s.display_version)
@@ -206,6 +224,15 @@ def test_the_toggles_and_standard_views(browser, live):
     js(page, "Math.abs(V.view[9]) > 0.1")
     rot = np.array(V(page)["view"]).reshape(4, 4)[:3, :3]
     assert np.allclose(rot[2] / np.linalg.norm(rot[2]), [0, 1, 0], atol=1e-6)
+    size = abs(np.linalg.det(np.array(V(page)["view"]).reshape(4, 4)[:3, :3]))
+    stage = page.locator("#stage").bounding_box()
+    page.mouse.move(stage["x"] + 100, stage["y"] + 100)
+    page.mouse.wheel(0, -200)                          # the wheel zooms in
+    js(page, "(m => Math.abs(m[0] * (m[5] * m[10] - m[6] * m[9]) - m[1] * (m[4] * m[10] - m[6] * m[8])"
+             f" + m[2] * (m[4] * m[9] - m[5] * m[8])))(V.view) > {size * 1.2} && !V.dragging")
+    zoomed = np.array(V(page)["view"])
+    js(page, f"V.pictures > {V(page)['pictures'] - 1} && V.svgVersion >= {s.display_version}")
+    assert abs(np.linalg.det(zoomed.reshape(4, 4)[:3, :3])) > size * 1.2
     page.click("#v-reset")
     js(page, "V.view.every((v, i) => Math.abs(v - V.sview[i]) < 1e-9)")
     page.close()

@@ -143,7 +143,10 @@
         if (w !== width) { ctx.lineWidth = w; width = w; }
       }
       const dash = a["stroke-dasharray"];
-      if (dash) { ctx.setLineDash(dash.split(/[\s,]+/).map(Number)); ctx.lineDashOffset = +(a["stroke-dashoffset"] || 0); }
+      if (dash) {
+        ctx.setLineDash(dash.split(/[\s,]+/).map(Number));
+        ctx.lineDashOffset = +(a["stroke-dashoffset"] || 0);
+      }
       ctx.beginPath();
       if (name === "line") {
         ctx.moveTo(+a.x1, +a.y1);
@@ -171,9 +174,12 @@
 
   // ---------------------------------------------------------------- the wireframe
   let img = null, px = null, py = null, pz = null;
+  // The wireframe's pixels per CSS pixel: the screen's, halved for the rest of a drag whose
+  // frames come slower than about 40 a second (a big wireframe on a slow or busy machine).
+  let wireScale = 0;
   function drawWire(m) {
     const t0 = performance.now();
-    const dpr = window.devicePixelRatio || 1, g = geometry();
+    const g = geometry(), dpr = wireScale || window.devicePixelRatio || 1;
     const W = Math.max(1, Math.round(g.w * dpr)), H = Math.max(1, Math.round(g.h * dpr));
     if (canvas.width !== W || canvas.height !== H || !img) {
       canvas.width = W; canvas.height = H;
@@ -213,6 +219,7 @@
     }
     canvas.getContext("2d").putImageData(img, 0, 0);
     const now = performance.now();
+    if (S.dragging && now - t0 > 25 && !wireScale) wireScale = (window.devicePixelRatio || 1) / 2;
     S.frames++;
     S.frameMs.push(now - t0);
     S.frameAt.push(now);
@@ -313,6 +320,7 @@
     drag = { x: e.clientX, y: e.clientY, start: S.view.slice(), mode: (e.button === 2 || e.shiftKey) ? "pan" : "turn",
              rect: stage.getBoundingClientRect() };
     S.dragging = true;
+    wireScale = 0;
     stage.classList.add("dragging");
     showWire();
     drawWire(S.view);
@@ -347,10 +355,11 @@
     if (!S.view) return;
     e.preventDefault();
     S.view = clean(mul(S.view, scale(Math.exp(-Math.max(-200, Math.min(200, e.deltaY)) * 0.002))));
+    S.vseq++;                    // a picture of an older view that comes meanwhile is not shown
     showWire();
     frame();
     clearTimeout(wheelTimer);
-    wheelTimer = setTimeout(() => setView(S.view, true), 200);
+    wheelTimer = setTimeout(() => sendView(), 200);
   }, { passive: false });
   function turnBy(ax, ay, az, degrees) {
     setView(about(S.view, rotAxis(ax, ay, az, degrees * Math.PI / 180)), true);
@@ -415,7 +424,8 @@
   function status() {
     $("conn").textContent = S.ended ? "the irilike session has ended" : (S.connected ? "connected" : "reconnecting");
     $("conn").className = S.connected ? "" : "off";
-    $("info").textContent = S.version >= 0 ? `display ${S.version}` + (S.lastMs !== undefined ? ` · drawn in ${S.lastMs} ms` : "") +
+    const ms = S.lastMs !== undefined ? ` · drawn in ${S.lastMs} ms` : "";
+    $("info").textContent = S.version >= 0 ? `display ${S.version}` + ms +
       ` · illustrt ${S.flags[0] || "(none)"} · irit2ps ${S.flags[1] || "(none)"}` : "";
     $("note").textContent = [S.note, S.wireNote].filter(Boolean).join(" · ");
     $("err").textContent = S.error;
@@ -425,7 +435,7 @@
     ws.binaryType = "arraybuffer";
     ws.onopen = () => {
       S.connected = true; S.seq = 0; retry = 500;
-      if (S.view && !S.following) sendView();   // a page coming back keeps its view
+      if (S.view) sendView(S.following);   // a page coming back keeps its view and its count
       status();
     };
     ws.onclose = (e) => {
@@ -477,8 +487,11 @@
     }
     status();
   }
-  function arraysEqual(a, b) { return !!a && !!b && a.length === b.length && a.every((v, i) => Math.abs(v - b[i]) < 1e-9); }
+  function arraysEqual(a, b) {
+    return !!a && !!b && a.length === b.length && a.every((v, i) => Math.abs(v - b[i]) < 1e-9);
+  }
   S.following = true;
+  S.drop = () => { if (ws) ws.close(); };   // (tests: the socket lost, the page reconnects by itself)
   connect();
   status();
 })();

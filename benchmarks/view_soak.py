@@ -1,0 +1,167 @@
+"""Soak of the live view: the real REPL runs benchmarks/soak.py's random modeling statements
+(one in three followed by a display call, so the pages redraw all the time) while two
+pages in headless Chromium watch it, one of them dragging without pause; every few
+minutes the watching page is closed and a new one opened.  Prints, at each interval,
+the statements run and their rate, the process's resident memory (the shell and the
+server together), the server's counts, and what the pages saw: messages lost or out of
+order (their numbering), pictures shown.  Not run in CI:
+
+    python benchmarks/view_soak.py --minutes 30 --every 300 --reopen 120
+"""
+from __future__ import annotations
+
+import argparse
+import io
+import os
+import random
+import sys
+import tempfile
+import threading
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from soak import _ErrorCount, rss_mb, statement  # noqa: E402  (the soak's own generator)
+
+ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+        "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+SHOW = ["view(list(b, s), 1);", "viewobj(c);", "view(list(u, crv), 1);", "viewobj(srf);", "view(d, 1);",
+        "viewobj(pl);", "viewclear();", "interact(list(t, i));"]
+PAGE_STATE = ("() => { const V = window.irilikeView; return {lost: V.lost, reordered: V.reordered, "
+              "pictures: V.pictures, messages: V.messages, frames: V.frames, version: V.svgVersion, "
+              "connected: V.connected}; }")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--minutes", type=float, default=30.0)
+    ap.add_argument("--every", type=float, default=300.0, help="seconds between reports")
+    ap.add_argument("--reopen", type=float, default=120.0, help="seconds between closing and reopening a page")
+    ap.add_argument("--seed", type=int, default=1)
+    args = ap.parse_args(argv)
+
+    from playwright.sync_api import sync_playwright
+    from prompt_toolkit.input import create_pipe_input
+    from prompt_toolkit.output import DummyOutput
+
+    from irilike.lang.state import State
+    from irilike.library.setup import new_interpreter
+    from irilike.repl.shell import run_repl
+    from irilike.session import Session
+    from irilike.view.live import LiveView
+
+    Session.prepare_process()
+    os.chdir(tempfile.mkdtemp(prefix="irilike-view-soak-"))
+    sink = open(os.devnull, "w")
+    errors = _ErrorCount()
+    interp = new_interpreter(State(out=sink, err=errors))
+    st = interp.state
+    st.set("soak_done", 0.0)
+    session = Session(interp=interp)
+    live = LiveView(session, err=io.StringIO())
+    live.attach()
+    # the objects the display calls show exist from the start (a statement may fail later)
+    session.run("b = box(point(0, 0, 0), 1, 1, 1); s = sphere(point(2, 0, 0), 0.5); c = b; u = b; d = b; "
+                "t = b; i = s; crv = cbezier(list(ctlpt(E3, 0, 0, 0), ctlpt(E3, 1, 1, 0), ctlpt(E3, 2, 0, 1)));"
+                "srf = sbezier(list(list(ctlpt(E3, 0, 0, 0), ctlpt(E3, 1, 0, 0)), list(ctlpt(E3, 0, 1, 0), "
+                "ctlpt(E3, 1, 1, 1)))); pl = crv; view(b, 1);")
+    url = live.url
+    rnd = random.Random(args.seed)
+    deadline = time.monotonic() + args.minutes * 60
+    counts = {"sent": 0}
+    status: list[int] = []
+
+    with create_pipe_input() as inp, sync_playwright() as p:
+        def feed() -> None:
+            while time.monotonic() < deadline:
+                want = counts["sent"] + 1
+                text = statement(rnd) + "\r\r"
+                if rnd.random() < 1 / 3:
+                    text += rnd.choice(SHOW) + "\r"
+                inp.send_text(text)
+                inp.send_text(f"soak_done = {want};\r")
+                counts["sent"] = want
+                while st.get("soak_done", 0.0) < want:
+                    time.sleep(0.0005)
+            inp.send_text("exit();\r")
+
+        def repl() -> None:
+            st.interactive = True
+            status.append(run_repl(session, input=inp, output=DummyOutput(), history=False))
+
+        ctx = p.chromium.launch_persistent_context(tempfile.mkdtemp(prefix="chromium-"), args=ARGS,
+                                                   executable_path="/usr/bin/chromium", headless=True,
+                                                   viewport={"width": 900, "height": 700})
+        dragger, watcher = ctx.new_page(), ctx.new_page()
+        for page in (dragger, watcher):
+            page.goto(str(url))
+        dragger.wait_for_function("() => window.irilikeView && window.irilikeView.wires > 0", timeout=120_000)
+        # the dragging page drags by itself, pointer events at every animation frame, a
+        # gesture of 2 s then a pause of 0.2 s for the server's drawing of the new view
+        dragger.evaluate("""() => {
+          const st = document.getElementById('stage'), r = st.getBoundingClientRect();
+          const cx = r.left + r.width / 2, cy = r.top + r.height / 2;
+          const ev = (type, x, y) => st.dispatchEvent(new PointerEvent(type, {clientX: x, clientY: y,
+            button: 0, pointerId: 9, bubbles: true}));
+          let k = 0;
+          const gesture = () => {
+            ev('pointerdown', cx, cy);
+            const t0 = performance.now();
+            const step = () => {
+              k++;
+              ev('pointermove', cx + 120 * Math.sin(k / 17), cy + 90 * Math.cos(k / 29));
+              if (performance.now() - t0 < 2000) requestAnimationFrame(step);
+              else { ev('pointerup', cx, cy); setTimeout(gesture, 200); }
+            };
+            requestAnimationFrame(step);
+          };
+          gesture();
+        }""")
+        th = threading.Thread(target=repl, daemon=True)
+        th.start()
+        threading.Thread(target=feed, daemon=True).start()
+        t_start = last_t = time.monotonic()
+        last_n, reopened, next_reopen = 0, 0, t_start + args.reopen
+        closed = {"lost": 0, "reordered": 0, "pictures": 0}
+        print(f"{'minutes':>7} {'statements':>10} {'per s':>6} {'RSS MB':>7} {'errors':>6} {'pictures':>8} "
+              f"{'pages':>5} {'drag frames':>11} {'lost':>4} {'reord':>5} {'reopened':>8}", flush=True)
+
+        def report() -> None:
+            nonlocal last_t, last_n
+            now = time.monotonic()
+            d, w = dragger.evaluate(PAGE_STATE), watcher.evaluate(PAGE_STATE)
+            srv = live.server.stats if live.server is not None else {}
+            rate = (counts["sent"] - last_n) / (now - last_t) if now - last_t > 1 else 0.0
+            last_t, last_n = now, counts["sent"]
+            print(f"{(now - t_start) / 60:7.1f} {counts['sent']:10d} {rate:6.1f} {rss_mb():7.1f} {errors.n:6d} "
+                  f"{srv.get('pictures', 0):8d} {srv.get('pages', 0):5d} {d['frames']:11d} "
+                  f"{d['lost'] + w['lost'] + closed['lost']:4d} "
+                  f"{d['reordered'] + w['reordered'] + closed['reordered']:5d} {reopened:8d}", flush=True)
+
+        next_report = t_start + args.every
+        report()
+        while th.is_alive():
+            # (playwright's calls run on this thread: it waits in small steps)
+            dragger.wait_for_timeout(1000)
+            now = time.monotonic()
+            if now >= next_reopen and now < deadline:
+                w = watcher.evaluate(PAGE_STATE)
+                for key in closed:
+                    closed[key] += w[key]
+                watcher.close()
+                watcher = ctx.new_page()
+                watcher.goto(str(url))
+                reopened += 1
+                next_reopen = now + args.reopen
+            if now >= next_report:
+                report()
+                next_report += args.every
+        report()
+        ctx.close()
+    live.stop()
+    print(f"REPL exit status {status[0] if status else '?'}; {counts['sent']} statements; "
+          f"{reopened} pages reopened")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
