@@ -349,6 +349,7 @@ class ViewServer:
         writer = asyncio.ensure_future(self._writer(page))
         syncer = asyncio.ensure_future(self._sync(page))
         page.wake.set()
+        broken = False
         try:
             async for msg in ws:
                 if msg.type == WSMsgType.TEXT:
@@ -356,10 +357,17 @@ class ViewServer:
                 elif msg.type == WSMsgType.BINARY:
                     self._refuse(page, "binary messages are not part of the protocol")
                 elif msg.type == WSMsgType.ERROR:
-                    self.stats["bad_messages"] += 1
-                    log.warning("view: page %d: refused a message and closed its socket: %s "
-                                "(at most %d bytes)", page.number, ws.exception(), MAX_MESSAGE)
+                    broken = True
         finally:
+            error = ws.exception()
+            # a message too big or a malformed frame ends the socket (aiohttp's own checks); a page
+            # that merely went away is no refusal
+            if broken or getattr(error, "code", None) is not None:
+                self.stats["bad_messages"] += 1
+                log.warning("view: page %d: refused a message and closed its socket: %s "
+                            "(at most %d bytes)", page.number, error, MAX_MESSAGE)
+            elif error is not None:
+                log.info("view: page %d went away: %s", page.number, error)
             self._pages.discard(page)
             syncer.cancel()
             page.outbox.put_nowait(None)

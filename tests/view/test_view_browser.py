@@ -58,8 +58,14 @@ def live(tmp_path, monkeypatch):
 
 
 def js(page, expr: str, timeout: int = WAIT) -> None:
-    """Wait until ``expr`` (about window.irilikeView, as V) holds in the page."""
-    page.wait_for_function(f"() => {{ const V = window.irilikeView; return !!V && ({expr}); }}", timeout=timeout)
+    """Wait until ``expr`` (about window.irilikeView, as V) holds in the page.  Polled from here:
+    the page's CSP forbids the eval that some playwright versions' wait_for_function uses."""
+    fn = f"() => {{ const V = window.irilikeView; return !!V && !!({expr}); }}"
+    end = time.monotonic() + timeout / 1000
+    while not page.evaluate(fn):
+        if time.monotonic() > end:
+            raise TimeoutError(f"the page never had {expr}")
+        time.sleep(0.02)
 
 
 def V(page) -> dict:
@@ -303,7 +309,9 @@ def test_requests_without_the_token_or_from_another_origin_are_refused(browser, 
     try:
         refused = lv.server.stats["refused"]
         page.goto(f"http://127.0.0.1:{other.server_address[1]}/?{lv.url}")
-        page.wait_for_function("() => document.title !== ''", timeout=WAIT)
+        end = time.monotonic() + WAIT / 1000
+        while page.title() == "" and time.monotonic() < end:
+            time.sleep(0.02)
         assert page.title() == "refused" and lv.server.stats["refused"] > refused
     finally:
         other.shutdown()

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import logging
 import socket
+import time
 
 import aiohttp
 import numpy as np
@@ -133,6 +134,10 @@ def test_bad_and_oversized_messages_are_refused_logged_and_the_session_goes_on(l
             assert len([r for r in caplog.records if "refused a message" in r.getMessage()]) == 7
             c.send("x" * (MAX_MESSAGE + 10))
             assert c.closed_with() == 1009            # too big: the socket is closed
+            for _ in range(100):                      # (said by the server's thread, just after)
+                if any("refused a message and closed" in r.getMessage() for r in caplog.records):
+                    break
+                time.sleep(0.05)
         assert any("refused a message and closed" in r.getMessage() for r in caplog.records)
     finally:
         c.close()
