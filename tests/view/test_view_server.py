@@ -201,3 +201,24 @@ def test_stop_closes_the_pages_and_the_port(tmp_path, monkeypatch):
     with pytest.raises(OSError):
         socket.create_connection(("127.0.0.1", port), timeout=2).close()
     assert s.run(BOX + "view(b, 1);").ok      # the session goes on with its preview file
+
+
+def test_a_display_list_over_the_budget_is_drawn_from_it_and_the_page_is_told(live, monkeypatch):
+    from irilike.view import drawing, server
+    s, lv, _ = live
+    monkeypatch.setattr(server, "DRAW_BUDGET", 2000)
+    monkeypatch.setattr(drawing, "DRAW_BUDGET", 2000)
+    c = WSClient(lv.server.port, lv.server.token)
+    try:
+        c.until(lambda h: h["t"] == "wire")
+        m = [0.3, 0, 0, 0, 0, 0.3, 0, 0, 0, 0, 0.3, 0, 0, 0, 0, 1]    # not the preview's view: drawn here
+        s.run("resolution = 80; viewobj(sphere(point(0, 0, 0), 1));")
+        c.send(json.dumps({"t": "view", "m": m, "vseq": 3}))
+        h, svg = c.until(lambda h: h["t"] == "svg" and h["vseq"] == 3 and h["ver"] == s.display_version)
+        assert "segments; the illustration shows" in h["note"] and "export draws them all" in h["note"]
+        assert svg.count(b"stroke=") < s.draw(view=np.array(m).reshape(4, 4)).count(b"stroke=")
+        new = lambda h: h["t"] == "wire" and h["ver"] == s.display_version   # noqa: E731
+        wire = next((h for h, _ in c.messages if new(h)), None) or c.until(new)[0]
+        assert wire["segments"] > 2000 and wire["sent"] == wire["segments"]   # the drag has them all
+    finally:
+        c.close()
