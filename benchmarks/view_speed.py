@@ -33,12 +33,13 @@ def wait(page, expr: str, timeout: float = 120_000) -> None:
 
 
 def latency(page, s, repeat: int) -> None:
-    alone = []
+    alone, cpu = [], []
     for k in range(repeat):     # the pipeline alone, for comparison: a new teapot, drawn into memory
         s.run(f"tp = teapot * rotz({k + 0.5});")
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.thread_time()
         s.draw(items=[s.get("tp")])
         alone.append(time.perf_counter() - t)
+        cpu.append(time.thread_time() - c)      # what it takes on a core of its own
     total, shell, arrive = [], [], []
     for k in range(repeat):
         t0 = time.time()
@@ -55,7 +56,7 @@ def latency(page, s, repeat: int) -> None:
     print(f"  total   median {med(total) * 1000:6.0f} ms, best {min(total) * 1000:6.0f} ms, "
           f"worst {max(total) * 1000:6.0f} ms  ({repeat} statements)")
     print(f"  shell   median {med(shell) * 1000:6.0f} ms (the run, drawing the preview file too; "
-          f"Session.draw alone: median {med(alone) * 1000:.0f} ms)")
+          f"Session.draw alone: median {med(alone) * 1000:.0f} ms, {med(cpu) * 1000:.0f} ms of CPU)")
     print(f"  socket  median {med(arrive) * 1000:6.0f} ms (from the run's end to the SVG in the page)")
     print(f"  browser median {med([a - b - c for a, b, c in zip(total, shell, arrive)]) * 1000:6.0f} ms "
           "(the SVG decoded and shown)")

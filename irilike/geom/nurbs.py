@@ -194,8 +194,22 @@ def basis_funs_d1(knots: np.ndarray, order: int, n: int, t: np.ndarray
     return span, N, d
 
 
+def _bernstein(t0: float, t1: float, order: int, t: np.ndarray) -> np.ndarray:
+    """(N, order) Bernstein polynomials of degree order - 1 over [t0, t1] at t: a Bezier
+    knot vector's basis in closed form (no Cox-de Boor triangle: a small patch's grid is
+    mostly that triangle's per-call cost)."""
+    p = order - 1
+    u = np.clip((np.asarray(t, dtype=np.float64).reshape(-1) - t0) / (t1 - t0), 0.0, 1.0)[:, None]
+    i = np.arange(order, dtype=np.float64)[None, :]
+    binom = np.array([comb(p, j) for j in range(order)], dtype=np.float64)[None, :]
+    return binom * u ** i * (1.0 - u) ** (p - i)
+
+
 def basis_matrix(knots: np.ndarray, order: int, n: int, t: np.ndarray) -> np.ndarray:
     """Dense (N, n) matrix of all basis functions at the parameters t."""
+    if n == order and len(knots) == 2 * order and order <= 8 and knots[0] == knots[order - 1] \
+            and knots[order] == knots[-1] and knots[order - 1] < knots[order]:
+        return _bernstein(float(knots[order - 1]), float(knots[order]), order, t)
     span, vals = basis_funs(knots, order, n, t)
     B = np.zeros((vals.shape[0], n))
     cols = span[:, None] - order + 1 + np.arange(order)[None, :]

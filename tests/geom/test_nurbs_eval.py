@@ -193,3 +193,15 @@ def test_paired_partials_agree_with_the_hodograph_grid() -> None:
             gu, gv = raw[1], raw[2]
         assert np.allclose(su, gu.reshape(su.shape), atol=1e-9)
         assert np.allclose(sv, gv.reshape(sv.shape), atol=1e-9)
+
+
+def test_bezier_knots_take_the_closed_form_basis_and_agree_with_cox_de_boor():
+    from irilike.geom import nurbs as nb
+    for k in range(1, 8):
+        kn = np.array([0.3] * k + [1.7] * k)
+        t = np.linspace(0.3, 1.7, 41)
+        fast = nb.basis_matrix(kn, k, k, t)
+        span, vals = nb.basis_funs(kn, k, k, t)
+        slow = np.zeros((len(t), k))
+        np.put_along_axis(slow, span[:, None] - k + 1 + np.arange(k)[None, :], vals, axis=1)
+        assert np.allclose(fast, slow, atol=1e-14, rtol=0) and np.allclose(fast.sum(axis=1), 1.0)
