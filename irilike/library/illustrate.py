@@ -283,16 +283,16 @@ def write_preview(st, path: str | None = None, allow_empty: bool = False) -> str
     # SVG drawn in memory first: a display device showing the same picture gets it too
     from ..illustrate.output import write_output
     data = draw_bytes(st, value, "svg", iflags, pflags, title=os.path.basename(path))
-    try:
-        write_output(path, data)
-    except OSError as e:
-        raise IritError(f"view: cannot write '{path}': {e.strerror or e}") from None
     hook = st.hooks.get("preview_drawn")
-    if hook is not None:
+    if hook is not None:   # (before the file is flushed to disk: a page need not wait for that)
         from ..illustrate.view import ISOMETRIC, find_view_matrices
         own = find_view_matrices(value)[0]   # a view_mat in the list wins, as in the drawing
         view = own if own is not None else _default_view(st)
         hook(PreviewDrawing(data, st.display_version, iflags, pflags, ISOMETRIC if view is None else view))
+    try:
+        write_output(path, data)
+    except OSError as e:
+        raise IritError(f"view: cannot write '{path}': {e.strerror or e}") from None
     return path
 
 

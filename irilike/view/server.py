@@ -183,8 +183,10 @@ class ViewServer:
 
     def take_preview(self, drawing: Any) -> None:
         """The preview file was just drawn (Session.on_preview): the page at the session's
-        view shows the same picture, so keep it rather than draw it again."""
+        view shows the same picture, so keep it rather than draw it again, and show it now
+        (the display list is final: the statement is done)."""
         self._post(self._keep_preview, drawing)
+        self._post(self._new_snapshot, Snapshot.take(self.session))
 
     def current_view(self) -> np.ndarray | None:
         """The view a page shows now (the last one drawn or turned to), for interact; None
