@@ -153,7 +153,8 @@ ATTRIBUTE_HELP = {
 # predefined variables (LANGUAGE.md §5)
 VARIABLE_HELP = {
     "resolution": "the fineness of primitives and of tessellation (facets around a circle)",
-    "view_mat": "the view matrix used by view and illustrate (IRIT's VIEW_MAT)",
+    "view_mat": "the view matrix used by view and illustrate (IRIT's VIEW_MAT); the live view's "
+                "Set view_mat button, and interact typed in the shell, make it the page's view",
     "prsp_mat": "the perspective matrix (IRIT's PRSP_MAT)",
     "axes": "a polyline object of the three axes, for views",
     "poly_approx_opt": "how surfaces are turned into polygons (0: uniform)",
