@@ -17,7 +17,7 @@ from ..lang.errors import IritError
 from ..model.geom import POINTS, POLYGONS, POLYLINES, Curve, PolyObj, Surface
 from ..model.recattrs import column_or_dicts
 from ..model.values import CtlPt, IritList, Matrix, Point, Vector, ptype_dim, ptype_rational, walk
-from .decorations import object_decorations
+from .decorations import anchor_points, object_decorations
 from .options import IllustrtOptions
 from .polylines import (
     FLAG_BACKFACE,
@@ -56,9 +56,8 @@ def _vertex_ids(verts: np.ndarray) -> np.ndarray:
     """Ids equal for coincident vertices (the paper's unique vertex enumeration)."""
     if len(verts) == 0:
         return np.zeros(0, np.int64)
-    q = np.round(verts, 9) + 0.0  # +0.0 folds -0.0 into 0.0
-    _, inv = np.unique(q, axis=0, return_inverse=True)
-    return inv.reshape(-1).astype(np.int64)
+    from ..geom.polyops import position_ids
+    return position_ids(np.round(verts, 9))
 
 
 def polygon_boundaries(p: PolyObj, open_polys: bool = False,
@@ -509,7 +508,14 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
             continue
         if style.shade_bg is not None:
             groups["pre"].insert(0, _shade_copy(leaf, style, styles, vpts, off, matrix, opts))
-        for wp, wo, w in object_decorations(leaf, attrs, name, rng):
+        anchors = None
+        if isinstance(leaf, (Curve, Surface)):
+            # IRIT's waves rise from the drawn lines' points, and from the control points
+            # of the IllustrtShadeBG copy, which keeps the attribute
+            anchors = pts
+            if style.shade_bg is not None:
+                anchors = np.concatenate([anchor_points(leaf), pts])
+        for wp, wo, w in object_decorations(leaf, attrs, name, rng, anchors):
             if len(wp) == 0:
                 continue
             # the raw attributes too: illustrt's data file must draw the waves alike
