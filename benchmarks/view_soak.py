@@ -3,8 +3,8 @@
 pages in headless Chromium watch it, one of them dragging without pause; every few
 minutes the watching page is closed and a new one opened.  Prints, at each interval,
 the statements run and their rate, the process's resident memory (the shell and the
-server together), the server's counts, and what the pages saw: messages lost or out of
-order (their numbering), pictures shown.  Not run in CI:
+server together), the server's counts (pictures drawn, pages opened in all and connected
+now), and what the pages saw: messages lost or out of order (their numbering).  Not run in CI:
 
     python benchmarks/view_soak.py --minutes 30 --every 300 --reopen 120
 """
@@ -123,17 +123,18 @@ def main(argv: list[str] | None = None) -> int:
         last_n, reopened, next_reopen = 0, 0, t_start + args.reopen
         closed = {"lost": 0, "reordered": 0, "pictures": 0}
         print(f"{'minutes':>7} {'statements':>10} {'per s':>6} {'RSS MB':>7} {'errors':>6} {'pictures':>8} "
-              f"{'pages':>5} {'drag frames':>11} {'lost':>4} {'reord':>5} {'reopened':>8}", flush=True)
+              f"{'pages':>5} {'open':>4} {'drag frames':>11} {'lost':>4} {'reord':>5} {'reopened':>8}", flush=True)
 
         def report() -> None:
             nonlocal last_t, last_n
             now = time.monotonic()
             d, w = dragger.evaluate(PAGE_STATE), watcher.evaluate(PAGE_STATE)
             srv = live.server.stats if live.server is not None else {}
+            open_now = live.server.open_pages if live.server is not None else 0
             rate = (counts["sent"] - last_n) / (now - last_t) if now - last_t > 1 else 0.0
             last_t, last_n = now, counts["sent"]
             print(f"{(now - t_start) / 60:7.1f} {counts['sent']:10d} {rate:6.1f} {rss_mb():7.1f} {errors.n:6d} "
-                  f"{srv.get('pictures', 0):8d} {srv.get('pages', 0):5d} {d['frames']:11d} "
+                  f"{srv.get('pictures', 0):8d} {srv.get('pages', 0):5d} {open_now:4d} {d['frames']:11d} "
                   f"{d['lost'] + w['lost'] + closed['lost']:4d} "
                   f"{d['reordered'] + w['reordered'] + closed['reordered']:5d} {reopened:8d}", flush=True)
 

@@ -188,6 +188,11 @@ class ViewServer:
         self._post(self._keep_preview, drawing)
         self._post(self._new_snapshot, Snapshot.take(self.session))
 
+    @property
+    def open_pages(self) -> int:
+        """How many pages are connected now (a closed page is forgotten)."""
+        return len(self._pages)
+
     def current_view(self) -> np.ndarray | None:
         """The view a page shows now (the last one drawn or turned to), for interact; None
         when no page is connected."""

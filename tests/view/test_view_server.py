@@ -118,6 +118,24 @@ def test_a_page_gets_state_picture_and_wireframe_in_order(live):
         c.close()
 
 
+def test_pages_that_close_are_forgotten(live):
+    _, lv, _ = live
+    srv = lv.server
+    assert srv.open_pages == 0
+    for _ in range(5):                      # pages coming and going leave nothing behind
+        pages = [WSClient(srv.port, srv.token) for _ in range(3)]
+        for c in pages:
+            c.until(lambda h: h["t"] == "wire")
+        assert srv.open_pages == 3
+        for c in pages:
+            c.close()
+        end = time.monotonic() + 10
+        while srv.open_pages and time.monotonic() < end:
+            time.sleep(0.02)
+        assert srv.open_pages == 0
+    assert srv.stats["pages"] == 15 and lv.current_view() is None
+
+
 def test_bad_and_oversized_messages_are_refused_logged_and_the_session_goes_on(live, caplog):
     s, lv, _ = live
     c = WSClient(lv.server.port, lv.server.token)
