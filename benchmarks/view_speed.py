@@ -2,11 +2,12 @@
 
 1. statement to updated picture: the Utah teapot (stdlib/teapot.irs, fig01's view) at the
    default display flags, each statement a new teapot (turned a little, so no cache
-   helps), from the start of Session.run to the page's <img> having loaded the new SVG
-   (the page notes Date.now() then); also the shell's own part (the run, which draws
-   the preview file) and the page's share;
+   helps), from the start of Session.run to the page having drawn the new SVG on its
+   canvas (the page notes Date.now() then); also the shell's own part (the run, which
+   draws the preview file), the socket's and the page's;
 2. dragging a wireframe of about 100 000 segments: the teapot at -I 20 with 80 samples
-   per isocurve, the mouse dragged for a few seconds; frames per second from the page's
+   per isocurve, dragged for a few seconds by playwright's mouse and then by pointer events
+   made in the page at every animation frame; frames per second from the page's
    performance.now() stamps of drawn frames, and the drawing time of one frame.
 
     python benchmarks/view_speed.py --repeat 10 --seconds 4
