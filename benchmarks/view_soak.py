@@ -37,7 +37,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--every", type=float, default=300.0, help="seconds between reports")
     ap.add_argument("--reopen", type=float, default=120.0, help="seconds between closing and reopening a page")
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--trace", action="store_true",
+                    help="at the end, print where Python's memory grew after the first interval (tracemalloc)")
     args = ap.parse_args(argv)
+    if args.trace:
+        import tracemalloc
+        tracemalloc.start(6)
+    first: list = []
 
     from playwright.sync_api import sync_playwright
     from prompt_toolkit.input import create_pipe_input
@@ -156,9 +162,22 @@ def main(argv: list[str] | None = None) -> int:
             if now >= next_report:
                 report()
                 next_report += args.every
+                if args.trace and not first:
+                    first.append(tracemalloc.take_snapshot())
         report()
         ctx.close()
     live.stop()
+    if first:
+        snap = tracemalloc.take_snapshot()
+        print(f"Python's memory traced: {tracemalloc.get_traced_memory()[0] / 2 ** 20:.1f} MB; "
+              "largest growth since the first interval, by file:")
+        for d in snap.compare_to(first[0], "filename")[:8]:
+            print(f"  {d.size_diff / 1024:+9.1f} KiB {d.count_diff:+7d} blocks  {d.traceback.format()[0].strip()}")
+        print("and by place:")
+        for d in snap.compare_to(first[0], "traceback")[:5]:
+            print(f"  {d.size_diff / 1024:+9.1f} KiB {d.count_diff:+7d} blocks")
+            for line in d.traceback.format()[-6:]:
+                print("     ", line)
     print(f"REPL exit status {status[0] if status else '?'}; {counts['sent']} statements; "
           f"{reopened} pages reopened")
     return 0

@@ -25,7 +25,7 @@ import queue
 import secrets
 import threading
 import time
-from collections import OrderedDict
+from collections import OrderedDict, deque
 from importlib import resources
 from typing import Any, Callable
 from urllib.parse import quote
@@ -56,6 +56,8 @@ CACHE_BYTES = 64 * 2 ** 20
 #: toggles and flags a page may set (Session.set_display_option names), with their values
 PAGE_OPTIONS = {"depthcue": ("off", "width", "gray"), "halo": ("off", "on"),
                 "hiddenlines": ("off", "remove", "thin", "dashed", "gray"), "silhouettes": ("off", "on")}
+#: messages of which only the newest waiting to be sent is kept
+SUPERSEDED = ("svg", "wire")
 EXPORTS = {"svg": "image/svg+xml", "eps": "application/postscript", "pdf": "application/pdf"}
 STATIC = {"/": ("index.html", "text/html"), "/view.js": ("view.js", "text/javascript"),
           "/view.css": ("view.css", "text/css")}
@@ -116,7 +118,9 @@ class _Page:
         self.state_version = -1
         self.sent: tuple | None = None         # what the last picture sent was of
         self.wake = asyncio.Event()
-        self.outbox: asyncio.Queue[tuple[dict[str, Any], bytes] | None] = asyncio.Queue()
+        # messages not yet sent, in order (None: the end); see ViewServer._send
+        self.outbox: deque[tuple[dict[str, Any], bytes] | None] = deque()
+        self.ready = asyncio.Event()
         self.seq = 0
 
 
@@ -250,7 +254,7 @@ class ViewServer:
             await self._stopping.wait()
         finally:
             for page in list(self._pages):
-                page.outbox.put_nowait(None)
+                self._post_end(page)
             closing = [asyncio.wait_for(page.ws.close(code=1001, message=b"the irilike session ended"), 1.0)
                        for page in list(self._pages)]
             await asyncio.gather(*closing, return_exceptions=True)   # (a page gone quiet is not waited for)
@@ -377,14 +381,18 @@ class ViewServer:
                 log.info("view: page %d went away: %s", page.number, error)
             self._pages.discard(page)
             syncer.cancel()
-            page.outbox.put_nowait(None)
+            self._post_end(page)
             await asyncio.gather(writer, syncer, return_exceptions=True)
         return ws
 
     async def _writer(self, page: _Page) -> None:
         """Send a page's messages in order, numbered (one writer per page)."""
         while True:
-            item = await page.outbox.get()
+            await page.ready.wait()
+            if not page.outbox:
+                page.ready.clear()
+                continue
+            item = page.outbox.popleft()
             if item is None or page.ws.closed:
                 return
             header, payload = item
@@ -396,7 +404,23 @@ class ViewServer:
                 return
 
     def _send(self, page: _Page, header: dict[str, Any], payload: bytes = b"") -> None:
-        page.outbox.put_nowait((header, payload))
+        """Queue a message for a page.  A picture or wireframe still waiting replaces one of
+        the same kind waiting before it (only the newest matters), so a page that reads
+        slowly holds at most one of each: the numbers are given as messages leave, so the
+        page sees no gap."""
+        kind = header.get("t")
+        if kind in SUPERSEDED and page.outbox:
+            kept = [m for m in page.outbox if m is None or m[0].get("t") != kind]
+            if len(kept) != len(page.outbox):
+                page.outbox.clear()
+                page.outbox.extend(kept)
+        page.outbox.append((header, payload))
+        page.ready.set()
+
+    @staticmethod
+    def _post_end(page: _Page) -> None:
+        page.outbox.append(None)
+        page.ready.set()
 
     def _refuse(self, page: _Page, why: str) -> None:
         self.stats["bad_messages"] += 1

@@ -11,7 +11,7 @@ import aiohttp
 import numpy as np
 import pytest
 
-from irilike.view.server import MAX_MESSAGE
+from irilike.view.server import MAX_MESSAGE, _Page
 from view_helpers import BOX, WSClient, get, live_session
 
 
@@ -134,6 +134,21 @@ def test_pages_that_close_are_forgotten(live):
             time.sleep(0.02)
         assert srv.open_pages == 0
     assert srv.stats["pages"] == 15 and lv.current_view() is None
+
+
+def test_a_page_reading_slowly_holds_only_the_newest_picture_and_wireframe(live):
+    _, lv, _ = live
+    page = _Page(None, 1)            # (its socket is not used: nothing is sent here)
+    srv = lv.server
+    for n in range(1, 4):
+        srv._send(page, {"t": "state", "n": n})
+        srv._send(page, {"t": "svg", "n": n}, b"picture %d" % n)
+        srv._send(page, {"t": "wire", "n": n}, b"lines %d" % n)
+        srv._send(page, {"t": "error", "n": n})
+    kinds = [(h["t"], h["n"]) for h, _ in page.outbox]
+    assert kinds == [("state", 1), ("error", 1), ("state", 2), ("error", 2), ("state", 3), ("svg", 3),
+                     ("wire", 3), ("error", 3)]
+    assert [p for _, p in page.outbox if p] == [b"picture 3", b"lines 3"] and page.ready.is_set()
 
 
 def test_bad_and_oversized_messages_are_refused_logged_and_the_session_goes_on(live, caplog):
