@@ -210,7 +210,8 @@ ATTRIBUTE_HELP = {
 # predefined variables (LANGUAGE.md §5)
 VARIABLE_HELP = {
     "resolution": "the fineness of primitives and of tessellation (facets around a circle)",
-    "view_mat": "the view matrix used by view and illustrate (IRIT's VIEW_MAT)",
+    "view_mat": "the view matrix used by view and illustrate (IRIT's VIEW_MAT); the live view's "
+                "Set view_mat button, and interact typed in the shell, make it the page's view",
     "prsp_mat": "the perspective matrix (IRIT's PRSP_MAT)",
     "axes": "a polyline object of the three axes, for views",
     "poly_approx_opt": "how surfaces are turned into polygons (0: uniform)",
@@ -245,8 +246,9 @@ def _stdlib_comment(st, name: str) -> str:
 
 
 # IRIT states irilike keeps (iritstate returns them) without acting on them, and why.
-# RandomInit, EchoSource, ViewFile and InterCrv are modelled; DumpLevel and PolySort
-# only concern IRIT's own display and dumps, so they are kept silently.
+# RandomInit, EchoSource, ViewFile, ViewOpen (the live view reads it), ViewIllustrt, ViewIrit2ps
+# and InterCrv are modelled; DumpLevel and PolySort only concern IRIT's own display and dumps,
+# so they are kept silently.
 _NOT_MODELLED = {
     "primtype": "primitives stay polygonal",
     "primratsrfs": "primitives stay polygonal",
@@ -261,7 +263,8 @@ _NOT_MODELLED = {
 
 
 #: the states iritstate knows, as usually spelled (completion offers them)
-IRITSTATES = ("RandomInit", "EchoSource", "ViewFile", "ReportFiles", "DumpLevel", "InterCrv",
+IRITSTATES = ("RandomInit", "EchoSource", "ViewFile", "ReportFiles", "ViewOpen", "ViewIllustrt",
+              "ViewIrit2ps", "DumpLevel", "InterCrv",
               "BoolFreeform", "PrimType", "PrimRatSrfs", "PolySort", "Coplanar", "BspProdMethod",
               "CmpObjEps", "FloatFrmt", "Triangulate", "GMEps")
 _KNOWN_STATES = {n.lower() for n in IRITSTATES}
@@ -272,10 +275,16 @@ _KNOWN_STATES = {n.lower() for n in IRITSTATES}
               "Known states: RandomInit (seed of random), EchoSource, ViewFile (the preview file "
               "of view), ReportFiles (on: save, illustrate, savews ... say what they wrote, "
               "also in scripts; off: never; by default only the shell's own statements do), "
+              "ViewOpen (on: the shell's live view opens a browser page when its "
+              "server starts, at the first display call), ViewIllustrt and ViewIrit2ps (the "
+              "flags the display list is drawn with, as viewstate \"Illustrt\" / \"Irit2ps\"), "
               "DumpLevel, InterCrv, BoolFreeform, PrimType, PrimRatSrfs, PolySort, "
               "Coplanar, BspProdMethod. Unknown names give a warning, not an error.")
 def _iritstate(st, name: str, value: Any) -> Any:
     key = name.lower()
+    if key in ("viewillustrt", "viewirit2ps"):
+        from .illustrate import view_state
+        return view_state(st, key[4:], value)
     if key not in _KNOWN_STATES:
         st.warn(f"iritstate: unknown state '{name}' (accepted, ignored)", once=True)
     elif key in _NOT_MODELLED and value is not None:
