@@ -51,8 +51,14 @@ def test_styling_flags_read_the_same_from_columns_and_dicts():
     assert _widen_flags(_polylines(sil)).tolist() == [0, 0, FLAG_SILHOUETTE, 0, 0]
 
 
-def test_round_trip_through_a_data_file_keeps_every_value():
+def test_round_trip_through_a_data_file_keeps_every_value(monkeypatch):
+    import irilike.io.itd_polys as itd_polys
     p = _polylines(_table())
+    # a small body goes with the others in the batch (attributes as dicts), a big one
+    # alone (attributes as columns): the same values either way
+    q = loads_itd(dumps_itd(p))[0]
+    assert dict(q.rec_attrs) == dict(p.rec_attrs)
+    monkeypatch.setattr(itd_polys, "_PLAIN_MIN", 0)
     q = loads_itd(dumps_itd(p))[0]
     assert isinstance(q.rec_attrs, RecordAttrs)
     assert dict(q.rec_attrs) == dict(p.rec_attrs)
