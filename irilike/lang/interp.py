@@ -9,6 +9,7 @@ tree walker (see benchmarks/interp.py).
 from __future__ import annotations
 
 import math
+import operator
 import os
 import sys
 from typing import Any, Callable
@@ -200,6 +201,10 @@ class Compiler:
         def generic(a: Any, b: Any) -> Any:
             return _guarded(ops.apply_binary, span, op, a, b, st)
 
+        shaped = self._shaped_binary(node, left, right, generic)
+        if shaped is not None:
+            return shaped
+
         # One closure per operator on purpose: the float fast path must not pay for a
         # dispatch on the operator (it is the interpreter's hottest code).
         if op == "+":
@@ -290,6 +295,61 @@ class Compiler:
         else:  # pragma: no cover - the parser makes no other operator
             raise IritError(f"unknown operator {op}", span)
         return code
+
+    def _shaped_binary(self, node: ast.Binary, left: Code, right: Code,
+                       generic: Callable[[Any, Any], Any]) -> Code | None:
+        """``+ - *`` and the order comparisons in the two shapes that loops and recursions
+        spend their time in, one call fewer than the general closures: a number constant
+        on the right (``i * 2``, ``n - 1``, ``n < 2``), and a variable on the left (``s +
+        ...``), read in place.  Other values take the general path (``generic``, or the
+        comparison's error), so the results are the same."""
+        op, span = node.op, node.span
+        arith = _ARITH.get(op)
+        order = _ORDER.get(op)
+        if arith is None and order is None:
+            return None
+
+        def compare_values(a: Any, b: Any) -> float:
+            if type(a) is str and type(b) is str:
+                return 1.0 if order(a, b) else 0.0  # type: ignore[misc]
+            raise IritError(f"'{op}' is not defined for {type_name(a)} {op} {type_name(b)}", span)
+
+        if isinstance(node.right, ast.Num):
+            c = float(node.right.value)
+            if arith is not None:
+                def const_right(f: list) -> Any:
+                    a = left(f)
+                    if type(a) is float:
+                        r = arith(a, c)
+                        if r - r == 0.0:  # finite
+                            return r
+                        raise _overflow(a, op, c, span)
+                    return generic(a, c)
+                return const_right
+            assert order is not None
+
+            def compare_const(f: list) -> Any:
+                a = left(f)
+                if type(a) is float:
+                    return 1.0 if order(a, c) else 0.0
+                return compare_values(a, c)
+            return compare_const
+        if arith is None or not isinstance(node.left, ast.Name) or self._slot(node.left.name) is not None:
+            return None
+        cell = self.st.cell(node.left.name)
+
+        def var_left(f: list) -> Any:
+            a = cell.value
+            if a is None:
+                a = left(f)  # (its message: used before it is set, or a function)
+            b = right(f)
+            if type(a) is float and type(b) is float:
+                r = arith(a, b)
+                if r - r == 0.0:  # finite
+                    return r
+                raise _overflow(a, op, b, span)
+            return generic(a, b)
+        return var_left
 
     def _chain(self, node: ast.Binary) -> Code:
         """``a + b + c ...``: numbers summed fast; geometry through an n-ary row."""
@@ -522,11 +582,12 @@ class Compiler:
         num = self._number
         setv: Callable[[list, float], None] | None
         getv: Callable[[list], Any] | None
+        gcell = None
         if isinstance(first, ast.Assign):
             start = self.compile(first.value)
             slot = self._slot(first.name)
             if slot is None:
-                cell = self.st.cell(first.name)
+                cell = gcell = self.st.cell(first.name)
                 if cell.const:
                     raise IritError(f"'{first.name}' is a constant and cannot be a loop variable",
                                     first.span)
@@ -565,6 +626,15 @@ class Compiler:
                     body(f)
                     v += s
                 return None
+            if gcell is not None:  # a global loop variable, set and read in place
+                while (v <= e) if s > 0 else (v >= e):
+                    gcell.value = v
+                    body(f)
+                    v = gcell.value
+                    if type(v) is not float:
+                        raise IritError(f"the loop variable '{vname}' was set to {type_name(v)}", span)
+                    v += s
+                return None
             while (v <= e) if s > 0 else (v >= e):
                 setv(f, v)
                 body(f)
@@ -577,6 +647,11 @@ class Compiler:
 
 
 _UNDEF_REF: list[Any] = [None]
+# the operators _shaped_binary specializes
+# (operator's functions are C calls: cheaper than a closure of our own)
+_ARITH: dict[str, Callable[[float, float], float]] = {"+": operator.add, "-": operator.sub, "*": operator.mul}
+_ORDER: dict[str, Callable[[Any, Any], bool]] = {"<": operator.lt, ">": operator.gt, "<=": operator.le,
+                                                 ">=": operator.ge}
 
 
 def _equal(a: Any, b: Any) -> bool:
@@ -608,9 +683,14 @@ class Interpreter:
         if len(vals) != fn.nparams:
             raise IritError(f"{fn.name} expects {fn.nparams} argument"
                             f"{'s' if fn.nparams != 1 else ''}, got {len(vals)}", span)
-        frame: list[Any] = [None] * fn.nslots
+        # the arguments' list becomes the frame (call sites make a new one each call)
+        frame: list[Any] = vals
         for i, v in enumerate(vals):
-            frame[i] = v if type(v) is float else _copy(v)
+            if type(v) is not float:
+                frame[i] = _copy(v)
+        extra = fn.nslots - len(vals)
+        if extra:
+            frame.extend([None] * extra)
         self.depth += 1
         try:
             if self.depth > MAX_DEPTH:
