@@ -92,7 +92,8 @@ def runs(tmp_path_factory):
     try:
         for s in SCRIPTS:
             d = tmp_path_factory.mktemp(s.stem)
-            out[s.stem.split("_")[0]] = run_script(s, d, mp)
+            key = s.stem.split("_")[0] if s.stem.startswith("fig") else s.stem
+            out[key] = run_script(s, d, mp)
             mp.undo()
     finally:
         mp.undo()
@@ -108,7 +109,7 @@ def test_every_figure_has_a_script():
 def test_every_postscript_renders_with_ghostscript(runs):
     gs = need_gs()
     files = [f for r in runs.values() for f in sorted(r.cwd.glob("*.ps"))]
-    assert len(files) == 29
+    assert len(files) == 33
     for f in files:
         head = f.read_text()[:200]
         assert head.startswith("%!PS-Adobe-3.0 EPSF-3.0")
@@ -256,7 +257,7 @@ def test_fig10_hidden_removed_in_a_thin_in_b(runs):
 
 
 def test_beyond_surface_hidden_lines_and_silhouettes(runs):
-    r = runs["beyond"]
+    r = runs["beyond_teapot_hidden"]
     ra, rb = r.calls["beyond_a.ps"][4], r.calls["beyond_b.ps"][4]
     a, b = r.ps("beyond_a.ps"), r.ps("beyond_b.ps")
     # the patches occlude each other and themselves: hidden pieces found, (a) drops
@@ -269,6 +270,17 @@ def test_beyond_surface_hidden_lines_and_silhouettes(runs):
     assert thin.sum() > 1000 and np.isclose(a.seg[:, 4], 0.002).sum() < 0.05 * thin.sum()
     # the visible sets agree
     assert b.seg_lengths()[~thin].sum() == pytest.approx(a.seg_lengths().sum(), rel=0.02)
+
+
+def test_beyond_trimmed_surfaces_hide_behind_their_regions_only(runs):
+    r = runs["beyond_trimmed"]
+    re_, rf = r.calls["beyond_e.ps"][4], r.calls["beyond_f.ps"][4]
+    # (e) the tube's front wall hides the ball and the back wall, except at the window
+    assert re_.counts["hidden"] > 100 and re_.counts["removed"] == re_.counts["hidden"]
+    # (f) the block's hidden edges are kept (grey); pieces seen through the holes are not
+    assert rf.counts["hidden"] > 5 and rf.counts["removed"] == 0
+    f = r.ps("beyond_f.ps")
+    assert len(f.seg) > 200
 
 
 def test_fig11_visible_molecule_and_thin_trimmed_polyhedron(runs):
