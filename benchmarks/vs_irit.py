@@ -41,9 +41,9 @@ view_mat = rotz(-35) * rotx(-62) * scale(vector(0.8, 0.8, 0.8)) * trans(vector(0
 save("scene", list(view_mat, table, mug, saucer));
 """
 UNION = """resolution = 32;
-m = sphere(point(0, 0, 0), 0.3);
-for (i = 1, 1, 19, m = m + sphere(point(cos(i * 0.7) * 0.8, sin(i * 0.7) * 0.8, i * 0.05), 0.25));
-for (i = 1, 1, 30, m = m + cylin(point(cos(i) * 0.5, sin(i) * 0.5, -0.5), vector(0.1, 0.2, 1.5), 0.08, 3));
+m = sphere(vector(0, 0, 0), 0.3);
+for (i = 1, 1, 19, m = m + sphere(vector(cos(i * 0.7) * 0.8, sin(i * 0.7) * 0.8, i * 0.05), 0.25));
+for (i = 1, 1, 30, m = m + cylin(vector(cos(i) * 0.5, sin(i) * 0.5, -0.5), vector(0.1, 0.2, 1.5), 0.08, 3));
 printf("%f\\n", list(volume(m)));
 """
 INTERP = """s = 0; for (i = 1, 1, 100000, s = s + i * 2);
