@@ -245,8 +245,8 @@ def trimmed_facets(ts: TrimSurface, resolution: int, flatness: float | None = No
                    facing: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None,
                    refine: int = 4) -> tuple[np.ndarray, np.ndarray, bool, Any]:
     """The facets of the trimmed region: the surface's own facets (``surface_facets``)
-    whose parameter cell lies inside, and, for cells the loops pass through, smaller
-    cells of the region (``_split_cells``) evaluated on the surface.  Returns
+    whose parameter cell lies inside, and, for cells the loops pass through, a grid of
+    smaller cells of the region (``_split_cells``).  Returns
     (tris, surface points at their centres, closed (False), FacetParams)."""
     from .tessellate import FacetParams, surface_facets
     tris, mids, _closed, fp = surface_facets(ts.surface, resolution, flatness, facing,
@@ -267,9 +267,10 @@ def trimmed_facets(ts: TrimSurface, resolution: int, flatness: float | None = No
 
 
 _OUT, _IN, _CUT = 0, 1, 2
-#: cut cells are split down to 1 / (_FINER * resolution) of the domain
+#: cut cells are split down to 1 / (_FINER * resolution) of the domain, in at most
+#: _MAX_SPLIT x _MAX_SPLIT cells
 _FINER = 6
-_MAX_LEVELS = 10
+_MAX_SPLIT = 64
 
 
 def _classify(boxes: np.ndarray, rings: list[np.ndarray], lp: np.ndarray) -> np.ndarray:
@@ -299,37 +300,51 @@ def _classify(boxes: np.ndarray, rings: list[np.ndarray], lp: np.ndarray) -> np.
 
 def _split_cells(srf: Surface, boxes: np.ndarray, rings: list[np.ndarray], lp: np.ndarray,
                  fine: tuple[float, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Triangles, centre points and cells of the trimmed region inside ``boxes``: each
-    cell a loop passes through splits in four, its quarters kept, dropped or split
-    again, down to cells of ``fine`` size, which are kept when their centre is inside."""
-    kept = []
-    for _ in range(_MAX_LEVELS):
-        if len(boxes) == 0:
-            break
-        um, vm = (boxes[:, 0] + boxes[:, 1]) / 2, (boxes[:, 2] + boxes[:, 3]) / 2
-        boxes = np.concatenate([np.stack([boxes[:, 0], um, boxes[:, 2], vm], 1),
-                                np.stack([um, boxes[:, 1], boxes[:, 2], vm], 1),
-                                np.stack([boxes[:, 0], um, vm, boxes[:, 3]], 1),
-                                np.stack([um, boxes[:, 1], vm, boxes[:, 3]], 1)])
-        state = _classify(boxes, rings, lp)
-        kept.append(boxes[state == _IN])
-        boxes = boxes[state == _CUT]
-        small = (boxes[:, 1] - boxes[:, 0] <= fine[0]) & (boxes[:, 3] - boxes[:, 2] <= fine[1])
-        last = boxes[small]
-        centre = np.stack([(last[:, 0] + last[:, 1]) / 2, (last[:, 2] + last[:, 3]) / 2], axis=1)
-        kept.append(last[inside(centre, rings)])
-        boxes = boxes[~small]
-    if len(boxes):  # (past the last level: by their centres)
-        centre = np.stack([(boxes[:, 0] + boxes[:, 1]) / 2, (boxes[:, 2] + boxes[:, 3]) / 2], axis=1)
-        kept.append(boxes[inside(centre, rings)])
-    sub = np.concatenate(kept) if kept else np.zeros((0, 4))
-    if len(sub) == 0:
+    """Triangles, centre points and cells of the trimmed region inside ``boxes`` (cells
+    a loop passes through): each split into a k x k grid of cells of about ``fine``
+    size, those whose centres are inside kept.
+
+    The grid's inner points lie on the surface, the points on a cell's edges on the
+    straight edges of that cell (the chords the surface's own facets around it have),
+    and all cells of one grid are alike: no crack opens between the small cells, or
+    between them and the coarse facets next to them, for a farther line to show
+    through."""
+    if len(boxes) == 0:
         return np.zeros((0, 3, 3)), np.zeros((0, 3)), np.zeros((0, 4))
-    corners = np.stack([sub[:, [0, 2]], sub[:, [1, 2]], sub[:, [1, 3]], sub[:, [0, 3]]], axis=1)
-    p = on_surface(srf, corners.reshape(-1, 2)).reshape(-1, 4, 3)
-    tris = np.concatenate([p[:, [0, 1, 2]], p[:, [0, 2, 3]]])
+    du, dv = boxes[:, 1] - boxes[:, 0], boxes[:, 3] - boxes[:, 2]
+    need = np.maximum(du / fine[0], dv / fine[1])
+    k_all = np.minimum(_MAX_SPLIT, 2 ** np.ceil(np.log2(np.maximum(need, 1.0)))).astype(np.int64)
+    tris_l, mid_l, box_l = [], [], []
+    for k in np.unique(k_all).tolist():          # a pass per grid size (a few)
+        b = boxes[k_all == k]
+        n = len(b)
+        s = np.linspace(0.0, 1.0, k + 1)
+        # grid parameters (n, k+1, k+1): [cell, j along v, i along u]
+        gu = b[:, None, None, 0] + (b[:, 1] - b[:, 0])[:, None, None] * s[None, None, :]
+        gv = b[:, None, None, 2] + (b[:, 3] - b[:, 2])[:, None, None] * s[None, :, None]
+        gu, gv = np.broadcast_arrays(gu, gv)
+        pts = on_surface(srf, np.stack([gu.reshape(-1), gv.reshape(-1)], axis=1)).reshape(n, k + 1, k + 1, 3)
+        # the edge points on the chords between the cell's corners
+        c00, c10, c01, c11 = pts[:, 0, 0], pts[:, 0, -1], pts[:, -1, 0], pts[:, -1, -1]
+        t = s[None, :, None]
+        pts[:, 0, :] = c00[:, None] + t * (c10 - c00)[:, None]       # v = v0
+        pts[:, -1, :] = c01[:, None] + t * (c11 - c01)[:, None]      # v = v1
+        pts[:, :, 0] = c00[:, None] + t * (c01 - c00)[:, None]       # u = u0
+        pts[:, :, -1] = c10[:, None] + t * (c11 - c10)[:, None]      # u = u1
+        # the small cells and which to keep
+        cu = (gu[:, :-1, :-1] + gu[:, 1:, 1:]) / 2
+        cv = (gv[:, :-1, :-1] + gv[:, 1:, 1:]) / 2
+        keep = inside(np.stack([cu.reshape(-1), cv.reshape(-1)], axis=1), rings).reshape(n, k, k)
+        c, j, i = np.nonzero(keep)
+        a, bb = pts[c, j, i], pts[c, j, i + 1]
+        cc, d = pts[c, j + 1, i + 1], pts[c, j + 1, i]
+        tris_l.append(np.concatenate([np.stack([a, bb, cc], 1), np.stack([a, cc, d], 1)]))
+        cells = np.stack([gu[c, j, i], gu[c, j, i + 1], gv[c, j, i], gv[c, j + 1, i]], axis=1)
+        mid = on_surface(srf, np.stack([cu[c, j, i], cv[c, j, i]], axis=1))
+        mid_l.append(np.concatenate([mid, mid]))
+        box_l.append(np.concatenate([cells, cells]))
+    tris = np.concatenate(tris_l)
     from .tessellate import surface_orientation
     if surface_orientation(srf)[1] < 0:  # wound as the surface's own facets are
         tris = tris[:, ::-1]
-    mid = on_surface(srf, np.stack([(sub[:, 0] + sub[:, 1]) / 2, (sub[:, 2] + sub[:, 3]) / 2], axis=1))
-    return tris, np.concatenate([mid, mid]), np.concatenate([sub, sub])
+    return tris, np.concatenate(mid_l), np.concatenate(box_l)
