@@ -15,7 +15,7 @@ _TOKEN_RE = re.compile(r"""
     (?P<ws>[ \t\r\f\v]+)
   | (?P<nl>\n)
   | (?P<comment>\#[^\n]*)
-  | (?P<num>(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)
+  | (?P<num>(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)(?P<junk>(?:\.\d*)+)?
   | (?P<ident>[A-Za-z_][A-Za-z0-9_]*)
   | (?P<str>")
   | (?P<op>==|!=|<=|>=|&&|\|\||[(),:;+\-*/^=<>!])
@@ -66,6 +66,8 @@ def tokenize(src: Source) -> list[Token]:
             ch = text[pos]
             raise IritError(f"unexpected character {ch!r}", span, kind="syntax error")
         kind = m.lastgroup
+        if kind == "junk":
+            kind = "num"
         if kind == "nl":
             line += 1
             line_start = m.end()
@@ -76,7 +78,9 @@ def tokenize(src: Source) -> list[Token]:
             continue
         span = Span(src, line, pos - line_start + 1)
         if kind == "num":
-            value = float(m.group())
+            # IRIT's reader takes the longest number at the front of a run of digits and
+            # dots and drops the rest ("0.2.5" is 0.2, "-1.0.0" is -1): scripts rely on it.
+            value = float(m.group("num"))
             if value - value != 0.0:  # 1e999 would smuggle infinity into the session
                 raise IritError(f"number {m.group()} is too large", span, kind="syntax error")
             toks.append(Token(NUM, value, span))
