@@ -50,3 +50,22 @@ def need_tool(command: str, package: str) -> str:
 def need_gs() -> str:
     """The Ghostscript executable; skip (or fail under CI) when absent."""
     return need_tool("gs", "ghostscript")
+
+
+def as_read_back(p):
+    """What a data file's round trip gives back for the polygon object ``p``, whose
+    index lists one vertex per corner: the file holds each polygon reversed (IRIT's
+    order), and the reader turns back each polygon whose PLANE agrees with its order
+    (a polygon is oriented by its PLANE, as IRIT does), so a polygon whose plane
+    disagrees with its vertex order comes back reversed; negative zeros of planes and
+    normals come back as zeros."""
+    import numpy as np
+
+    from irilike.geom import polyops
+    if p.kind != "polygons" or p.n_records == 0:
+        return p
+    w = polyops.to_irit_orientation(p)
+    w.verts, w.index = p.verts[w.index], np.arange(len(w.index))
+    if w.corner_attrs is not None and not w.corner_attrs:
+        w.corner_attrs = None
+    return polyops.from_irit_orientation(w)

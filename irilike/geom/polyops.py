@@ -708,8 +708,9 @@ def poly_coord(obj: PolyObj, i: int) -> PolyObj | Point:
     return sub
 
 
-def reverse_records(obj: PolyObj) -> PolyObj:
-    """A copy with every record's corner order reversed (orientation flipped).
+def reverse_records(obj: PolyObj, mask: np.ndarray | None = None) -> PolyObj:
+    """A copy with every record's corner order reversed (orientation flipped), or only
+    the records ``mask`` selects.
 
     Per-corner data moves with its corner; the internal flag of an edge moves to
     the corner that starts that edge in the new order.
@@ -718,13 +719,59 @@ def reverse_records(obj: PolyObj) -> PolyObj:
     counts = np.diff(obj.offsets)
     starts = obj.offsets[:-1][rec]
     rev = starts + (counts[rec] - 1 - pos)
+    if mask is not None:
+        keep = ~np.asarray(mask, dtype=bool)[rec]
+        rev = np.where(keep, np.arange(len(rev)), rev)
     out = obj.copy()
     out.index = obj.index[rev]
     if obj.normals is not None:
         out.normals = obj.normals[rev]
     if obj.internal is not None:
-        # New corner j starts the edge rev[j] -> rev[j+1], the old edge owned by corner rev[nxt[j]].
-        out.internal = obj.internal[rev[nxt]]
+        # New corner j starts the edge rev[j] -> rev[j+1], the old edge owned by corner rev[nxt[j]];
+        # in a record kept as it is, corner j keeps its own edge.
+        own = obj.internal[rev[nxt]]
+        out.internal = own if mask is None else np.where(keep, obj.internal, own)
+    if obj.corner_attrs:
+        # reversal maps position p to count-1-p and back, so rev is its own inverse
+        out.corner_attrs = {int(rev[c]): a for c, a in obj.corner_attrs.items() if 0 <= c < len(rev)}
+    return out
+
+
+def from_irit_orientation(obj: PolyObj) -> PolyObj:
+    """Polygons as IRIT's files hold them, in our orientation.
+
+    IRIT orders a polygon's vertices so that their right-hand normal points into
+    the solid, and so do its PLANE and vertex normals; we order them
+    counter-clockwise seen from outside.  Where a polygon's PLANE and its vertex
+    order disagree, IRIT goes by the PLANE (its volumes and Booleans do), so such
+    a polygon keeps its order.  Planes and normals are negated.
+    """
+    if obj.kind != POLYGONS or obj.n_records == 0:
+        return obj
+    mask = None
+    if obj.planes is not None and len(obj.planes) == obj.n_records:
+        agree = np.einsum("ij,ij->i", newell_vectors(obj), obj.planes[:, :3]) >= 0
+        mask = None if agree.all() else agree
+    out = reverse_records(obj, mask)
+    if np.array_equal(obj.index, np.arange(len(obj.index))):
+        # one vertex per corner (as a file gives them): keep the vertices in corner order
+        out.verts, out.index = obj.verts[out.index], obj.index
+    if out.planes is not None:
+        out.planes = 0.0 - out.planes  # (0 - x, not -x: no negative zeros in files)
+    if out.normals is not None:
+        out.normals = 0.0 - out.normals
+    return out
+
+
+def to_irit_orientation(obj: PolyObj) -> PolyObj:
+    """Our polygons in IRIT's orientation (the inverse of from_irit_orientation)."""
+    if obj.kind != POLYGONS or obj.n_records == 0:
+        return obj
+    out = reverse_records(obj)
+    if out.planes is not None:
+        out.planes = 0.0 - out.planes  # (0 - x, not -x: no negative zeros in files)
+    if out.normals is not None:
+        out.normals = 0.0 - out.normals
     return out
 
 

@@ -238,7 +238,11 @@ def torus(center: ArrayLike, normal: ArrayLike, rmajor: float, rminor: float, n:
 
 
 def poly(points: ArrayLike, is_polyline: bool) -> PolyObj:
-    """One polygon (vertex order kept) or one polyline through ``points``."""
+    """One polygon or one polyline through ``points``.
+
+    A polygon's points come in IRIT's order, whose right-hand normal points into
+    the solid: they are stored reversed, counter-clockwise seen from outside.
+    """
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 3)
     need = 2 if is_polyline else 3
     if len(pts) < need:
@@ -246,8 +250,9 @@ def poly(points: ArrayLike, is_polyline: bool) -> PolyObj:
         raise GeometryError(f"a {kind} needs at least {need} points, got {len(pts)}")
     if not np.all(np.isfinite(pts)):
         raise GeometryError("a point coordinate is not finite")
-    obj = PolyObj(POLYLINES if is_polyline else POLYGONS, pts, [0, len(pts)], np.arange(len(pts)))
-    return obj if is_polyline else fill_planes(obj)
+    if is_polyline:
+        return PolyObj(POLYLINES, pts, [0, len(pts)], np.arange(len(pts)))
+    return fill_planes(PolyObj(POLYGONS, pts[::-1], [0, len(pts)], np.arange(len(pts))))
 
 
 def circpoly(normal: ArrayLike, center: ArrayLike, r: float, n: int) -> PolyObj:

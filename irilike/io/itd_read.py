@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from irilike.geom.polyops import from_irit_orientation
 from irilike.io.itd_tokens import (
     _BODY_KW,
     _HEAD_ATTRS_MAX,
@@ -91,6 +92,8 @@ class _Parser:
         while self.polys:  # attributes of records may hold polygonal objects: rounds
             batch, self.polys = self.polys, []
             done.update(self.build_polys(batch))
+        # IRIT's polygons point their vertex order and planes inside; ours outside
+        done = {k: from_irit_orientation(v) for k, v in done.items()}
         if done:
             out = [_replace_stubs(v, done, self.obj_attrs) for v in out]
         return out

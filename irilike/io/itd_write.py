@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from irilike.geom.polyops import to_irit_orientation
 from irilike.io.itd_numbers import fixed_rows
 from irilike.lang.errors import IritError
 from irilike.model.geom import POINTS, POLYGONS, POLYLINES, Curve, PolyObj, Surface
@@ -392,6 +393,7 @@ class _Writer:
         M = p.n_records
         if M == 0:
             return
+        p = to_irit_orientation(p)  # IRIT's vertex order, PLANE and normals point inside
         counts = p.counts().astype(np.int64)
         K = int(counts.sum())
         corner_v = p.verts[p.index[p.offsets[0]:p.offsets[-1]]] if K else np.zeros((0, 3))

@@ -133,9 +133,12 @@ def _point_list(lst: IritList, what: str) -> np.ndarray:
 
 
 @builtin("poly", P("points", IritList), P("is_polyline", NUM, 0.0), group="primitives",
-         help="poly(list of points, is_polyline): one polygon through the points in the given "
-              "order (its front side is the one they turn counter-clockwise around), or a "
-              "polyline when is_polyline is true.")
+         help="poly(list of points, is_polyline): one polygon through the points, or a "
+              "polyline when is_polyline is true. As in IRIT, a polygon's inside (the solid it "
+              "bounds, for Booleans and volume) is the side its points turn counter-clockwise "
+              "around: poly(list(point(0,0,0), point(1,0,0), point(0,1,0)), off) has the "
+              "IRIT plane normal +z and its solid lies above it. coord(p, i) gives the points "
+              "back in the order given.")
 def _poly(st, lst, is_polyline) -> PolyObj:
     return _geom(prim.poly, _point_list(lst, "poly"), bool(is_polyline), arg=0)
 

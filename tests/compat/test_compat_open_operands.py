@@ -38,9 +38,10 @@ def test_lone_polygon_cuts_like_a_half_space():
         'printf("%.6f %.6f %.6f\\n", list(volume(a), volume(b), volume(s)));', "a", "b")
     va, vb, vs = map(float, out.split())
     assert va == pytest.approx(vs / 2, rel=1e-6) and vb == pytest.approx(vs / 2, rel=1e-6)
-    # the polygon's normal is -x (its vertices turn clockwise seen from +x): inside is x > 0
-    assert v["a"].verts[v["a"].index][:, 0].min() >= -1e-12
-    assert v["b"].verts[v["b"].index][:, 0].max() <= 1e-12
+    # as in IRIT (checked against it): the vertices turn counter-clockwise seen from -x, so
+    # the solid the polygon bounds is x < 0
+    assert v["a"].verts[v["a"].index][:, 0].max() <= 1e-12
+    assert v["b"].verts[v["b"].index][:, 0].min() >= -1e-12
 
 
 def test_open_surface_that_would_show_is_an_error():

@@ -21,7 +21,8 @@ def test_newell_area_and_plane_of_a_tilted_polygon():
     p = prim.poly(sq @ rot + [5, 5, 5], False)
     assert polyops.area(p) == pytest.approx(1.0)
     n = p.planes[0, :3]
-    assert np.allclose(n, np.array([0, 0, 1]) @ rot)
+    # poly takes IRIT's order (right-hand normal pointing inside): our outward plane is its reverse
+    assert np.allclose(n, np.array([0, 0, -1]) @ rot)
     assert np.allclose(p.verts @ n + p.planes[0, 3], 0)
 
 
@@ -57,7 +58,7 @@ def test_star_polygon_triangulation_keeps_area(radii):
     tri = polyops.triangulate(p)
     assert tri.n_records == n - 2
     assert polyops.area(tri) == pytest.approx(polyops.area(p), rel=1e-9)
-    assert np.all(polyops.newell_vectors(tri)[:, 2] > -1e-12)
+    assert np.all(polyops.newell_vectors(tri)[:, 2] < 1e-12)  # IRIT's order given: faces -z
 
 
 def test_convex_splits_only_the_non_convex_polygons():

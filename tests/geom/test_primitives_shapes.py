@@ -172,7 +172,9 @@ def test_torus_tilted_axis():
 
 def test_poly_and_circpoly():
     p = prim.poly([(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0)], False)
-    assert p.kind == "polygons" and np.allclose(p.planes[0], [0, 0, 1, 0])
+    # IRIT's vertex order: the right-hand normal (+z) points inside, our plane outside
+    assert p.kind == "polygons" and np.allclose(p.planes[0], [0, 0, -1, 0])
+    assert np.allclose(p.verts[p.index], [(0, 1, 0), (1, 1, 0), (1, 0, 0), (0, 0, 0)])
     assert polyops.area(p) == pytest.approx(1.0)
     pl = prim.poly([(0, 0, 0), (1, 1, 1)], True)
     assert pl.kind == "polylines" and pl.planes is None

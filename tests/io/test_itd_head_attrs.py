@@ -11,6 +11,7 @@ import irilike.io.itd_read as itd_read
 from irilike.io.itd import dumps_itd, loads_itd
 from irilike.lang.errors import IritError
 from irilike.model.geom import PolyObj
+from support import as_read_back
 
 NAMES = ["widenend", "trimstart", "TrimEnd", "hidden", "w", "averyveryverylongname_x"]
 
@@ -55,7 +56,7 @@ def test_head_attrs_round_trip_and_match_general_path(counts, heads, planes):
     p = _poly(counts, heads, "polygons" if planes else "polylines", planes)
     text = dumps_itd(p)
     q = loads_itd(text)[0]
-    assert np.array_equal(q.offsets, p.offsets) and np.array_equal(q.verts, p.verts)
+    assert np.array_equal(q.offsets, p.offsets) and np.array_equal(q.verts, as_read_back(p).verts)
     want = {r: {k: (n, float(x)) for k, (n, x) in d.items()} for r, d in (p.rec_attrs or {}).items()}
     _same_attrs(want, q.rec_attrs)
     # the general decoder (no plain fast path) reads the very same objects

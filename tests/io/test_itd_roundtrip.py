@@ -10,6 +10,7 @@ from hypothesis.extra import numpy as hnp
 from irilike.io.itd import dumps_itd, format_numbers, load_itd, loads_itd, save_itd
 from irilike.model.geom import Curve, PolyObj, Surface
 from irilike.model.values import CtlPt, IritList, Matrix, Plane, Point, Vector
+from support import as_read_back
 
 
 def bits(a) -> np.ndarray:
@@ -96,15 +97,16 @@ def test_polygons_with_planes_normals_internal(v, with_normals, with_internal):
         kw["internal"] = np.arange(n) % 2 == 0
     p = PolyObj("polygons", v, np.cumsum([0] + counts), np.arange(n), **kw)
     q = once(p)
-    assert q.kind == "polygons" and same_bits(q.verts, v)
+    want = as_read_back(p)
+    assert q.kind == "polygons" and same_bits(q.verts, want.verts)
     assert same_bits(q.offsets, p.offsets.astype(float))
     assert same_bits(q.planes, kw["planes"])
     if with_normals:
-        assert same_bits(q.normals, kw["normals"])
+        assert same_bits(q.normals, want.normals)
     else:
         assert q.normals is None
     if with_internal and kw["internal"].any():
-        assert np.array_equal(q.internal, kw["internal"])
+        assert np.array_equal(q.internal, want.internal)
     else:
         assert q.internal is None or not q.internal.any()
 
@@ -246,6 +248,7 @@ def poly_objects(draw):
 @settings(max_examples=150, deadline=None)
 def test_any_poly_object_round_trips(p):
     q = once(p)
+    p = as_read_back(p)
     assert q.kind == p.kind and np.array_equal(q.offsets, p.offsets)
     assert same_bits(q.verts, p.verts)
     for name in ("planes", "normals"):

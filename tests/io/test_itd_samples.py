@@ -66,7 +66,10 @@ def test_icosahedron():
     ico = lst.items[0]
     assert isinstance(ico, PolyObj) and ico.name == "ICOSA" and ico.get_attr("color") == 4.0
     assert ico.n_records == 20 and ico.is_triangles() and len(ico.verts) == 60
-    assert ico.planes.shape == (20, 4) and np.allclose(ico.planes[:, 3], 1.51152)
+    # IRIT's planes point inside (d = +1.51152 with the origin inside); ours outside
+    assert ico.planes.shape == (20, 4) and np.allclose(ico.planes[:, 3], -1.51152)
+    from irilike.geom import polyops
+    assert polyops.volume(ico) > 0
     assert np.allclose(np.linalg.norm(ico.normals, axis=1), 1, atol=1e-5)
     # every vertex lies on its polygon's plane (the file's planes are a.x + d = 0)
     rec = np.repeat(np.arange(20), 3)
@@ -80,10 +83,12 @@ def test_solid_internal_edges():
     assert final.name == "FINAL" and final.n_records == 30
     assert final.get_attr("width") == 0.05 and final.get_attr("illustrtshadebg") == 0.5
     assert final.internal is not None and int(final.internal.sum()) == 24
-    # second polygon: 5 vertices, the last one starts an internal edge
+    # second polygon: 5 vertices, its last one starts an internal edge to its first; read
+    # in our orientation (the file's order reversed) that edge runs from the last vertex,
+    # (-1, 1, -1), to the first, (-0.5, 1, -1)
     assert list(final.counts()[:2]) == [4, 5]
     assert list(final.internal[4:9]) == [False, False, False, False, True]
-    assert list(final.verts[8]) == [-0.5, 1, -1]
+    assert list(final.verts[8]) == [-1, 1, -1] and list(final.verts[4]) == [-0.5, 1, -1]
 
 
 def test_wiggle_and_saddle():

@@ -75,7 +75,7 @@ def test_poly_builtin_accepts_points_vectors_ctlpts(run):
     st = run("""p = poly(list(point(0, 0, 0), vector(1, 0, 0), ctlpt(E2, 1, 1)), false);
 l = poly(list(point(0, 0, 0), point(0, 0, 1)), true);""")
     p = st.get("p")
-    assert p.kind == "polygons" and np.allclose(p.planes[0], [0, 0, 1, 0])
+    assert p.kind == "polygons" and np.allclose(p.planes[0], [0, 0, -1, 0])
     assert st.get("l").kind == "polylines"
     with pytest.raises(IritError, match="item 2 of the list is number"):
         run("q = poly(list(point(0, 0, 0), 3, point(1, 1, 1)), false);")
