@@ -82,10 +82,14 @@ def _one(spec: re.Match, v: Any, pos: int) -> str:
                         f"most {MAX_FIELD}")
     pfx = "%" + flags + width + ("." + prec if prec is not None else "")
     if len(conv) == 2 and conv[0] in "pvP":
-        want: type[Point | Vector | Plane] = {"p": Point, "v": Vector, "P": Plane}[conv[0]]
-        if not isinstance(v, (want, CtlPt)):
-            raise IritError(f"printf: %{conv} (item {pos}) needs a {want.TYPE_NAME}, got {type_name(v)}")
-        coords = v.xyz if not isinstance(v, CtlPt) else v.euclidean()
+        # IRIT's %p and %v print a point or a vector alike (a point plus a vector is a vector)
+        if isinstance(v, CtlPt):
+            coords = v.euclidean()
+        elif isinstance(v, Plane) if conv[0] == "P" else isinstance(v, (Point, Vector)):
+            coords = v.xyz
+        else:
+            what = "plane" if conv[0] == "P" else "point or vector"
+            raise IritError(f"printf: %{conv} (item {pos}) needs a {what}, got {type_name(v)}")
         return ", ".join((pfx + conv[1]) % float(c) for c in coords)
     if len(conv) == 2 and conv[0] == "D":
         from .files import format_data

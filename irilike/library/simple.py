@@ -11,7 +11,7 @@ from ..lang.builtins import ANY, NUM, P, also_accept, builtin, type_name
 from ..lang.errors import IritError
 from ..lang.limits import check_list
 from ..model import transform as tf
-from ..model.geom import Curve, PolyObj, Surface
+from ..model.geom import POLYGONS, Curve, PolyObj, Surface
 from ..model.values import CtlPt, IObj, IritList, Matrix, Plane, Point, Vector, copy_value, walk
 from .files import nonfinite_leaf
 
@@ -215,9 +215,9 @@ def _sizeof(st, v: Any) -> float:
 @builtin("coord", P("object", ANY), P("index", NUM), group="lists",
          help="coord(obj, i): the i-th element counting from 0: a coordinate of a point, vector "
               "or plane, a slot of a control point (0 is the weight, 1.. the coordinates, as in "
-              "IRIT), an item of a list, a polygon of a polygonal object (a "
+              "IRIT), a polygon of a polygonal object (a "
               "vertex, as a point, when it holds one polygon), a control point of a curve or "
-              "surface.")
+              "surface; of a list (such as pdomain's) the i-th item counting from 1, as nth.")
 def _coord(st, v: Any, i: float) -> Any:
     if isinstance(v, (Point, Vector, Plane)):
         return float(v.xyz[_index(i, len(v.xyz), 0, "coord", 1)])
@@ -226,11 +226,14 @@ def _coord(st, v: Any, i: float) -> Any:
         stored = v.coords if v.ptype[0] == "P" else np.concatenate([[1.0], v.coords])
         return float(stored[_index(i, len(stored), 0, "coord", 1)])
     if isinstance(v, IritList):
-        return copy_value(v.items[_index(i, len(v.items), 0, "coord", 1)])
+        # IRIT's coord on a list is nth: coord(pdomain(c), 1) is the domain's start
+        return copy_value(v.items[_index(i, len(v.items), 1, "coord", 1)])
     if isinstance(v, PolyObj):
         if v.n_records == 1:
             rec = v.record(0)
-            return Point(*rec[_index(i, len(rec), 0, "coord", 1)])
+            k = _index(i, len(rec), 0, "coord", 1)
+            # a polygon's vertices in IRIT's order, the reverse of ours (see poly)
+            return Point(*rec[len(rec) - 1 - k if v.kind == POLYGONS else k])
         k = _index(i, v.n_records, 0, "coord", 1)
         out = PolyObj.from_records(v.kind, [v.record(k)])
         out.copy_attrs_from(v)
@@ -254,13 +257,9 @@ def _vec(cls, a: np.ndarray) -> Any:
     return out
 
 
-ops.binary("+", Vector, Vector, lambda a, b: _vec(Vector, a.xyz + b.xyz))
-ops.binary("-", Vector, Vector, lambda a, b: _vec(Vector, a.xyz - b.xyz))
-ops.binary("+", Point, (Vector, Point), lambda a, b: _vec(Point, a.xyz + b.xyz))
-ops.binary("+", Vector, Point, lambda a, b: _vec(Point, a.xyz + b.xyz))
-ops.binary("-", Point, Vector, lambda a, b: _vec(Point, a.xyz - b.xyz))
-ops.binary("-", Point, Point, lambda a, b: _vec(Vector, a.xyz - b.xyz))
-ops.binary("-", Vector, Point, lambda a, b: _vec(Vector, a.xyz - b.xyz))
+# As in IRIT, a sum or difference of points and vectors is a vector, whatever the mix.
+ops.binary("+", (Vector, Point), (Vector, Point), lambda a, b: _vec(Vector, a.xyz + b.xyz))
+ops.binary("-", (Vector, Point), (Vector, Point), lambda a, b: _vec(Vector, a.xyz - b.xyz))
 ops.binary("*", (Vector, Point), float, lambda a, b: _vec(type(a), a.xyz * b))
 ops.binary("*", float, (Vector, Point), lambda a, b: _vec(type(b), b.xyz * a))
 ops.binary("/", (Vector, Point), float, lambda a, b: _div_vec(a, b))

@@ -107,3 +107,19 @@ def test_help_of_a_stdlib_function_shows_its_comment():
     out = run('help("spheresrf");')
     assert out.startswith("spheresrf: function spheresrf (1 parameter), defined in the language")
     assert "stdlib/init.irs" in out and "sphere" in out.lower()
+
+
+def test_sums_and_differences_of_points_and_vectors_are_vectors():
+    # As in IRIT: point + vector, point - point, point + point are all vectors, and
+    # printf's %pf and %vf print either.
+    out = run('a = point(1, 2, 3) + vector(1, 1, 1); b = point(1, 2, 3) - point(1, 1, 1);'
+              'printf("%d %d %pf %vf\\n", list(thisobj("a") == vector_type, thisobj("b") == vector_type,'
+              'b, point(1, 0, 0)));')
+    assert out == "1 1 0.000000, 1.000000, 2.000000 1.000000, 0.000000, 0.000000\n"
+
+
+def test_coord_of_a_list_counts_from_one_as_nth():
+    out = run('l = list(11, 12.5, 13); printf("%g %g\\n", list(coord(l, 1), coord(l, 3)));')
+    assert out == "11 13\n"
+    with pytest.raises(IritError, match="coord"):
+        run("x = coord(list(1, 2), 0);")
