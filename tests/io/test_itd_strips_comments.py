@@ -24,7 +24,8 @@ def test_comments_after_closing_brackets_and_between_tokens():
 """
     sq, dot = loads_itd(text)
     assert sq.name == "SQUARE" and sq.n_records == 1
-    assert np.allclose(sq.record(0), [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]])
+    # read in our orientation: IRIT's vertex order reversed (see from_irit_orientation)
+    assert np.allclose(sq.record(0), [[0, 1, 0], [1, 1, 0], [1, 0, 0], [0, 0, 0]])
     assert dot.name == "DOT"
 
 
@@ -69,7 +70,8 @@ def test_a_strip_is_its_triangles_all_facing_one_way(n: int):
         assert inner.tolist() == [0]
     else:
         assert inner[0] == 1 and inner[-1] == 1 and np.all(inner[1:-1] == 2)
-    assert o.normals is not None and np.allclose(o.normals, [0, 0, 1])
+    # IRIT's normals point inside, ours outside: read negated
+    assert o.normals is not None and np.allclose(o.normals, [0, 0, -1])
 
 
 def test_strips_round_trip_as_triangles():
