@@ -255,6 +255,35 @@ def poly(points: ArrayLike, is_polyline: bool) -> PolyObj:
     return fill_planes(PolyObj(POLYGONS, pts[::-1], [0, len(pts)], np.arange(len(pts))))
 
 
+def ruled_polys(a: PolyObj, b: PolyObj) -> PolyObj:
+    """The quadrilaterals joining one polygon or polyline to another of as many vertices,
+    vertex i to vertex i (IRIT's ruledsrf of two polygonal objects): one per edge of
+    ``a``, the closing edge too when ``a`` is a polygon.
+
+    Each quadrilateral is a_i, a_i+1, b_i+1, b_i in IRIT's vertex order (the order
+    poly() was given, its right-hand normal pointing into the solid).
+    """
+    ends = []
+    for k, (o, arg) in enumerate(((a, "first"), (b, "second"))):
+        if o.kind not in (POLYGONS, POLYLINES) or o.n_records != 1:
+            raise GeometryError(f"ruledsrf: the {arg} object must be one polygon or polyline, "
+                                f"got {o.n_records} {o.kind}")
+        rec = o.record(0)
+        # a polygon is stored the reverse of IRIT's order (see poly)
+        ends.append(rec[::-1] if o.kind == POLYGONS else rec)
+    pa, pb = ends
+    if len(pa) != len(pb):
+        raise GeometryError(f"ruledsrf: the two objects have {len(pa)} and {len(pb)} vertices; "
+                            "a ruled polygonal surface needs as many on both")
+    closed = a.kind == POLYGONS
+    i = np.arange(len(pa) if closed else len(pa) - 1)[::-1]  # IRIT lists the last edge first
+    j = (i + 1) % len(pa)
+    # our order is IRIT's reversed: b_i, b_i+1, a_i+1, a_i
+    quads = np.stack([pb[i], pb[j], pa[j], pa[i]], axis=1).reshape(-1, 3)
+    n = len(i)
+    return fill_planes(PolyObj(POLYGONS, quads, np.arange(0, 4 * n + 1, 4), np.arange(4 * n)))
+
+
 def circpoly(normal: ArrayLike, center: ArrayLike, r: float, n: int) -> PolyObj:
     """A regular ``n``-gon of radius ``r`` around ``center``, counter-clockwise about ``normal``."""
     n = _check_res(n)

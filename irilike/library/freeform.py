@@ -211,11 +211,23 @@ def _arc360(st: Any, c: Point, r: float, a0: float, a1: float) -> Curve:
     return ff.arc360(c.xyz, r, a0, a1)
 
 
-@builtin("ruledsrf", P("crv1", Curve), P("crv2", Curve), group="freeform",
+@builtin("ruledsrf", P("crv1", (Curve, PolyObj)), P("crv2", (Curve, PolyObj)), group="freeform",
          help="ruledsrf(c1, c2): the ruled surface joining two curves with straight lines; the "
-              "curves are made compatible (point type, order, knots) first.")
+              "curves are made compatible (point type, order, knots) first. Of two polygons or "
+              "polylines of as many vertices, as in IRIT: the quadrilaterals joining vertex i "
+              "to vertex i, one per edge (a polygon's closing edge too).")
 @_wrap("ruledsrf")
-def _ruledsrf(st: Any, a: Curve, b: Curve) -> Surface:
+def _ruledsrf(st: Any, a: Curve | PolyObj, b: Curve | PolyObj) -> Surface | PolyObj:
+    if isinstance(a, PolyObj) and isinstance(b, PolyObj):
+        from ..geom.polyops import GeometryError
+        from ..geom.primitives import ruled_polys
+        try:
+            return ruled_polys(a, b)
+        except GeometryError as e:
+            raise IritError(str(e)) from None
+    if isinstance(a, PolyObj) or isinstance(b, PolyObj):
+        raise IritError("ruledsrf: give two curves or two polygonal objects, not one of each",
+                        arg=0 if isinstance(a, PolyObj) else 1)
     return ff.ruledsrf(a, b)
 
 

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+import re
 import time as _time
 
 from ..lang import operators as ops
@@ -94,6 +95,24 @@ ops.binary("+", str, str, _cat)
 ops.binary("+", str, float, lambda a, b: _cat(a, _int_text(b)))
 # IRIT's scripts also start with the number (cube.irt: coord(v, 0) + "," + ...)
 ops.binary("+", float, str, lambda a, b: _cat(_int_text(a), b))
+# IRIT's default of iritstate("FloatFrmt"): how ^ writes a number into a string
+FLOAT_FRMT = "%-16.14lg"
+_FLOAT_FRMT_RE = re.compile(r"%([-+ #0]*)(\d{0,3})(?:\.(\d{1,3}))?(?:l|L)?([eEfFgG])")
+
+
+def _float_text(x: float, st) -> str:
+    """x as IRIT's ^ writes it into a string: by the FloatFrmt state (one C %e, %f or %g
+    conversion; IRIT's default pads to 16 columns: "x" ^ 3 is "x3" and 15 blanks)."""
+    fmt = st.states.get("floatfrmt", FLOAT_FRMT) if st is not None else FLOAT_FRMT
+    m = _FLOAT_FRMT_RE.fullmatch(fmt) if isinstance(fmt, str) else None
+    if m is None:
+        raise IritError(f"iritstate(\"FloatFrmt\") is {fmt!r}: expected one C conversion such as "
+                        f"\"%-16.14lg\" (%e, %f or %g with flags, width and precision)")
+    flags, width, prec, conv = m.groups()
+    return ("%" + flags + width + ("." + prec if prec else "") + conv) % x
+
+
 ops.binary("^", str, str, _cat)
-ops.binary("^", str, float, lambda a, b: _cat(a, f"{b:g}"))
+ops.binary("^", str, float, lambda a, b, st: _cat(a, _float_text(b, st)), state=True)
+ops.binary("^", float, str, lambda a, b, st: _cat(_float_text(a, st), b), state=True)
 ops.unary("-", str, lambda a: a[::-1])

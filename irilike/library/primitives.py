@@ -194,8 +194,8 @@ def _mergepoly(st, lst) -> PolyObj:
             raise IritError(f"mergepoly: item {i + 1} of the list is {type_name(item)}, "
                             "not a polygonal object", arg=0)
         objs.append(item)
-    if not objs:
-        raise IritError("mergepoly: the list is empty", arg=0)
+    if not objs:  # IRIT returns an empty polygonal object
+        return PolyObj(POLYGONS, np.zeros((0, 3)), [0], np.zeros(0, dtype=np.int64))
     return _geom(polyops.merge, objs, arg=0)
 
 

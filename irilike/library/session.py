@@ -206,7 +206,6 @@ _NOT_MODELLED = {
     "triangulate": "polygons keep their shape",
     "gmeps": "geometric tolerances are fixed",
     "cmpobjeps": "objects compare exactly",
-    "floatfrmt": "printf formats numbers",
 }
 
 

@@ -217,7 +217,8 @@ def _sizeof(st, v: Any) -> float:
               "or plane, a slot of a control point (0 is the weight, 1.. the coordinates, as in "
               "IRIT), a polygon of a polygonal object (a "
               "vertex, as a point, when it holds one polygon), a control point of a curve or "
-              "surface; of a list (such as pdomain's) the i-th item counting from 1, as nth.")
+              "surface; of a list (such as pdomain's) the i-th item counting from 1, as nth; of a "
+              "matrix its i-th number (0..15) row by row.")
 def _coord(st, v: Any, i: float) -> Any:
     if isinstance(v, (Point, Vector, Plane)):
         return float(v.xyz[_index(i, len(v.xyz), 0, "coord", 1)])
@@ -225,6 +226,8 @@ def _coord(st, v: Any, i: float) -> Any:
         # IRIT numbers a control point's slots with the weight at 0 (1 for E types).
         stored = v.coords if v.ptype[0] == "P" else np.concatenate([[1.0], v.coords])
         return float(stored[_index(i, len(stored), 0, "coord", 1)])
+    if isinstance(v, Matrix):  # one of the 16 numbers, row by row, as in IRIT
+        return float(v.m.reshape(-1)[_index(i, 16, 0, "coord", 1)])
     if isinstance(v, IritList):
         # IRIT's coord on a list is nth: coord(pdomain(c), 1) is the domain's start
         return copy_value(v.items[_index(i, len(v.items), 1, "coord", 1)])

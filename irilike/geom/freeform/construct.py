@@ -18,8 +18,8 @@ from .ops import check_order, craise, crefine, make_compatible
 # ----------------------------------------------------------- constructors
 def cbezier(points: Sequence[Any]) -> Curve:
     pt, arr = ctlpts_array(points, 0)
-    if len(arr) < 2:
-        raise FreeformError("a Bezier curve needs at least two control points", 0)
+    if len(arr) < 1:  # one point is a constant curve of order 1, as in IRIT
+        raise FreeformError("a Bezier curve needs at least one control point", 0)
     return Curve(len(arr), pt, arr)
 
 

@@ -1,0 +1,60 @@
+"""Forms IRIT's own scripts use that irilike once refused (our own small scripts,
+expected values checked against IRIT's behaviour)."""
+from __future__ import annotations
+
+import pytest
+
+from irilike.lang.errors import IritError
+from support import run
+
+
+def test_numbers_join_strings_by_float_format():
+    # IRIT's default FloatFrmt is "%-16.14lg": a number is padded to 16 columns
+    out = run('a = 0.5 ^ "|"; b = "x" ^ 3; printf("[%s][%s]\\n", list(a, b));')
+    assert out == "[0.5             |][x" + "3".ljust(16) + "]\n"
+    out = run('o = iritstate("FloatFrmt", "%-.4g"); a = (1 / 3) ^ " " ^ 2;'
+              'printf("[%s]\\n", list(a));')
+    assert out == "[0.3333 2]\n"
+    with pytest.raises(IritError, match="FloatFrmt"):
+        run('o = iritstate("FloatFrmt", "%s"); a = 1 ^ "";')
+
+
+def test_bezier_of_one_point_is_a_constant_curve():
+    out = run('r = cbezier(list(ctlpt(E1, 2.5))); printf("%g %g\\n",'
+              ' list(coord(ceval(r, 0), 1), coord(ceval(r, 0.7), 1)));')
+    assert out == "2.5 2.5\n"
+    with pytest.raises(IritError, match="at least one control point"):
+        run("r = cbezier(nil());")
+
+
+def test_mergepoly_of_nothing_is_an_empty_object():
+    assert run('m = mergepoly(nil()); printf("%d\\n", list(sizeof(m)));') == "0\n"
+
+
+def test_ruledsrf_of_polygons_is_their_side_walls():
+    # a square and a smaller square above it, joined: with both caps a closed frustum
+    out = run("""
+f1 = poly(list(point(0, 0, 0), point(2, 0, 0), point(2, 2, 0), point(0, 2, 0)), false);
+f2 = f1 * sc(0.5) * trans(vector(0.5, 0.5, 1));
+walls = ruledsrf(f2, f1);
+solid = walls ^ f1 ^ -f2;
+printf("%d %.6f\\n", list(sizeof(walls), volume(solid)));
+open = ruledsrf(poly(list(point(0, 0, 0), point(1, 0, 0), point(1, 1, 0)), true),
+                poly(list(point(0, 0, 1), point(1, 0, 1), point(1, 1, 1)), true));
+printf("%d\\n", list(sizeof(open)));
+""")
+    # frustum of squares 2 and 1 over height 1: h/3 (A1 + A2 + sqrt(A1 A2)) = 7/3
+    assert out == "4 2.333333\n2\n"
+    with pytest.raises(IritError, match="3 and 4 vertices"):
+        run("r = ruledsrf(poly(list(point(0, 0, 0), point(1, 0, 0), point(1, 1, 0)), false),"
+            " poly(list(point(0, 0, 0), point(1, 0, 0), point(1, 1, 0), point(0, 1, 0)), false));")
+    with pytest.raises(IritError, match="two curves or two polygonal"):
+        run("r = ruledsrf(poly(list(point(0, 0, 0), point(1, 0, 0)), true),"
+            " cbezier(list(ctlpt(E2, 0, 0), ctlpt(E2, 1, 0))));")
+
+
+def test_coord_of_a_matrix_reads_row_by_row():
+    out = run('m = tx(10) * ty(20); printf("%g %g %g\\n", list(coord(m, 12), coord(m, 13), coord(m, 15)));')
+    assert out == "10 20 1\n"
+    with pytest.raises(IritError, match=r"out of range \(0..15\)"):
+        run("x = coord(tx(1), 16);")
