@@ -264,7 +264,7 @@ def ruled_polys(a: PolyObj, b: PolyObj) -> PolyObj:
     poly() was given, its right-hand normal pointing into the solid).
     """
     ends = []
-    for k, (o, arg) in enumerate(((a, "first"), (b, "second"))):
+    for o, arg in ((a, "first"), (b, "second")):
         if o.kind not in (POLYGONS, POLYLINES) or o.n_records != 1:
             raise GeometryError(f"ruledsrf: the {arg} object must be one polygon or polyline, "
                                 f"got {o.n_records} {o.kind}")

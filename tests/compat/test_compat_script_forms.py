@@ -58,3 +58,13 @@ def test_coord_of_a_matrix_reads_row_by_row():
     assert out == "10 20 1\n"
     with pytest.raises(IritError, match=r"out of range \(0..15\)"):
         run("x = coord(tx(1), 16);")
+
+
+def test_spheresrf_domain_and_poles_as_in_irit():
+    # IRIT's spheresrf(r): u in [0, 4] around Z, v in [0, 2] from the south pole up
+    out = run('s = spheresrf(2); d = pdomain(s);'
+              'printf("%g %g %g %g\\n", list(nth(d, 1), nth(d, 2), nth(d, 3), nth(d, 4)));'
+              'p = coerce(seval(s, 1, 0.5), point_type);'
+              'printf("%.4f %.4f %.4f %.4f\\n", list(coord(coerce(seval(s, 0, 0), point_type), 2),'
+              ' coord(p, 1), coord(p, 2), coord(coerce(seval(s, 3, 2), point_type), 2)));')
+    assert out == "0 4 0 2\n-2.0000 -1.4142 -1.4142 2.0000\n"
