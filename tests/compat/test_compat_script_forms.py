@@ -68,3 +68,17 @@ def test_spheresrf_domain_and_poles_as_in_irit():
               'printf("%.4f %.4f %.4f %.4f\\n", list(coord(coerce(seval(s, 0, 0), point_type), 2),'
               ' coord(p, 1), coord(p, 2), coord(coerce(seval(s, 3, 2), point_type), 2)));')
     assert out == "0 4 0 2\n-2.0000 -1.4142 -1.4142 2.0000\n"
+
+
+def test_sweep_along_an_axis_that_starts_with_a_repeated_point():
+    # the axis leaves its first point along +z although its first derivative there is 0:
+    # the swept circle's first row must lie in the plane z = 0, around the start
+    out = run("""
+ax = cbspline(3, list(ctlpt(E3, 0, 0, 0), ctlpt(E3, 0, 0, 0), ctlpt(E3, 0, 0, 1),
+                      ctlpt(E3, 1, 0, 2)), list(kv_open));
+s = swpsclsrf(circle(point(0, 0, 0), 0.5), ax, 1, off, 0);
+c = csurface(s, row, nth(pdomain(s), 3));
+b = bbox(c);
+printf("%.6f %.6f %.6f %.6f\\n", list(nth(b, 5), nth(b, 6), nth(b, 1), nth(b, 2)));
+""")
+    assert out == "0.000000 0.000000 -0.500000 0.500000\n"

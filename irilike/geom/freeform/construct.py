@@ -262,8 +262,23 @@ def _frames(axis: Curve, t: np.ndarray, frame: Any) -> tuple[np.ndarray, np.ndar
     d = nb.curve_derivs(axis, t, 2)
     tan = nb.pad3(d[1])
     ln = np.linalg.norm(tan, axis=1, keepdims=True)
-    if np.any(ln < 1e-14):
-        raise FreeformError("the axis curve has a zero tangent", 1)
+    bad = ln[:, 0] < 1e-14
+    if bad.any():
+        # A zero first derivative (two equal control points at an end, as IRIT's scripts
+        # write): the curve still leaves in a direction, the second derivative's; failing
+        # that, the tangent a hair further inside the domain.
+        tan[bad] = nb.pad3(d[2])[bad]
+        ln = np.linalg.norm(tan, axis=1, keepdims=True)
+        bad = ln[:, 0] < 1e-14
+        if bad.any():
+            t0, t1 = nb.curve_domain(axis)
+            h = 1e-6 * (t1 - t0)
+            tb = t[bad]
+            near = np.where(tb + h <= t1, tb + h, tb - h)
+            tan[bad] = nb.pad3(nb.curve_derivs(axis, near, 1)[1])
+            ln = np.linalg.norm(tan, axis=1, keepdims=True)
+            if np.any(ln < 1e-14):
+                raise FreeformError("the axis curve has a zero tangent", 1)
     T = tan / ln
     if isinstance(frame, Curve):
         t0, t1 = nb.curve_domain(axis)
