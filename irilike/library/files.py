@@ -7,13 +7,14 @@ Mesh formats go through irilike.io.mesh, imported only when used.
 from __future__ import annotations
 
 import os
+import re
 from typing import Any
 
 import numpy as np
 
 from ..lang.builtins import ANY, STR, P, builtin
 from ..lang.errors import IritError
-from ..model.values import IritList, Matrix, copy_value, walk
+from ..model.values import IObj, IritList, Matrix, copy_value, walk
 
 _ITD_EXT = (".itd", ".itd.gz")
 _MESH_EXT = (".stl", ".obj", ".ply")
@@ -141,4 +142,26 @@ def _load(st: Any, name: str) -> Any:
                         "include, not load)", arg=0)
     value: Any = objs[0] if len(objs) == 1 else IritList(objs)
     _set_view(st, value)
+    _define_named_items(st, value)
     return value
+
+
+_NAME_RE = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+
+
+def _define_named_items(st: Any, value: Any) -> None:
+    """As IRIT's load does: the named objects of a loaded list become variables of the
+    session too (teapot2's Spout2 after load("teapot2")), replacing a variable of that
+    name; constants and unnamed items are left alone."""
+    if not isinstance(value, IritList):
+        return
+    for item in value.items:
+        name = getattr(item, "name", None)
+        if not isinstance(item, IObj) or not name or not _NAME_RE.fullmatch(name):
+            continue
+        if name.lower() in ("none", "view_mat", "prsp_mat"):
+            continue
+        cell = st.cells.get(name.lower())
+        if cell is not None and getattr(cell, "const", False):
+            continue
+        st.set(name, copy_value(item))

@@ -82,3 +82,20 @@ b = bbox(c);
 printf("%.6f %.6f %.6f %.6f\\n", list(nth(b, 5), nth(b, 6), nth(b, 1), nth(b, 2)));
 """)
     assert out == "0.000000 0.000000 -0.500000 0.500000\n"
+
+
+def test_load_of_a_list_defines_its_named_objects(tmp_path, monkeypatch):
+    # as IRIT's load: the named items of a loaded list become variables again
+    monkeypatch.chdir(tmp_path)
+    out = run("""
+aa = box(vector(0, 0, 0), 1, 2, 3);
+bb = 7;
+cc = sphere(vector(0, 0, 0), 1);
+save("parts", list(aa, cc));
+free(aa);
+free(cc);
+x = load("parts");
+printf("%d %d %g %d\\n", list(thisobj("aa") == poly_type, thisobj("cc") == poly_type,
+                              volume(aa), sizeof(x)));
+""")
+    assert out == "1 1 6 2\n"
