@@ -288,8 +288,14 @@ def _inter_crv(st: Any) -> bool:
     return type(v) is float and v != 0.0
 
 
+def _all_polylines(objs: list) -> bool:
+    return all(isinstance(o, PolyObj) and o.kind == POLYLINES for o in objs)
+
+
 def _bool_op(op: str) -> Callable[[Any, Any, Any], PolyObj]:
     def fn(a: Any, b: Any, st: Any = None) -> PolyObj:
+        if op == boo.UNION and _all_polylines([a, b]):
+            return _geom(boo.merge, a, b)  # IRIT: the union of polylines holds them all
         if _inter_crv(st):
             return _geom(boo.intersection_curves, a, b, op, _resolution(st))
         return _geom(boo.boolean, a, b, op, _resolution(st))
@@ -297,6 +303,8 @@ def _bool_op(op: str) -> Callable[[Any, Any, Any], PolyObj]:
 
 
 def _union_chain(objs: list, st: Any) -> PolyObj:
+    if _all_polylines(objs):
+        return _geom(polyops.merge, objs)
     if _inter_crv(st):
         # IRIT folds a chain pairwise; the curves are those of the first operand
         # against the union of the others.

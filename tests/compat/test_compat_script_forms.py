@@ -99,3 +99,15 @@ printf("%d %d %g %d\\n", list(thisobj("aa") == poly_type, thisobj("cc") == poly_
                               volume(aa), sizeof(x)));
 """)
     assert out == "1 1 6 2\n"
+
+
+def test_union_of_polylines_holds_them_all():
+    # IRIT: polyline + polyline is both polylines in one object (plotter.irt's axes)
+    out = run("""
+a = poly(list(vector(0, 0, 0), vector(1, 0, 0)), true) + poly(list(vector(0, 0, 0), vector(0, 1, 0)), true);
+b = a + poly(list(point(0, 0, 0), point(0, 0, 1)), true) + poly(list(point(1, 1, 1), point(2, 2, 2)), true);
+printf("%d %d\\n", list(sizeof(a), sizeof(b)));
+""")
+    assert out == "2 4\n"
+    with pytest.raises(IritError, match="polyline object, not a closed solid"):
+        run("c = box(point(0, 0, 0), 1, 1, 1) + poly(list(point(0, 0, 0), point(1, 1, 1)), true);")
