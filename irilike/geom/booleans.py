@@ -411,7 +411,8 @@ def _parts(objs: Sequence[Any], resolution: int) -> list[_Part]:
     rest = [i for i, lz in enumerate(live) if lz is None]
     polys = {i: _as_polyobj(objs[i], labels[i], i, resolution) for i in rest}
     try:
-        arrays = _mesh_arrays_many([polys[i] for i in rest], [labels[i] for i in rest])
+        # (every operand may be a Boolean result still in manifold3d's form)
+        arrays = _mesh_arrays_many([polys[i] for i in rest], [labels[i] for i in rest]) if rest else []
     except _OpenOperand:
         # an open operand is closed against the others' extent: read them all back
         return [_Part(s.manifold, s.inverted, [s]) for s in _solids(objs, resolution)]
@@ -446,6 +447,22 @@ def boolean(a: Any, b: Any, op: str, resolution: int = DEFAULT_RESOLUTION,
         timing.convert_in = t1 - t0
         _materialize_timed(out, timing)
     return out
+
+
+def cut(a: Any, b: Any, resolution: int = DEFAULT_RESOLUTION) -> PolyObj:
+    """IRIT's Boolean cut ``a / b``: the boundary of ``a`` that lies outside ``b``,
+    without ``b``'s faces (so the result is open where ``b`` took a bite).
+
+    Computed as ``a - b`` with the faces that came from ``b`` left out."""
+    pa, pb = _parts([a, b], resolution)
+    real_op, swap, complement = _COMPLEMENT_TABLE[(DIFFERENCE, pa.inverted, pb.inverted)]
+    x, y = (pb, pa) if swap else (pa, pb)
+    full = _from_manifold(_apply(real_op, x.manifold, y.manifold), pa.leaves + pb.leaves,
+                          complement, first=a)
+    # source numbers run over a's leaves first, then b's (see _from_manifold)
+    wa = sum(int(sd.source.max()) + 1 if len(sd.source) else 1 for sd in pa.leaves)
+    assert full.source is not None
+    return polyops.select_records(full, full.source < wa)
 
 
 def _materialize_timed(out: LazySolid, timing: Timing) -> None:

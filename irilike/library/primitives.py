@@ -322,6 +322,11 @@ def _merge_op(a: PolyObj, b: PolyObj) -> PolyObj:
     return _geom(boo.merge, a, b)
 
 
+def _cut_op(a: Any, b: Any, st: Any = None) -> PolyObj:
+    return _geom(boo.cut, a, b, _resolution(st))
+
+
+ops.binary("/", PolyObj, PolyObj, _cut_op, state=True)
 ops.binary("+", PolyObj, PolyObj, _bool_op(boo.UNION), state=True)
 ops.binary("*", PolyObj, PolyObj, _bool_op(boo.INTERSECTION), state=True)
 ops.binary("-", PolyObj, PolyObj, _bool_op(boo.DIFFERENCE), state=True)
@@ -332,3 +337,4 @@ for _l, _r in ((PolyObj, Surface), (Surface, PolyObj), (Surface, Surface)):
     ops.binary("+", _l, _r, _bool_op(boo.UNION), state=True)
     ops.binary("*", _l, _r, _bool_op(boo.INTERSECTION), state=True)
     ops.binary("-", _l, _r, _bool_op(boo.DIFFERENCE), state=True)
+    ops.binary("/", _l, _r, _cut_op, state=True)

@@ -111,3 +111,27 @@ printf("%d %d\\n", list(sizeof(a), sizeof(b)));
     assert out == "2 4\n"
     with pytest.raises(IritError, match="polyline object, not a closed solid"):
         run("c = box(point(0, 0, 0), 1, 1, 1) + poly(list(point(0, 0, 0), point(1, 1, 1)), true);")
+
+
+def test_cut_keeps_the_first_operands_boundary_outside_the_second():
+    # IRIT's a / b: a's faces outside b, b's faces left out (an open result)
+    out = run("""
+a = box(vector(0, 0, 0), 2, 2, 2);
+b = box(vector(1, 1, 1), 2, 2, 2);
+c = a / b;
+printf("%.6f %.6f\\n", list(area(c), area(a - b)));
+""")
+    assert out == "21.000000 24.000000\n"
+
+
+def test_boolean_of_two_boolean_results():
+    # both operands still in the Boolean engine's form (no plain polygon operand at all)
+    out = run("""
+a = box(vector(0, 0, 0), 1, 1, 1) + box(vector(0.5, 0, 0), 1, 1, 1);
+c = box(vector(0.2, 0.2, 0.2), 0.3, 0.3, 3) + box(vector(0.7, 0.2, 0.2), 0.3, 0.3, 3);
+x = a - c;
+y = a / c;
+printf("%.6f %.6f\\n", list(volume(x), area(y)));
+""")
+    # 1.5 - 2 * 0.3 * 0.3 * 0.8; the union's area 8 less the two holes in its top, 0.09 each
+    assert out == "1.356000 7.820000\n"
