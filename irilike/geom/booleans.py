@@ -454,7 +454,14 @@ def cut(a: Any, b: Any, resolution: int = DEFAULT_RESOLUTION) -> PolyObj:
     without ``b``'s faces (so the result is open where ``b`` took a bite).
 
     Computed as ``a - b`` with the faces that came from ``b`` left out."""
-    pa, pb = _parts([a, b], resolution)
+    try:
+        pa, pb = _parts([a, b], resolution)
+    except _OpenOperand as e:
+        if e.operand != 0:
+            raise
+        # an open first operand (a surface, or the result of an earlier cut)
+        return _cut_open(_as_polyobj(a, "left operand", 0, resolution),
+                         _as_polyobj(b, "right operand", 1, resolution), e)
     real_op, swap, complement = _COMPLEMENT_TABLE[(DIFFERENCE, pa.inverted, pb.inverted)]
     x, y = (pb, pa) if swap else (pa, pb)
     full = _from_manifold(_apply(real_op, x.manifold, y.manifold), pa.leaves + pb.leaves,
@@ -463,6 +470,111 @@ def cut(a: Any, b: Any, resolution: int = DEFAULT_RESOLUTION) -> PolyObj:
     wa = sum(int(sd.source.max()) + 1 if len(sd.source) else 1 for sd in pa.leaves)
     assert full.source is not None
     return polyops.select_records(full, full.source < wa)
+
+
+def _convex_pieces(b: PolyObj, why: BooleanError) -> list[np.ndarray]:
+    """The outward planes (k, 4) of each connected piece of ``b``; every piece must be
+    a closed convex polyhedron (the cut of an open object is done by clipping)."""
+    w = polyops.weld(b)
+    if w.n_records == 0:
+        raise BooleanError("right operand is empty", 1)
+    rec, _, nxt = polyops.corner_layout(w)
+    vlab = polyops.component_labels(len(w.verts), w.index, w.index[nxt])
+    rlab = vlab[w.index[w.offsets[:-1]]]
+    planes = w.planes if w.planes is not None else polyops.compute_planes(w)
+    size = float(np.linalg.norm(w.verts.max(axis=0) - w.verts.min(axis=0))) or 1.0
+    pieces = []
+    for lab in np.unique(rlab):  # one pass per piece (a handful of boxes)
+        sel = rlab == lab
+        piece = polyops.select_records(w, sel)
+        boundary, _ = polyops.edge_stats(piece)
+        pv = w.verts[np.unique(piece.index)]
+        pl = planes[sel]
+        if boundary or np.any(pv @ pl[:, :3].T + pl[:, 3] > 1e-9 * size):
+            raise BooleanError(f"{why}; cutting an open "
+                               "object is supported by closed convex cutters (or several "
+                               "disjoint ones) only", 0)
+        pieces.append(pl)
+    return pieces
+
+
+def _clip(rows: np.ndarray, s: np.ndarray, keep_positive: bool) -> np.ndarray:
+    """Sutherland-Hodgman: the part of one polygon (rows: xyz and any per-corner data)
+    where the signed distance s is >= 0 (or <= 0)."""
+    side = s >= 0 if keep_positive else s <= 0
+    if side.all():
+        return rows
+    if not side.any():
+        return rows[:0]
+    out = []
+    n = len(rows)
+    for i in range(n):  # a polygon's corners: a handful
+        j = (i + 1) % n
+        if side[i]:
+            out.append(rows[i])
+        if side[i] != side[j] and s[i] != s[j]:
+            t = s[i] / (s[i] - s[j])
+            if 0.0 < t < 1.0:
+                out.append(rows[i] + t * (rows[j] - rows[i]))
+    return np.array(out) if out else rows[:0]
+
+
+def _cut_open(a: PolyObj, b: PolyObj, why: BooleanError) -> PolyObj:
+    """``a / b`` for an open ``a``: a's polygons clipped to the outside of each convex
+    piece of ``b``.  Polygons away from every piece's box are kept as they are."""
+    pieces = _convex_pieces(b, why)
+    size = float(np.linalg.norm(np.ptp(np.concatenate([a.verts, b.verts]), axis=0))) or 1.0
+    eps = 1e-9 * size
+    cur = a
+    for pl in pieces:
+        corner_v = cur.verts[cur.index]
+        rec = np.repeat(np.arange(cur.n_records), cur.counts())
+        dist = corner_v @ pl[:, :3].T + pl[:, 3]  # (corners, planes): > 0 outside
+        # a polygon is clear of the piece when all its corners are outside (or on) one plane
+        above = np.ones((cur.n_records, len(pl)), dtype=bool)
+        np.logical_and.at(above, rec, dist >= -eps)
+        hit = np.asarray(~above.any(axis=1), dtype=bool)
+        if not hit.any():
+            continue
+        has_n = cur.normals is not None
+        keep = polyops.select_records(cur, ~hit)
+        new_recs: list[np.ndarray] = []
+        new_planes: list[np.ndarray] = []
+        plane_of = cur.planes if cur.planes is not None else polyops.compute_planes(cur)
+        for r in np.flatnonzero(hit):  # the polygons that reach into the piece
+            c0, c1 = cur.offsets[r], cur.offsets[r + 1]
+            rows = cur.verts[cur.index[c0:c1]]
+            if has_n:
+                assert cur.normals is not None
+                rows = np.hstack([rows, cur.normals[c0:c1]])
+            rem = rows
+            for k in range(len(pl)):  # the piece's planes (six for a box)
+                sk = rem[:, :3] @ pl[k, :3] + pl[k, 3]
+                sk = np.where(np.abs(sk) <= eps, 0.0, sk)
+                if np.all(sk == 0.0):
+                    new_recs.append(rem)  # lies on the piece's boundary: kept
+                    new_planes.append(plane_of[r])
+                    rem = rem[:0]
+                    break
+                part = _clip(rem, sk, True)
+                if len(part) >= 3 and np.any(sk > 0):
+                    new_recs.append(part)
+                    new_planes.append(plane_of[r])
+                rem = _clip(rem, sk, False)
+                if len(rem) < 3:
+                    break
+        parts = [keep]
+        if new_recs:
+            counts = np.array([len(x) for x in new_recs])
+            allrows = np.concatenate(new_recs)
+            piece_obj = PolyObj(POLYGONS, allrows[:, :3], np.concatenate([[0], np.cumsum(counts)]),
+                                np.arange(len(allrows)), planes=np.array(new_planes),
+                                normals=allrows[:, 3:6] if has_n else None)
+            parts.append(piece_obj)
+        cur = polyops.merge(parts, keep_source=True, track=False) if len(parts) > 1 else keep
+    out = cur.copy()
+    out.copy_attrs_from(a)
+    return out
 
 
 def _materialize_timed(out: LazySolid, timing: Timing) -> None:

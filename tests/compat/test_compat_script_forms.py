@@ -135,3 +135,21 @@ printf("%.6f %.6f\\n", list(volume(x), area(y)));
 """)
     # 1.5 - 2 * 0.3 * 0.3 * 0.8; the union's area 8 less the two holes in its top, 0.09 each
     assert out == "1.356000 7.820000\n"
+
+
+def test_cut_of_an_open_object_by_convex_cutters():
+    # a cut result is open; cutting it again clips its faces (lj8000's chains of cuts)
+    out = run("""
+a = box(vector(0, 0, 0), 2, 2, 2);
+c1 = a / box(vector(1, 1, 1), 2, 2, 2);
+c2 = c1 / box(vector(-1, -1, -1), 1.5, 1.5, 1.5);
+c3 = c1 / (box(vector(-1, -1, -1), 1.5, 1.5, 1.5) ^ box(vector(1.5, -1, -1), 1, 1.5, 1.5));
+c4 = a / (box(vector(1, 1, 1), 2, 2, 2) + box(vector(-1, -1, -1), 1.5, 1.5, 1.5));
+printf("%.6f %.6f %.6f\\n", list(area(c2), area(c3), area(c4)));
+""")
+    # c2: three 0.5 x 0.5 squares less; c3: the second box also takes three unit-corner
+    # squares of 0.5 x 0.5 from the faces at y = 0, z = 0 and x = 2 near (2, 0, 0)
+    assert out == "20.250000 19.500000 20.250000\n"
+    with pytest.raises(IritError, match="convex cutters"):
+        run("a = box(vector(0, 0, 0), 2, 2, 2) / box(vector(1, 1, 1), 2, 2, 2);"
+            "b = a / (box(vector(-1, -1, -1), 1.5, 1.5, 1.5) + box(vector(-1, -1, -1), 3, 0.5, 0.5));")
