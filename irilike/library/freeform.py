@@ -141,7 +141,7 @@ def _cbezier(st: Any, pts: IritList) -> Curve:
 @builtin("cbspline", P("order", NUM), P("ctlpts", IritList), P("kv", IritList), group="freeform",
          help="cbspline(order, ctlpts, kv): a B-spline curve. kv is list(KV_OPEN), list(KV_FLOAT), "
               "list(KV_PERIODIC) or an explicit knot list of n + order numbers (n + 2*order - 1 "
-              "makes a periodic curve).")
+              "makes a periodic curve). As in IRIT, the uniform kinds span the domain [0, 1].")
 @_wrap("cbspline")
 def _cbspline(st: Any, order: float, pts: IritList, kv: IritList) -> Curve:
     k = _int(order, "cbspline", 0)

@@ -153,3 +153,29 @@ printf("%.6f %.6f %.6f\\n", list(area(c2), area(c3), area(c4)));
     with pytest.raises(IritError, match="convex cutters"):
         run("a = box(vector(0, 0, 0), 2, 2, 2) / box(vector(1, 1, 1), 2, 2, 2);"
             "b = a / (box(vector(-1, -1, -1), 1.5, 1.5, 1.5) + box(vector(-1, -1, -1), 3, 0.5, 0.5));")
+
+
+def test_uniform_knot_vectors_span_zero_to_one_as_in_irit():
+    out = run("""
+l = list(ctlpt(E1, 0), ctlpt(E1, 1), ctlpt(E1, 2), ctlpt(E1, 3), ctlpt(E1, 4));
+a = cbspline(3, l, list(kv_open));
+b = cbspline(3, l, list(kv_float));
+c = cbspline(3, l, list(kv_periodic));
+ka = nth(ffkntvec(a), 1);
+kb = nth(ffkntvec(b), 1);
+printf("%.4f %.4f %.4f %.4f\\n", list(nth(ka, 4), nth(ka, 5), nth(kb, 1), nth(kb, 8)));
+printf("%g %g %g %g %g %g\\n", list(nth(pdomain(a), 1), nth(pdomain(a), 2), nth(pdomain(b), 1),
+                                   nth(pdomain(b), 2), nth(pdomain(c), 1), nth(pdomain(c), 2)));
+""")
+    assert out == "0.3333 0.6667 -0.6667 1.6667\n0 1 0 1 0 1\n"
+
+
+def test_sfromcrvs_keeps_the_domain_its_curves_share():
+    # a closed polyline curve of 5 points runs over [0, 4]; so does the surface along it
+    out = run("""
+c = ctlpt(E3, 0, 0, 0) + ctlpt(E3, 1, 0, 0) + ctlpt(E3, 1, 1, 0) + ctlpt(E3, 0, 1, 0) + ctlpt(E3, 0, 0, 0);
+s = sfromcrvs(list(c, c * tz(1), c * tz(2), c * tz(3)), 3, kv_open);
+d = pdomain(s);
+printf("%g %g %g %g\\n", list(nth(d, 1), nth(d, 2), nth(d, 3), nth(d, 4)));
+""")
+    assert out == "0 4 0 1\n"

@@ -203,15 +203,15 @@ def periodic_curve() -> Curve:
 def test_periodic_curve_operations_keep_shape() -> None:
     c = periodic_curve()
     t0, t1 = nb.curve_domain(c)
-    assert (t0, t1) == (3.0, 9.0)
+    assert (t0, t1) == (0.0, 1.0)  # as IRIT's periodic knot vectors
     t = np.linspace(t0, t1, 97)
     ref = nb.curve_eval(c, t)
-    for out in (ff.crefine(c, False, [4.5, 7.25]), ff.craise(c, 6), ff.to_bspline(c)):
+    for out in (ff.crefine(c, False, [0.25, 0.7]), ff.craise(c, 6), ff.to_bspline(c)):
         assert not out.periodic
         assert np.abs(nb.curve_eval(out, t) - ref).max() < 1e-12
     assert np.abs(nb.curve_eval(ff.reverse_curve(c), t) - ref[::-1]).max() < 1e-12
-    reg = ff.cregion(c, 3.5, 7.2)
-    tr = np.linspace(3.5, 7.2, 40)
+    reg = ff.cregion(c, 0.1, 0.7)
+    tr = np.linspace(0.1, 0.7, 40)
     assert np.abs(nb.curve_eval(reg, tr) - nb.curve_eval(c, tr)).max() < 1e-12
     d = ff.cderive(c)
     assert np.abs(nb.curve_eval(d, t) - nb.curve_derivs(c, t, 1)[1]).max() < 1e-12
@@ -222,7 +222,7 @@ def test_periodic_surface_isocurve_and_to_bezier() -> None:
     assert s.periodic_v
     iso = ff.isocurve(s, ff.DIR_U, 1.3)
     assert iso.periodic and iso.n == 6
-    t = np.linspace(3, 9, 25)
+    t = np.linspace(0, 1, 25)
     assert np.abs(nb.curve_eval(iso, t) - nb.surface_eval(s, np.full(25, 1.3), t)).max() < 1e-12
     quarter = ff.cregion(ff.circle((0, 0, 0), 1), 0.0, 1.0)
     bz = ff.to_bezier(quarter)

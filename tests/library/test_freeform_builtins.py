@@ -39,23 +39,24 @@ def test_ctlpt_and_constants(interp) -> None:
 def test_cbspline_and_queries(interp) -> None:
     ev(interp, "c = cbspline(3, list(ctlpt(E2, 0, 0), ctlpt(E2, 1, 1), ctlpt(E2, 2, 0), "
                "ctlpt(E2, 3, 1)), list(KV_OPEN)); r = 0;")
-    assert nums(ev(interp, "r = pdomain(c);")) == [0, 2]
+    # as IRIT's: a uniform open knot vector spans [0, 1]
+    assert nums(ev(interp, "r = pdomain(c);")) == [0, 1]
     assert nums(ev(interp, "r = ffmsize(c);")) == [4]
     assert nums(ev(interp, "r = fforder(c);")) == [3]
-    assert nums(ev(interp, "r = nth(ffkntvec(c), 1);")) == [0, 0, 0, 1, 2, 2, 2]
+    assert nums(ev(interp, "r = nth(ffkntvec(c), 1);")) == [0, 0, 0, 0.5, 1, 1, 1]
     assert ev(interp, "r = ffpttype(c) == E2;") == 1.0
     assert ev(interp, "r = ffgtype(c) == BSPLINE_TYPE;") == 1.0
-    pt = ev(interp, "r = ceval(c, 1);")
+    pt = ev(interp, "r = ceval(c, 0.5);")
     assert pt.ptype == "E2" and np.allclose(pt.coords, [1.5, 0.5])
-    t = ev(interp, "r = ctangent(c, 1, 1);")
+    t = ev(interp, "r = ctangent(c, 0.5, 1);")
     assert np.allclose(t.xyz, [math.sqrt(0.5), -math.sqrt(0.5), 0])   # along ctlpt 2 - ctlpt 1
-    n = ev(interp, "r = cnormal(c, 0.5);")
+    n = ev(interp, "r = cnormal(c, 0.25);")
     assert abs(np.linalg.norm(n.xyz) - 1) < 1e-12 and n.xyz[1] < 0
-    halves = ev(interp, "r = cdivide(c, 0.5);")
+    halves = ev(interp, "r = cdivide(c, 0.25);")
     assert len(halves.items) == 2
     assert nums(ev(interp, "r = pdomain(creparam(c, 5, 9));")) == [5, 9]
     assert ev(interp, "r = fforder(craise(c, 5));").items[0] == 5
-    assert ev(interp, "r = ffmsize(crefine(c, false, list(0.5, 1.5)));").items[0] == 6
+    assert ev(interp, "r = ffmsize(crefine(c, false, list(0.25, 0.75)));").items[0] == 6
     e = ev(interp, "r = ceditpt(c, ctlpt(E3, 9, 9, 9), 0);")
     assert e.ptype == "E3" and e.ctlpts[0].tolist() == [9, 9, 9]
 

@@ -96,12 +96,14 @@ def make_knots(spec: Any, n: int, order: int, arg: int | None = None) -> tuple[n
     if order > n:
         raise FreeformError(f"order {order} is larger than the number of control points {n}", arg)
     if isinstance(spec, str):
+        # As IRIT's, every uniform knot vector spans the domain [0, 1]: an open 5-point
+        # order-3 one is 0 0 0 1/3 2/3 1 1 1, a floating one runs on evenly past both ends.
         if spec == nb.KV_OPEN:
-            return nb.knots_open(n, order), False
+            return nb.knots_open(n, order) / (n - order + 1), False
         if spec == nb.KV_FLOAT:
-            return nb.knots_float(n, order), False
+            return (nb.knots_float(n, order) - (order - 1)) / (n - order + 1), False
         if spec == nb.KV_PERIODIC:
-            return nb.knots_periodic(n, order), True
+            return (nb.knots_periodic(n, order) - (order - 1)) / n, True
         raise FreeformError(f"unknown knot vector kind {spec!r}", arg)
     kn = np.asarray(spec, dtype=np.float64).reshape(-1)
     periodic = kn.shape[0] == n + 2 * order - 1 and kn.shape[0] != n + order

@@ -507,8 +507,12 @@ def make_compatible(curves: Sequence[Curve]) -> list[Curve]:
         b = to_bspline(craise(with_ptype(c, pt), k))
         if b.knots is None:
             b.knots = nb.bezier_knots(b.order)
-        b = creparam(b, 0.0, 1.0)
         bs.append(b)
+    # a domain all the curves share is kept (IRIT's sfromcrvs of curves on [0, 4] is
+    # [0, 4] across them); curves of different domains meet on [0, 1]
+    doms = {(float(b.knots[k - 1]), float(b.knots[-k])) for b in bs}  # type: ignore[index]
+    if len(doms) != 1:
+        bs = [creparam(b, 0.0, 1.0) for b in bs]
     # merge the distinct interior knots with their largest multiplicity
     allk: dict[float, int] = {}
     for b in bs:
