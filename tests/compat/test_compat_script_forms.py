@@ -179,3 +179,27 @@ d = pdomain(s);
 printf("%g %g %g %g\\n", list(nth(d, 1), nth(d, 2), nth(d, 3), nth(d, 4)));
 """)
     assert out == "0 4 0 1\n"
+
+
+def test_divide_at_a_domain_end_opens_a_floating_knot_vector():
+    # IRIT divides at an end of the domain: the whole curve or surface, now clamped
+    # there, and a piece that is only the end point (curve) or boundary curve (surface)
+    out = run("""
+c = cbspline(3, list(ctlpt(E1, 0), ctlpt(E1, 1), ctlpt(E1, 2), ctlpt(E1, 4)), list(0, 1, 2, 3, 4, 5, 6));
+d = cdivide(c, 2);
+a = nth(d, 2);
+k = nth(ffkntvec(a), 1);
+printf("%g %g %g %g\\n", list(coord(ceval(a, 2), 1), coord(ceval(nth(d, 1), 0.3), 1),
+                              nth(k, 1), nth(k, 3)));
+s = sbspline(3, 3, list(list(ctlpt(E3, 0, 0, 0), ctlpt(E3, 1, 0, 1), ctlpt(E3, 2, 0, 0)),
+                        list(ctlpt(E3, 0, 1, 1), ctlpt(E3, 1, 1, 2), ctlpt(E3, 2, 1, 1)),
+                        list(ctlpt(E3, 0, 2, 0), ctlpt(E3, 1, 2, 1), ctlpt(E3, 2, 2, 0)),
+                        list(ctlpt(E3, 0, 3, 1), ctlpt(E3, 1, 3, 0), ctlpt(E3, 2, 3, 1))),
+             list(list(kv_open), list(1, 2, 3, 4, 5, 6, 7)));
+e = sdivide(s, row, 4);
+w = nth(e, 2);
+p = coerce(seval(w, 0.5, 4), point_type);
+q = coerce(seval(s, 0.5, 4), point_type);
+printf("%g %g\\n", list(coord(p, 1) - coord(q, 1), coord(p, 2) - coord(q, 2)));
+""")
+    assert out == "0.5 0.5 2 2\n0 0\n"

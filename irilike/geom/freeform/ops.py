@@ -70,7 +70,12 @@ def cdivide(crv: Curve, t: float) -> tuple[Curve, Curve]:
     check_param(crv, t, 1)
     t0, t1 = nb.curve_domain(crv)
     if t <= t0 or t >= t1:
-        raise FreeformError(f"cannot divide at the domain end {t:g}", 1)
+        # IRIT divides at an end too: the whole curve (clamped there) and a piece that is
+        # just the end point (here a curve of that order with every control point on it)
+        whole = cregion(crv, t0, t1)
+        edge = whole.ctlpts[:1] if t <= t0 else whole.ctlpts[-1:]
+        flat = Curve(whole.order, whole.ptype, np.repeat(edge, whole.order, axis=0))
+        return (flat, whole) if t <= t0 else (whole, flat)
     return cregion(crv, t0, t), cregion(crv, t, t1)
 
 
@@ -227,8 +232,17 @@ def sregion(srf: Surface, direction: str, t0: float, t1: float) -> Surface:
 def sdivide(srf: Surface, direction: str, t: float) -> tuple[Surface, Surface]:
     u0, u1, v0, v1 = nb.surface_domain(srf)
     lo, hi = (u0, u1) if direction == DIR_U else (v0, v1)
+    if t == lo or t == hi:
+        # IRIT divides at an end too (bspline.irt opens a floating knot vector so): the
+        # whole surface, clamped there, and a piece that is just its boundary curve
+        whole = sregion(srf, direction, lo, hi)
+        b, _, k, ax = _srf_dir_data(whole, direction)
+        edge = np.take(b.ctlpts, [0] if t == lo else [-1], axis=ax)
+        flat = _srf_set(b, direction, np.concatenate([np.zeros(k), np.ones(k)]), k,
+                        np.repeat(edge, k, axis=ax), whole)
+        return (flat, whole) if t == lo else (whole, flat)
     if not lo < t < hi:
-        raise FreeformError(f"parameter {t:g} must lie strictly inside [{lo:g}, {hi:g}]", 2)
+        raise FreeformError(f"parameter {t:g} must lie inside [{lo:g}, {hi:g}]", 2)
     return sregion(srf, direction, lo, t), sregion(srf, direction, t, hi)
 
 
