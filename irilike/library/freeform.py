@@ -284,15 +284,19 @@ def _sweepsrf(st: Any, cross: Curve, axis: Curve, frame: Any) -> Surface:
     return _keep(cross, ff.sweepsrf(cross, axis, sweep_frame(frame, "sweepsrf", 2)))
 
 
-@builtin("sfromcrvs", P("curves", IritList), P("order", NUM), P("kv", NUM, 1201.0), group="freeform",
+@builtin("sfromcrvs", P("curves", IritList), P("order", NUM), P("kv", (float, IritList), 1201.0),
+         group="freeform",
          help="sfromcrvs(crvs, order, kv): a surface whose control rows are the given curves "
               "(made compatible), of the given order across them with end condition KV_OPEN, "
-              "KV_FLOAT or KV_PERIODIC.")
+              "KV_FLOAT or KV_PERIODIC, or (an irilike extension) the knot vector across them "
+              "as a list of numbers.")
 @_wrap("sfromcrvs")
-def _sfromcrvs(st: Any, lst: IritList, order: float, kv: float) -> Surface:
+def _sfromcrvs(st: Any, lst: IritList, order: float, kv: float | IritList) -> Surface:
     crvs = lst.items
     if not all(isinstance(c, Curve) for c in crvs):
         raise IritError("sfromcrvs: argument 1 must be a list of curves", arg=0)
+    if isinstance(kv, IritList):
+        return ff.sfromcrvs(crvs, _int(order, "sfromcrvs", 1, 2), knot_spec(kv, "sfromcrvs", 2))
     if kv not in _KV_OF:
         raise IritError("sfromcrvs: argument 3 must be KV_OPEN, KV_FLOAT or KV_PERIODIC", arg=2)
     return ff.sfromcrvs(crvs, _int(order, "sfromcrvs", 1, 2), _KV_OF[kv])

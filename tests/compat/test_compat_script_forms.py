@@ -203,3 +203,16 @@ q = coerce(seval(s, 0.5, 4), point_type);
 printf("%g %g\\n", list(coord(p, 1) - coord(q, 1), coord(p, 2) - coord(q, 2)));
 """)
     assert out == "0.5 0.5 2 2\n0 0\n"
+
+
+def test_cylinsrf_is_irits_closed_cylinder():
+    # bottom centre, two rims, top centre; v spaced 1, len / r, 1 (checked against IRIT)
+    out = run("""
+c = cylinsrf(2, 0.5);
+d = pdomain(c);
+p = coerce(seval(c, 1.3, 1.7), point_type);
+b = coerce(seval(c, 0.7, 0), point_type);
+printf("%g %g %g %g | %.6f %.6f %.6f | %g %g %g\\n", list(nth(d, 1), nth(d, 2), nth(d, 3), nth(d, 4),
+       coord(p, 0), coord(p, 1), coord(p, 2), coord(b, 0), coord(b, 1), coord(b, 2)));
+""")
+    assert out == "0 4 0 6 | -0.220634 0.448688 0.350000 | 0 0 0\n"

@@ -28,8 +28,12 @@ def test_freeform_primitives():
     assert np.allclose(np.hypot(np.hypot(t[:, 0], t[:, 1]) - 3, t[:, 2]), 1)
     p = _grid(v["p"])
     assert np.allclose(p[:, 2], 0) and np.allclose(p.min(axis=0)[:2], 0) and np.allclose(p.max(axis=0)[:2], (2, 3))
+    # IRIT's closed cylinder: caps (z = 0 and z = 2, radius up to 1) and the side wall
     c = _grid(v["c"])
-    assert np.allclose(np.hypot(c[:, 0], c[:, 1]), 1) and np.allclose((c[:, 2].min(), c[:, 2].max()), (0, 2))
+    rad, z = np.hypot(c[:, 0], c[:, 1]), c[:, 2]
+    cap = np.isclose(z, 0) | np.isclose(z, 2)
+    assert np.all(rad < 1 + 1e-9) and np.allclose(rad[~cap], 1) and np.allclose((z.min(), z.max()), (0, 2))
+    assert cap.any() and (~cap).any()
     k = _grid(v["k"])
     assert np.allclose(np.hypot(k[:, 0], k[:, 1]), 1 - 0.5 * k[:, 2])
     a = _grid(v["a"])
