@@ -201,8 +201,8 @@ class Compiler:
         # dispatch on the operator (it is the interpreter's hottest code).
         if op == "+":
             def code(f: list) -> Any:
+                b = right(f)  # IRIT evaluates the right operand first
                 a = left(f)
-                b = right(f)
                 if type(a) is float and type(b) is float:
                     r = a + b
                     if r - r == 0.0:  # finite (inf - inf and nan - nan are nan)
@@ -211,8 +211,8 @@ class Compiler:
                 return generic(a, b)
         elif op == "-":
             def code(f: list) -> Any:
+                b = right(f)  # IRIT evaluates the right operand first
                 a = left(f)
-                b = right(f)
                 if type(a) is float and type(b) is float:
                     r = a - b
                     if r - r == 0.0:  # finite (inf - inf and nan - nan are nan)
@@ -221,8 +221,8 @@ class Compiler:
                 return generic(a, b)
         elif op == "*":
             def code(f: list) -> Any:
+                b = right(f)  # IRIT evaluates the right operand first
                 a = left(f)
-                b = right(f)
                 if type(a) is float and type(b) is float:
                     r = a * b
                     if r - r == 0.0:  # finite (inf - inf and nan - nan are nan)
@@ -231,8 +231,8 @@ class Compiler:
                 return generic(a, b)
         elif op == "/":
             def code(f: list) -> Any:
+                b = right(f)  # IRIT evaluates the right operand first
                 a = left(f)
-                b = right(f)
                 if type(a) is float and type(b) is float:
                     if b == 0.0:
                         raise IritError("division by zero", span)
@@ -243,8 +243,8 @@ class Compiler:
                 return generic(a, b)
         elif op == "^":
             def code(f: list) -> Any:
+                b = right(f)  # IRIT evaluates the right operand first
                 a = left(f)
-                b = right(f)
                 if type(a) is float and type(b) is float:
                     try:
                         r = math.pow(a, b)
@@ -256,8 +256,8 @@ class Compiler:
             want = op == "=="
 
             def code(f: list) -> Any:
+                b = right(f)  # IRIT evaluates the right operand first
                 a = left(f)
-                b = right(f)
                 if type(a) is float and type(b) is float:
                     return 1.0 if (a == b) == want else 0.0
                 return 1.0 if _equal(a, b) == want else 0.0
@@ -266,8 +266,8 @@ class Compiler:
                    "<=": lambda a, b: a <= b, ">=": lambda a, b: a >= b}[op]
 
             def code(f: list) -> Any:
+                b = right(f)  # IRIT evaluates the right operand first
                 a = left(f)
-                b = right(f)
                 if (type(a) is float and type(b) is float) or (type(a) is str and type(b) is str):
                     return 1.0 if cmp(a, b) else 0.0
                 raise IritError(f"'{op}' is not defined for {type_name(a)} {op} {type_name(b)}", span)
@@ -304,8 +304,11 @@ class Compiler:
         st = self.st
         first_span = spans[0]
 
+        rcodes = codes[::-1]
+
         def code(f: list) -> Any:
-            vals = [c(f) for c in codes]
+            # IRIT evaluates a + b + c as (a + b) + c, right operands first: c, b, a
+            vals = [c(f) for c in rcodes][::-1]
             acc = vals[0]
             if type(acc) is float:
                 k = 1
