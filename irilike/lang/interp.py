@@ -557,6 +557,9 @@ class Compiler:
             e = num(end(f), "the end of for", end_n.span)
             if s == 0.0:
                 raise IritError("the step of for is zero", step_n.span)
+            # As IRIT, the end is reached within a small tolerance (between 1e-6 and 1e-5
+            # there: for (a = 0, 0.1, 0.3, ...) runs 4 times although 0.1 + 0.1 + 0.1 > 0.3)
+            e = e + min(_FOR_TOL, abs(s) * 1e-3) * (1.0 if s > 0 else -1.0)
             if setv is None or getv is None:  # (both or neither)
                 while (v <= e) if s > 0 else (v >= e):
                     body(f)
@@ -574,6 +577,7 @@ class Compiler:
 
 
 _UNDEF_REF: list[Any] = [None]
+_FOR_TOL = 5e-6  # how far past its end a for loop still runs (IRIT's is in [1e-6, 1e-5))
 
 
 def _equal(a: Any, b: Any) -> bool:
