@@ -50,8 +50,8 @@ def test_file_names_in_load_and_illustrate(session, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     assert _words(session, 'load("pa')[1] == ["part.itd", "parts/"]
     assert _words(session, 'illustrate(list(mybox), "ot')[1] == ["other.ps"]
-    # the first argument of illustrate is objects, not a file
-    assert _words(session, 'illustrate("ot')[1] == []
+    # illustrate("out.ps", ...) draws the display list: a file name first
+    assert _words(session, 'illustrate("ot')[1] == ["other.ps"]
     (tmp_path / "parts" / "a.itd").write_text("")
     assert _words(session, 'save("parts/')[1] == ["parts/a.itd"]
 
@@ -61,3 +61,14 @@ def test_completion_after_a_finished_string_and_statement(session):
     assert "sphere" in _words(session, 'a = "x"; sph')[1]
     # a comment is not code
     assert _words(session, '# attrib(b, "wi')[1] == []
+
+
+def test_attribute_and_file_names_in_the_other_builtins_that_take_them(session, tmp_path, monkeypatch):
+    assert "width" in _words(session, 'x = getattr(mybox, "wi')[1]
+    assert "HeatWave" in _words(session, 'rmattr(mybox, "he')[1]
+    (tmp_path / "steps.irs").write_text("")
+    (tmp_path / "keep.iws").write_text("")
+    monkeypatch.chdir(tmp_path)
+    assert _words(session, 'include("st')[1] == ["steps.irs"]
+    assert _words(session, 'loadws("ke')[1] == ["keep.iws"]
+    assert _words(session, 'x = getattr(mybox, "st')[1] == []     # attributes, not files

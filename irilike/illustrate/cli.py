@@ -10,15 +10,16 @@ import os
 import sys
 from typing import Any, Callable
 
+from ..lang import progress
 from ..lang.errors import IritError
 from ..model.values import IritList
 from .options import UsageError, describe, parse_illustrt, parse_irit2ps, split_flags
 
 USAGE_ILLUSTRT = ("usage: irilike illustrt [-I u[:v]] [-f opt n|tol] [-s] [-M] [-P] [-p] [-O] "
                   "[-l tau] [-a] [-t delta] [-o out] [-Z samez] [-m] [-z] "
-                  "[-H] [-h width] [-S] [-C angle] file.itd ... "
-                  "(-H remove hidden lines, -h draw them thin, -S silhouettes, -C draw polygons by their "
-                  "creases: irilike's own, not IRIT's)")
+                  "[-H] [-h width|dashed|gray] [-S] [-C angle] file.itd ... "
+                  "(-H remove hidden lines, -h draw them thin, dashed or grey, -S silhouettes, -C draw "
+                  "polygons by their creases: irilike's own, not IRIT's)")
 USAGE_IRIT2PS = ("usage: irilike irit2ps [-s size] [-I u[:v]] [-f opt n] [-M] [-W width] "
                  "[-w len width] [-b r g b] [-B x1 y1 x2 y2] [-c] [-i] [-o out] [-d [zmin zmax]] "
                  "[-D [zmin zmax]] [-p h|f|c size] [-u] [-z] [-O eps|pdf|svg|png] [-L page] [-r dpi] "
@@ -75,7 +76,8 @@ def _filter_main(prog: str, argv: list[str], parse: Callable, usage: str,
         return _usage(f"{prog}: no data file given", usage)
     rep = Report()
     try:
-        work(opts, files, rep)
+        with progress.task(prog) as rep.task:
+            work(opts, files, rep)
     except (IritError, OSError) as e:
         return _fail(prog, e)
     if opts.verbose:

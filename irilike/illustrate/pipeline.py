@@ -18,7 +18,9 @@ from typing import Any
 
 import numpy as np
 
+from ..lang import progress
 from ..lang.errors import IritError
+from ..model.values import IritList
 from .halo import HaloStats, halo
 from .options import IllustrtOptions, Irit2psOptions, occluder_resolution
 from .polylines import FLAG_POINT, PolylineSet, concat
@@ -34,13 +36,12 @@ OUTPUT_DECIMALS = 7
 
 @dataclass
 class Report:
-    """Stage times (seconds) and counts, printed by -m."""
+    """Stage times (seconds) and counts, printed by -m; each stage done also moves the run's
+    progress task on (irilike.lang.progress: a line on a terminal once a run passes 2 s)."""
 
     times: list[tuple[str, float]] = field(default_factory=list)
     counts: dict[str, int] = field(default_factory=dict)
-    progress: Any = None        # a terminal stream: a stage bar once a run passes 2 s
-    started: float = field(default_factory=time.perf_counter)
-    _shown: bool = False
+    task: Any = progress.QUIET  # the progress task of the run
     notes: list[str] = field(default_factory=list)   # lines for the user (plotter travel)
 
     STAGES = ("scene", "halo", "hidden", "split", "sort", "style", "write")
@@ -48,19 +49,9 @@ class Report:
     def stage(self, name: str, t0: float) -> float:
         t = time.perf_counter()
         self.times.append((name, t - t0))
-        if self.progress is not None and t - self.started > 2.0:
-            done = [n for n, _ in self.times]
-            k = len(done)
-            bar = "#" * k + "." * max(0, len(self.STAGES) - k)
-            self.progress.write(f"\r[{bar}] {name:6s} done, {t - self.started:6.1f} s ")
-            self.progress.flush()
-            self._shown = True
+        self.task.advance()
+        self.task.rename(f"illustrate ({name} done)")
         return t
-
-    def finish(self) -> None:
-        if self._shown and self.progress is not None:
-            self.progress.write("\n")
-            self.progress.flush()
 
     def text(self) -> str:
         lines = [f"  {name:10s} {sec * 1000:9.1f} ms" for name, sec in self.times]
@@ -86,13 +77,44 @@ def hidden_lines(ps: PolylineSet, value: Any, matrix: np.ndarray, styles: StyleT
     return hidden_stage(ps, value, matrix, styles, resolution, stats)
 
 
+def _faces_of_trivariates(value: Any) -> Any:
+    """The scene with each trivariate replaced by a list of its boundary surfaces
+    (carrying its name and attributes): drawn, and hiding, as those surfaces."""
+    from ..model.geom import Trivar
+    if isinstance(value, Trivar):
+        from ..geom.trivar import boundary_surfaces
+        out = IritList(boundary_surfaces(value))
+        out.attrs, out.name = dict(value.attrs), value.name
+        return out
+    if isinstance(value, IritList) and any(isinstance(v, (Trivar, IritList)) for v in value.items):
+        items = [_faces_of_trivariates(v) for v in value.items]
+        if any(a is not b for a, b in zip(items, value.items)):
+            out = IritList(items)
+            out.attrs, out.name = value.attrs, value.name
+            return out
+    return value
+
+
+def within_budget(ps: PolylineSet, budget: int) -> PolylineSet:
+    """``ps`` with at most about ``budget`` segments: every k-th record, whole, so that a
+    huge scene still reads as its shape (a display device's quick picture)."""
+    n = ps.n_segments()
+    if n <= budget:
+        return ps
+    k = -(-n // max(int(budget), 1))
+    return ps.take(np.arange(0, ps.n_records, k))
+
+
 def illustrt_stage(value: Any, opts: IllustrtOptions, default_view: np.ndarray | None = None,
                    report: Report | None = None, hidden: str | None = None,
-                   rng: np.random.Generator | None = None) -> Drawing:
+                   rng: np.random.Generator | None = None, budget: int | None = None) -> Drawing:
     """Algorithms 1, 3 and 2 (and stage 4 when asked) on a scene: the processed, ordered
-    draw list.  ``hidden`` overrides the -H / -h mode of the options."""
+    draw list.  ``hidden`` overrides the -H / -h mode of the options; ``budget`` keeps
+    about that many of the scene's segments (``within_budget``; counts "scene segments"
+    and "budget segments" in the report)."""
     rep = report if report is not None else Report()
     t = time.perf_counter()
+    value = _faces_of_trivariates(value)
     m = scene_matrix(value, default_view, unit=opts.unit_matrix)
     if hidden is not None:
         opts = replace(opts, hidden=hidden)
@@ -103,6 +125,10 @@ def illustrt_stage(value: Any, opts: IllustrtOptions, default_view: np.ndarray |
         check_drawable(part)
     rep.counts["objects"] = sc.counts.get("objects", 0)
     rep.counts["polylines"] = int(np.sum(main.is_line()))
+    if budget is not None:
+        rep.counts["scene segments"] = main.n_segments()
+        main = within_budget(main, budget)
+        rep.counts["budget segments"] = main.n_segments()
     t = rep.stage("scene", t)
     stats = HaloStats()
     if opts.trim > 0:
@@ -258,12 +284,14 @@ FORMATS = ("svg", "eps", "pdf")
 
 def render_bytes(value: Any, fmt: str, iopts: IllustrtOptions, popts: Irit2psOptions,
                  default_view: np.ndarray | None = None, title: str = "irilike",
-                 rng: np.random.Generator | None = None) -> bytes:
+                 rng: np.random.Generator | None = None, budget: int | None = None,
+                 report: Report | None = None) -> bytes:
     """Both filters in one process into memory: the file ``render`` would write, as bytes
-    ("svg" with irit2ps -L is the plotter SVG)."""
+    ("svg" with irit2ps -L is the plotter SVG); ``budget`` as in ``illustrt_stage``."""
     if fmt not in FORMATS:
         raise ValueError(f"unknown drawing format {fmt!r} (known: {', '.join(FORMATS)})")
-    d = illustrt_stage(value, iopts, default_view, Report(), rng=rng)
+    d = illustrt_stage(value, iopts, default_view, report if report is not None else Report(), rng=rng,
+                       budget=budget)
     check_drawable(d.ps)
     st = style_drawing(d.ps, d.styles, popts)
     if fmt == "svg" and popts.plotter is not None:
@@ -279,6 +307,12 @@ def render_bytes(value: Any, fmt: str, iopts: IllustrtOptions, popts: Irit2psOpt
     return postscript_text(st, title).encode("ascii")
 
 
+def expected_stages(iopts: IllustrtOptions) -> int:
+    """How many stages a run of both filters with these options goes through (hidden
+    lines may also come from an object's own attribute: then one more)."""
+    return 4 + bool(iopts.hidden) + bool(iopts.split) + bool(iopts.sort)
+
+
 def render(value: Any, out: str | None, iopts: IllustrtOptions, popts: Irit2psOptions,
            default_view: np.ndarray | None = None, title: str = "irilike",
            verbose: bool = False, err: Any = None, rng: np.random.Generator | None = None
@@ -286,11 +320,9 @@ def render(value: Any, out: str | None, iopts: IllustrtOptions, popts: Irit2psOp
     """Both filters in one process: the same drawing as the pipe, without the text round trip."""
     rep = Report()
     stream = err if err is not None else sys.stderr
-    if getattr(stream, "isatty", lambda: False)():
-        rep.progress = stream
-    d = illustrt_stage(value, iopts, default_view, rep, rng=rng)
-    irit2ps_stage(d, popts, out, title, rep)
-    rep.finish()
+    with progress.task("illustrate", total=expected_stages(iopts)) as rep.task:
+        d = illustrt_stage(value, iopts, default_view, rep, rng=rng)
+        irit2ps_stage(d, popts, out, title, rep)
     if verbose or iopts.verbose or popts.verbose:
         print(rep.text(), file=stream)
     elif rep.notes:

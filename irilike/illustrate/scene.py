@@ -14,7 +14,7 @@ from typing import Any, cast
 import numpy as np
 
 from ..lang.errors import IritError
-from ..model.geom import POINTS, POLYGONS, POLYLINES, Curve, PolyObj, Surface
+from ..model.geom import POINTS, POLYGONS, POLYLINES, Curve, PolyObj, Surface, TrimSurface
 from ..model.recattrs import column_or_dicts
 from ..model.values import CtlPt, IritList, Matrix, Point, Vector, ptype_dim, ptype_rational, walk
 from .decorations import anchor_points, object_decorations
@@ -236,9 +236,9 @@ def surface_polylines(srf: Surface, opts: Any, attrs: dict,
         ns = max(2, int(opts.samples * res)) if opts.poly_opti == 0 else 32
         _check_samples(float(nu + nv) * ns, f"-I {opts.isolines[0]:g}:{opts.isolines[1]:g} with "
                        f"-f {ns} samples on a surface")
-        pts, off = _tess().surface_isocurves(srf, nu, nv, ns)
-        pts = np.asarray(pts, float).reshape(-1, 3)
-        uv = _tess().isocurve_params(srf, nu, nv, ns)
+        pts, off = _isocurves(srf, nu, nv, ns)
+        # the parameters only matter when cutting at the contour (their cost is the isocurves')
+        uv = _tess().isocurve_params(srf, nu, nv, ns) if facing is not None else np.full((len(pts), 2), np.nan)
         side = np.ones(len(off) - 1, dtype=np.int8)
         if facing is not None:
             pts, off, side, uv = _cut_at_contour(srf, (nu, nv, ns), pts, off, uv, *facing)
@@ -258,6 +258,90 @@ def surface_polylines(srf: Surface, opts: Any, attrs: dict,
     pts, off = _merge_csr(pts_list, off_list)
     return (pts, off, np.concatenate(side_list) if side_list else np.zeros(0, dtype=np.int8),
             np.concatenate(uv_list) if uv_list else np.zeros((0, 2)))
+
+
+def trimmed_polylines(ts: TrimSurface, opts: Any, attrs: dict,
+                      facing: tuple[np.ndarray, int] | None = None
+                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``surface_polylines`` of a trimmed surface: its surface's isocurves cut to the
+    trimmed region where they meet the trimming loops, and the loops themselves (on
+    the surface, cut at contours as the isocurves are); the control mesh stays whole."""
+    from ..geom import trim
+    srf = ts.surface
+    pts, off, side, uv = surface_polylines(srf, opts, attrs, facing)
+    rings = trim.loop_polygons(ts)
+    x, off, src, made = trim.clip_polylines(np.concatenate([pts, uv], axis=1), off, slice(3, 5),
+                                            rings, side == OFF_SURFACE)
+    x[made, :3] = trim.on_surface(srf, x[made, 3:])
+    parts, offs, sides = [x], [off], [side[src]]
+    if opts.draw_surface and rings:
+        buv, boff = trim.boundary_uv(ts, max(2, int(opts.samples)))
+        bp = trim.on_surface(srf, buv)
+        b = np.concatenate([bp, buv], axis=1)
+        if facing is not None:
+            from .facing import split_at_contour, view_facing
+            matrix, sign = facing
+            f = view_facing(bp, _tess().surface_normals(srf, buv[:, 0], buv[:, 1]) * sign, matrix)
+            b, boff, bside = split_at_contour(b, boff, f)
+        else:
+            bside = np.ones(len(boff) - 1, dtype=np.int8)
+        parts.append(b)
+        offs.append(boff)
+        sides.append(bside)
+    allp, o = _merge_csr(parts, offs)
+    return (np.ascontiguousarray(allp[:, :3]), o, np.concatenate(sides).astype(np.int8),
+            np.ascontiguousarray(allp[:, 3:]))
+
+
+class _IsocurveCache:
+    """The isocurves of recently drawn surfaces, by the identity of their arrays.
+
+    A display device draws the same surfaces again at every new view; their isocurves
+    do not depend on the view, and the arrays of a model value are never changed in
+    place, so the same arrays (kept alive by the key's references) give the same curves.
+    Bounded by points held; shared by threads (a lock)."""
+
+    MAX_POINTS = 500_000
+
+    def __init__(self) -> None:
+        import threading
+        from collections import OrderedDict
+        self._items: OrderedDict[tuple, tuple[tuple, np.ndarray, np.ndarray]] = OrderedDict()
+        self._points = 0
+        self._lock = threading.Lock()
+
+    def get(self, srf: Surface, nu: int, nv: int, ns: int) -> tuple[np.ndarray, np.ndarray]:
+        arrays = (srf.ctlpts, srf.knots_u, srf.knots_v)
+        key = (tuple(id(a) for a in arrays), srf.orders, srf.ptype, srf.periodic_u, srf.periodic_v, nu, nv, ns)
+        with self._lock:
+            hit = self._items.get(key)
+            if hit is not None and all(a is b for a, b in zip(hit[0], arrays)):
+                self._items.move_to_end(key)
+                return hit[1], hit[2]
+        pts, off = _tess().surface_isocurves(srf, nu, nv, ns)
+        pts = np.asarray(pts, float).reshape(-1, 3)
+        off = np.asarray(off, np.int64)
+        pts.flags.writeable = False   # shared by every drawing that gets it
+        off.flags.writeable = False
+        if len(pts) <= self.MAX_POINTS // 4:
+            with self._lock:
+                old = self._items.pop(key, None)
+                if old is not None:
+                    self._points -= len(old[1])
+                self._items[key] = (arrays, pts, off)
+                self._points += len(pts)
+                while self._points > self.MAX_POINTS:
+                    _k, (_a, p, _o) = self._items.popitem(last=False)
+                    self._points -= len(p)
+        return pts, off
+
+
+_ISOCURVES = _IsocurveCache()
+
+
+def _isocurves(srf: Surface, nu: int, nv: int, ns: int) -> tuple[np.ndarray, np.ndarray]:
+    """``surface_isocurves`` of a surface, from the cache when it was drawn lately."""
+    return _ISOCURVES.get(srf, nu, nv, ns)
 
 
 def _cut_at_contour(srf: Surface, grid: tuple[int, int, int], pts: np.ndarray, off: np.ndarray,
@@ -308,8 +392,9 @@ def leaf_polylines(leaf: Any, attrs: dict, opts: Any,
     if isinstance(leaf, Curve):
         p, o = curve_polylines(leaf, opts, attrs)
         return p, o, False, None, None
-    if isinstance(leaf, Surface):
-        p, o, side, uv = surface_polylines(leaf, opts, attrs, facing)
+    if isinstance(leaf, (Surface, TrimSurface)):
+        make = surface_polylines if isinstance(leaf, Surface) else trimmed_polylines
+        p, o, side, uv = make(leaf, opts, attrs, facing)  # type: ignore[arg-type]
         return (p, o, False, side, uv) if facing is not None else (p, o, False, None, None)
     if isinstance(leaf, (Point, Vector)):
         return leaf.xyz[None].copy(), np.array([0, 1], np.int64), True, None, None
@@ -376,10 +461,19 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
     styles = StyleTable()
     groups: dict[str, list[PolylineSet]] = {"pre": [], "main": [], "waves": [], "post": []}
     counts = {"objects": 0}
+    run: list[tuple[int, PolyObj, dict]] = []   # plain polylines waiting to go as one set
+    cache: dict[Any, int] = {}   # the style index of plain lines' attributes
     for leaf_no, (leaf, attrs) in enumerate(walk(value)):
         if isinstance(leaf, (Matrix, float, str)) or leaf is None or isinstance(leaf, IritList):
             continue
-        if not isinstance(leaf, (PolyObj, Curve, Surface, Point, Vector, CtlPt)):
+        if _plain_lines(leaf, attrs, opts):
+            run.append((leaf_no, leaf, attrs))
+            continue
+        if run:
+            groups["main"].append(_lines_of_run(run, matrix, styles, cache))
+            counts["objects"] += len(run)
+            run = []
+        if not isinstance(leaf, (PolyObj, Curve, Surface, TrimSurface, Point, Vector, CtlPt)):
             continue
         name = getattr(leaf, "name", None)
         style = style_from_attrs(attrs, name)
@@ -387,11 +481,14 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
         style.leaf = leaf_no
         act = getattr(opts, "illustrt_attrs", True)
         # hidden lines ahead: cut isocurves at their contours (see facing.py)
-        style.faced = isinstance(leaf, Surface) and act and "illustrtnoprocess" not in attrs \
+        style.faced = isinstance(leaf, (Surface, TrimSurface)) and act \
+            and "illustrtnoprocess" not in attrs \
             and (style.hidden or opts.hidden) is not None and "fill" not in attrs
         facing = None
         if style.faced:
-            style.closed_surface, sign = _tess().surface_orientation(leaf)
+            base = leaf.surface if isinstance(leaf, TrimSurface) else leaf
+            style.closed_surface, sign = _tess().surface_orientation(base)
+            style.closed_surface &= base is leaf  # a trimmed surface has holes
             facing = (matrix, sign)
         pts, off, is_pts, side, uv = leaf_polylines(leaf, attrs, opts, facing)
         crease = _crease(style, opts) if style.polygonal else None
@@ -458,12 +555,12 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
         if style.shade_bg is not None:
             groups["pre"].insert(0, _shade_copy(leaf, style, styles, vpts, off, matrix, opts))
         anchors = None
-        if isinstance(leaf, (Curve, Surface)):
+        if isinstance(leaf, (Curve, Surface, TrimSurface)):
             # IRIT's waves rise from the drawn lines' points, and from the control points
             # of the IllustrtShadeBG copy, which keeps the attribute
             anchors = pts
             if style.shade_bg is not None:
-                anchors = np.concatenate([anchor_points(leaf), pts])
+                anchors = np.concatenate([anchor_points(getattr(leaf, "surface", leaf)), pts])
         for wp, wo, w in object_decorations(leaf, attrs, name, rng, anchors):
             if len(wp) == 0:
                 continue
@@ -477,9 +574,117 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
                           attrs=wattrs)
             wi = styles.add(ws)
             groups["waves"].append(PolylineSet.from_csr(to_view(matrix, wp), wo, wi, 0))
+    if run:
+        groups["main"].append(_lines_of_run(run, matrix, styles, cache))
+        counts["objects"] += len(run)
     sc = Scene(concat(groups["pre"]), concat(groups["main"]), concat(groups["waves"]), concat(groups["post"]),
                styles=styles, matrix=matrix, counts=counts)
     return sc
+
+
+#: attributes that give a polyline object more than its lines (see build_scene)
+_NOT_PLAIN = ("illustrtnoprocess", "illustrtshadebg", "speedwave", "speed", "heatwave")
+#: record attributes read back from a data file: (key, flag bits or None for a column)
+_REC_FLAGS = (("widenend", None), ("hidden", FLAG_HIDDEN), ("silhouette", FLAG_SILHOUETTE))
+_REC_COLUMNS = ("trimstart", "trimend", "dashphase")
+
+
+def _plain_lines(leaf: Any, attrs: dict, opts: Any) -> bool:
+    """A polyline object that is only its lines (illustrt's own output read back, for
+    one): drawn with others like it as one set (``_lines_of_run``)."""
+    return (isinstance(leaf, PolyObj) and leaf.kind == POLYLINES and not opts.vertex_points
+            and not any(k in attrs for k in _NOT_PLAIN))
+
+
+def _lines_of_run(run: list[tuple[int, PolyObj, dict]], matrix: np.ndarray, styles: StyleTable,
+                  cache: dict[Any, int]) -> PolylineSet:
+    """Consecutive plain polyline objects as one PolylineSet, each record with its
+    object's style (made once for all objects of equal attributes), the record
+    attributes of data files (``_widen_flags``, ``_trim_distances``, ``_dash_phases``)
+    gathered in one pass over all of them: a file of many small objects (IRIT's
+    illustrt writes one per polyline) costs little more than one object."""
+    oi = np.empty(len(run), dtype=np.int32)
+    pts_l, cnt_l = [], []
+    for j, (leaf_no, leaf, attrs) in enumerate(run):
+        name = leaf.name
+        try:
+            key: Any = (name, tuple((k, v[1]) for k, v in attrs.items()))
+            hash(key)
+        except TypeError:
+            key = None
+        got = cache.get(key) if key is not None else None
+        if got is None:
+            style = style_from_attrs(attrs, name)
+            # one style for all objects of equal attributes: lines hide nothing, so
+            # which of those leaves the style names does not matter
+            style.leaf = leaf_no
+            got = styles.add(style)
+            if key is not None:
+                cache[key] = got
+        oi[j] = got
+        pts_l.append(leaf.verts[leaf.index] if len(leaf.index) else np.zeros((0, 3)))
+        cnt_l.append(leaf.offsets)
+    # record counts of all objects at once: their offsets end to end, differences taken
+    # inside each
+    nrec = np.array([len(o) - 1 for o in cnt_l], dtype=np.int64)
+    allo = np.concatenate(cnt_l) if cnt_l else np.zeros(1, np.int64)
+    d = np.diff(allo)
+    starts = np.concatenate([[0], np.cumsum(nrec + 1)])[:-1]
+    keep = np.ones(len(d), dtype=bool)
+    keep[(starts + nrec)[:-1]] = False   # the steps from one object's offsets to the next's
+    counts = d[keep]
+    first_rec = np.concatenate([[0], np.cumsum(nrec)]).astype(np.int64)
+    n = int(first_rec[-1])
+    obj = np.repeat(oi, np.diff(first_rec))
+    off = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+    pts = np.concatenate(pts_l) if pts_l else np.zeros((0, 3))
+    # record attributes: every table's items once, as (record, key, value) columns
+    rr: list[int] = []
+    kk: list[str] = []
+    vv: list[float] = []
+    wanted = {k for k, _ in _REC_FLAGS} | set(_REC_COLUMNS)
+    for j, (_, leaf, _) in enumerate(run):
+        table = leaf.rec_attrs
+        if not table:
+            continue
+        base_r = int(first_rec[j])
+        for key in wanted:
+            r, v = column_or_dicts(table, key)
+            if len(r):
+                rr.extend((r + base_r).tolist())
+                kk.extend([key] * len(r))
+                vv.extend(v.tolist())
+    flags = np.zeros(n, dtype=FLAG_DTYPE)
+    ends = phase = None
+    if rr:
+        r_a = np.asarray(rr, dtype=np.int64)
+        v_a = np.asarray(vv, dtype=np.float64)
+        k_a = np.asarray(kk)
+        ok = (r_a >= 0) & (r_a < n) & np.isfinite(v_a)
+        for key, bit in _REC_FLAGS:
+            sel = ok & (k_a == key)
+            r, bits = r_a[sel], np.trunc(np.clip(v_a[sel], -2.0 ** 62, 2.0 ** 62)).astype(np.int64)
+            if bit is None:
+                f = np.where(bits & 1, FLAG_TRIM_START, 0) | np.where(bits & 2, FLAG_TRIM_END, 0)
+            else:
+                f = np.where(bits != 0, bit, 0)
+            np.bitwise_or.at(flags, r, f.astype(FLAG_DTYPE))
+        for col, key in enumerate(("trimstart", "trimend")):
+            sel = ok & (k_a == key) & (v_a > 0)
+            if sel.any():
+                if ends is None:
+                    ends = np.zeros((n, 2))
+                ends[r_a[sel], col] = v_a[sel]
+        sel = ok & (k_a == "dashphase") & (v_a > 0)
+        if sel.any():
+            phase = np.zeros(n)
+            phase[r_a[sel]] = v_a[sel]
+    ps = PolylineSet.from_csr(to_view(matrix, pts), off, obj, flags)
+    if ends is not None:
+        ps = ps.with_ends(ends)
+    if phase is not None:
+        ps = ps.with_phase(phase)
+    return ps.select(ps.counts() >= 2)
 
 
 def _crease(style: ObjStyle, opts: Any) -> float | None:
@@ -499,7 +704,7 @@ def _smooth_outline(leaf: Any, matrix: np.ndarray) -> tuple[np.ndarray, np.ndarr
 def _wants_silhouette(leaf: Any, style: ObjStyle, opts: Any) -> bool:
     """Silhouettes asked for this leaf (its ``silhouette`` attribute, else -S), and it has one."""
     on = style.silhouette if style.silhouette is not None else getattr(opts, "silhouettes", False)
-    return bool(on) and (isinstance(leaf, Surface) or
+    return bool(on) and (isinstance(leaf, (Surface, TrimSurface)) or
                          (isinstance(leaf, PolyObj) and leaf.kind == POLYGONS))
 
 
@@ -511,6 +716,14 @@ def _silhouette(leaf: Any, matrix: np.ndarray, with_uv: bool = False
     from .silhouette import eye_point, leaf_silhouette, view_direction
     eye = eye_point(matrix)
     vd = view_direction(matrix) if eye is None else None
+    if isinstance(leaf, TrimSurface):  # the surface's, cut to the trimmed region
+        from ..geom import trim
+        from .silhouette import surface_silhouette
+        pts, off = surface_silhouette(leaf.surface, vd, eye, with_uv=True)
+        x, off, _, made = trim.clip_polylines(pts, off, slice(3, 5), trim.loop_polygons(leaf))
+        x[made, :3] = trim.on_surface(leaf.surface, x[made, 3:])
+        return (np.ascontiguousarray(x[:, :3]), off,
+                np.ascontiguousarray(x[:, 3:]) if with_uv else None)
     if with_uv and isinstance(leaf, Surface):
         from .silhouette import surface_silhouette
         pts, off = surface_silhouette(leaf, vd, eye, with_uv=True)
@@ -534,6 +747,10 @@ def _shade_copy(leaf: Any, style: ObjStyle, styles: StyleTable, vpts: np.ndarray
     bg = ObjStyle(name=style.name, width=style.width, gray=g, rgb=rgb, depth_cue=False,
                   attrs={k: v for k, v in style.attrs.items() if k != "illustrtshadebg"})
     bi = styles.add(bg)
+    if isinstance(leaf, TrimSurface):
+        from ..geom.trim import trimmed_facets
+        tris = trimmed_facets(leaf, 24)[0]
+        leaf = PolyObj.from_triangles(tris.reshape(-1, 3), np.arange(3 * len(tris)).reshape(-1, 3))
     if isinstance(leaf, Surface):
         # a freeform's shaded copy: its tessellation, filled
         leaf = _tess().surface_triangles(leaf, 24)

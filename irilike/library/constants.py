@@ -16,6 +16,7 @@ TYPE_CONSTANTS = {
     "UNDEF_TYPE": 0.0, "POLY_TYPE": 1.0, "NUMERIC_TYPE": 2.0, "POINT_TYPE": 3.0,
     "VECTOR_TYPE": 4.0, "PLANE_TYPE": 5.0, "CTLPT_TYPE": 6.0, "MATRIX_TYPE": 7.0,
     "CURVE_TYPE": 8.0, "SURFACE_TYPE": 9.0, "STRING_TYPE": 10.0, "LIST_TYPE": 11.0,
+    "TRIMSRF_TYPE": 12.0, "TRIVAR_TYPE": 13.0,
 }
 COLOR_CONSTANTS = {"BLACK": 0.0, "BLUE": 1.0, "GREEN": 2.0, "CYAN": 3.0, "RED": 4.0,
                    "MAGENTA": 5.0, "YELLOW": 6.0, "WHITE": 7.0}
@@ -40,6 +41,32 @@ DEFAULT_PRSP = ((1.0, 0, 0, 0), (0, 1.0, 0, 0), (0, 0, 1.0, -0.35), (0, 0, 0, 1.
 
 def freeform_constants() -> dict[str, float]:
     return {**PTYPE_CONSTANTS, **KV_CONSTANTS, **DIR_CONSTANTS, **PARAM_CONSTANTS}
+
+
+def constant_help(name: str) -> str | None:
+    """What a predefined constant stands for (None for other names)."""
+    key = name.upper()
+    if key == "PI":
+        return "the number pi"
+    if key in ("ON", "OFF", "TRUE", "FALSE"):
+        return "a truth value (1 or 0), for flags such as iritstate(\"InterCrv\", on)"
+    if key in TYPE_CONSTANTS:
+        return "an object type number, as thisobj(\"name\") gives it"
+    if key in COLOR_CONSTANTS:
+        return "a colour number, for color(obj, c)"
+    if key in GEOM_CONSTANTS:
+        return "a freeform type, for coerce(obj, type)"
+    ff = freeform_constants()
+    if key not in ff:
+        return None
+    if len(key) == 2 and key[0] in "EP" and key[1].isdigit():
+        kind = "Euclidean" if key[0] == "E" else "rational, the weight first"
+        return f"a control-point type of {key[1]} coordinates ({kind}), for ctlpt({key}, ...)"
+    if key.startswith("KV_"):
+        return "a knot-vector kind, for cbspline and sbspline"
+    if key.startswith("PARAM_"):
+        return "a parametrization, for cinterp"
+    return "a direction of a surface (ROW: along v, COL: along u), for cmesh, sdivide, ..."
 
 
 def axes_object() -> Any:

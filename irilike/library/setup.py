@@ -10,13 +10,14 @@ from typing import Any
 
 from ..lang import ast
 from ..lang.interp import Interpreter
+from ..lang.journal import PENDING
 from ..lang.state import State
 from ..model.values import UNDEF
 from . import constants
 
 _LOADED = False
 # Built-in modules; every module of this package except these helpers registers built-ins.
-_NOT_BUILTINS = {"setup", "constants", "compat_names", "_index"}
+_NOT_BUILTINS = {"setup", "constants", "compat_names", "suggest", "_index"}
 _STUBBED = False
 
 
@@ -113,10 +114,15 @@ def new_interpreter(state: State | None = None, *, load_init: bool = True) -> In
     from . import compat_names
     st.hooks["is_irit_function"] = compat_names.is_irit_function
     st.hooks["is_irit_constant"] = compat_names.is_irit_constant
+    from .suggest import suggest
+    st.hooks["suggest"] = suggest
     if load_init:
         path = os.path.join(stdlib_dir(), "init.irs")
         if os.path.isfile(path):
             _run_init(interp, path)
+    # what start-up defined: a saved workspace holds only what differs from it (the
+    # predefined matrices not made yet know that themselves: see LazyCell.at_start)
+    st.baseline = {k: v for k, c in st.cells.items() if (v := c.peek()) is not None and v is not PENDING}
     return interp
 
 
@@ -125,9 +131,29 @@ def _cache_dir() -> str:
     return os.path.join(base, "irilike")
 
 
+_PARSER_FILES = ("ast.py", "lexer.py", "parser.py")
+
+
+def code_fingerprint(lang_dir: str | None = None) -> str:
+    """A digest of the parser's own code (lang/ast.py, lexer.py, parser.py): a parse cached
+    by another build, whose nodes may have other fields, is not read (the version number
+    alone changes too seldom: a checkout or an upgrade in place keeps it)."""
+    import hashlib
+    lang_dir = lang_dir or os.path.dirname(ast.__file__)
+    h = hashlib.sha256()
+    for name in _PARSER_FILES:
+        try:
+            with open(os.path.join(lang_dir, name), "rb") as fh:
+                h.update(fh.read())
+        except OSError:
+            h.update(b"\0missing\0" + name.encode())
+        h.update(b"\0")
+    return h.hexdigest()
+
+
 def _parsed(path: str, text: str) -> list[ast.Node]:
     """The statements of a start-up file, from a cache of its parse checked against the
-    file's content (and this version of irilike), else parsed (and cached, if the
+    file's content (and this version of irilike and its parser's code), else parsed (and cached, if the
     cache directory is the user's own and writable)."""
     import hashlib
     import pickle
@@ -135,7 +161,7 @@ def _parsed(path: str, text: str) -> list[ast.Node]:
     from .. import __version__
     from ..lang.errors import Source
     from ..lang.parser import parse
-    key = hashlib.sha256(f"{__version__}\0{path}\0{text}".encode()).hexdigest()[:32]
+    key = hashlib.sha256(f"{__version__}\0{code_fingerprint()}\0{path}\0{text}".encode()).hexdigest()[:32]
     cache = os.path.join(_cache_dir(), f"init-{key}.pickle")
     try:
         stt = os.stat(cache)
@@ -182,5 +208,5 @@ def echo(interp: Interpreter, node: ast.Node, value: Any) -> None:
     if interp.irit_echo:
         out.write(irit_echo(node, value))
     else:
-        out.write(format_value(value) + "\n")
+        interp.state.write_long(format_value(value) + "\n")  # a big list: the shell may page it
     out.flush() if hasattr(out, "flush") else None

@@ -56,3 +56,41 @@ def test_the_start_up_parse_cache_follows_the_file(tmp_path, monkeypatch):
         fh.write(b"not a pickle")
     os.chmod(cached[0], 0o666)
     assert len(setup._parsed("/x/init.irs", "a = 1;\nb = 2;\n")) == 2
+
+
+def test_a_parse_cached_by_another_build_of_the_parser_is_not_read(tmp_path, monkeypatch):
+    # a build whose nodes have other fields (FuncDef.source came after the cache) wrote
+    # the cache at the same path and version: its digest of the parser differs
+    import os
+    import shutil
+
+    from irilike.lang import ast
+    from irilike.library import setup
+    here = os.path.dirname(ast.__file__)
+    other = tmp_path / "lang"
+    other.mkdir()
+    for name in ("ast.py", "lexer.py", "parser.py"):
+        shutil.copy(os.path.join(here, name), other / name)
+    assert setup.code_fingerprint(str(other)) == setup.code_fingerprint()
+    with open(other / "ast.py", "a") as fh:
+        fh.write("# another field somewhere\n")
+    assert setup.code_fingerprint(str(other)) != setup.code_fingerprint()
+    # and the cache file's name follows the digest
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    setup._parsed("/x/init.irs", "a = 1;\n")
+    monkeypatch.setattr(setup, "_PARSER_FILES", ("ast.py", "lexer.py"))
+    setup._parsed("/x/init.irs", "a = 1;\n")
+    assert len(list((tmp_path / "cache" / "irilike").glob("init-*.pickle"))) == 2
+
+
+def test_the_shell_s_journal_makes_no_geometry_either():
+    # undo and the log on, as in the shell: noting the variables before each statement
+    # leaves the predefined matrices unmade (no numpy for numbers alone)
+    code = ("import sys, io\nfrom irilike.session import Session\n"
+            "s = Session(out=io.StringIO(), err=io.StringIO())\ns.enable_undo()\n"
+            "for t in ('a = 1;', 'a = a + 1;', 'f = function(x): return = x * a;', 'b = f(3);'):\n"
+            "    assert s.run(t).ok\n"
+            "print('numpy' in sys.modules, s.get('b'))\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == "False 6.0"
