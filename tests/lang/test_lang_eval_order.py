@@ -30,3 +30,9 @@ def test_a_chain_of_sums_still_adds_left_to_right():
 def test_logical_operators_still_short_circuit_left_first():
     out = run(PRINTS + "if (f(0) && f(3), a = 1);\nif (f(4) || f(5), a = 1);", init=False)
     assert out == "0|4|"
+
+
+def test_a_variable_on_the_left_is_read_after_the_right_operand():
+    out = run('s = 1;\ng = function(): s = 10: return = 2;\na = s + g(); printf("%g\\n", list(a));',
+              init=False)
+    assert out == "12\n"
