@@ -209,8 +209,8 @@ class Compiler:
         # dispatch on the operator (it is the interpreter's hottest code).
         if op == "+":
             def code(f: list) -> Any:
+                b = right(f)  # IRIT evaluates the right operand first
                 a = left(f)
-                b = right(f)
                 if type(a) is float and type(b) is float:
                     r = a + b
                     if r - r == 0.0:  # finite (inf - inf and nan - nan are nan)
@@ -219,8 +219,8 @@ class Compiler:
                 return generic(a, b)
         elif op == "-":
             def code(f: list) -> Any:
+                b = right(f)  # IRIT evaluates the right operand first
                 a = left(f)
-                b = right(f)
                 if type(a) is float and type(b) is float:
                     r = a - b
                     if r - r == 0.0:  # finite (inf - inf and nan - nan are nan)
@@ -229,8 +229,8 @@ class Compiler:
                 return generic(a, b)
         elif op == "*":
             def code(f: list) -> Any:
+                b = right(f)  # IRIT evaluates the right operand first
                 a = left(f)
-                b = right(f)
                 if type(a) is float and type(b) is float:
                     r = a * b
                     if r - r == 0.0:  # finite (inf - inf and nan - nan are nan)
@@ -239,8 +239,8 @@ class Compiler:
                 return generic(a, b)
         elif op == "/":
             def code(f: list) -> Any:
+                b = right(f)  # IRIT evaluates the right operand first
                 a = left(f)
-                b = right(f)
                 if type(a) is float and type(b) is float:
                     if b == 0.0:
                         raise IritError("division by zero", span)
@@ -251,8 +251,8 @@ class Compiler:
                 return generic(a, b)
         elif op == "^":
             def code(f: list) -> Any:
+                b = right(f)  # IRIT evaluates the right operand first
                 a = left(f)
-                b = right(f)
                 if type(a) is float and type(b) is float:
                     try:
                         r = math.pow(a, b)
@@ -264,8 +264,8 @@ class Compiler:
             want = op == "=="
 
             def code(f: list) -> Any:
+                b = right(f)  # IRIT evaluates the right operand first
                 a = left(f)
-                b = right(f)
                 if type(a) is float and type(b) is float:
                     return 1.0 if (a == b) == want else 0.0
                 return 1.0 if _equal(a, b) == want else 0.0
@@ -274,8 +274,8 @@ class Compiler:
                    "<=": lambda a, b: a <= b, ">=": lambda a, b: a >= b}[op]
 
             def code(f: list) -> Any:
+                b = right(f)  # IRIT evaluates the right operand first
                 a = left(f)
-                b = right(f)
                 if (type(a) is float and type(b) is float) or (type(a) is str and type(b) is str):
                     return 1.0 if cmp(a, b) else 0.0
                 raise IritError(f"'{op}' is not defined for {type_name(a)} {op} {type_name(b)}", span)
@@ -339,10 +339,10 @@ class Compiler:
         cell = self.st.cell(node.left.name)
 
         def var_left(f: list) -> Any:
+            b = right(f)  # first, as IRIT (it may set the variable on the left)
             a = cell.value
             if a is None:
                 a = left(f)  # (its message: used before it is set, or a function)
-            b = right(f)
             if type(a) is float and type(b) is float:
                 r = arith(a, b)
                 if r - r == 0.0:  # finite
@@ -367,8 +367,11 @@ class Compiler:
         st = self.st
         first_span = spans[0]
 
+        rcodes = codes[::-1]
+
         def code(f: list) -> Any:
-            vals = [c(f) for c in codes]
+            # IRIT evaluates a + b + c as (a + b) + c, right operands first: c, b, a
+            vals = [c(f) for c in rcodes][::-1]
             acc = vals[0]
             if type(acc) is float:
                 k = 1
@@ -621,6 +624,9 @@ class Compiler:
             e = num(end(f), "the end of for", end_n.span)
             if s == 0.0:
                 raise IritError("the step of for is zero", step_n.span)
+            # As IRIT, the end is reached within a small tolerance (between 1e-6 and 1e-5
+            # there: for (a = 0, 0.1, 0.3, ...) runs 4 times although 0.1 + 0.1 + 0.1 > 0.3)
+            e = e + min(_FOR_TOL, abs(s) * 1e-3) * (1.0 if s > 0 else -1.0)
             if setv is None or getv is None:  # (both or neither)
                 while (v <= e) if s > 0 else (v >= e):
                     body(f)
@@ -647,6 +653,7 @@ class Compiler:
 
 
 _UNDEF_REF: list[Any] = [None]
+_FOR_TOL = 5e-6  # how far past its end a for loop still runs (IRIT's is in [1e-6, 1e-5))
 # the operators _shaped_binary specializes
 # (operator's functions are C calls: cheaper than a closure of our own)
 _ARITH: dict[str, Callable[[float, float], float]] = {"+": operator.add, "-": operator.sub, "*": operator.mul}

@@ -142,7 +142,7 @@ def _cbezier(st: Any, pts: IritList) -> Curve:
 @builtin("cbspline", P("order", NUM), P("ctlpts", IritList), P("kv", IritList), group="freeform",
          help="cbspline(order, ctlpts, kv): a B-spline curve. kv is list(KV_OPEN), list(KV_FLOAT), "
               "list(KV_PERIODIC) or an explicit knot list of n + order numbers (n + 2*order - 1 "
-              "makes a periodic curve).")
+              "makes a periodic curve). As in IRIT, the uniform kinds span the domain [0, 1].")
 @_wrap("cbspline")
 def _cbspline(st: Any, order: float, pts: IritList, kv: IritList) -> Curve:
     k = _int(order, "cbspline", 0)
@@ -212,11 +212,23 @@ def _arc360(st: Any, c: Point, r: float, a0: float, a1: float) -> Curve:
     return ff.arc360(c.xyz, r, a0, a1)
 
 
-@builtin("ruledsrf", P("crv1", Curve), P("crv2", Curve), group="freeform",
+@builtin("ruledsrf", P("crv1", (Curve, PolyObj)), P("crv2", (Curve, PolyObj)), group="freeform",
          help="ruledsrf(c1, c2): the ruled surface joining two curves with straight lines; the "
-              "curves are made compatible (point type, order, knots) first.")
+              "curves are made compatible (point type, order, knots) first. Of two polygons or "
+              "polylines of as many vertices, as in IRIT: the quadrilaterals joining vertex i "
+              "to vertex i, one per edge (a polygon's closing edge too).")
 @_wrap("ruledsrf")
-def _ruledsrf(st: Any, a: Curve, b: Curve) -> Surface:
+def _ruledsrf(st: Any, a: Curve | PolyObj, b: Curve | PolyObj) -> Surface | PolyObj:
+    if isinstance(a, PolyObj) and isinstance(b, PolyObj):
+        from ..geom.polyops import GeometryError
+        from ..geom.primitives import ruled_polys
+        try:
+            return ruled_polys(a, b)
+        except GeometryError as e:
+            raise IritError(str(e)) from None
+    if isinstance(a, PolyObj) or isinstance(b, PolyObj):
+        raise IritError("ruledsrf: give two curves or two polygonal objects, not one of each",
+                        arg=0 if isinstance(a, PolyObj) else 1)
     return ff.ruledsrf(a, b)
 
 
@@ -273,15 +285,19 @@ def _sweepsrf(st: Any, cross: Curve, axis: Curve, frame: Any) -> Surface:
     return _keep(cross, ff.sweepsrf(cross, axis, sweep_frame(frame, "sweepsrf", 2)))
 
 
-@builtin("sfromcrvs", P("curves", IritList), P("order", NUM), P("kv", NUM, 1201.0), group="freeform",
+@builtin("sfromcrvs", P("curves", IritList), P("order", NUM), P("kv", (float, IritList), 1201.0),
+         group="freeform",
          help="sfromcrvs(crvs, order, kv): a surface whose control rows are the given curves "
               "(made compatible), of the given order across them with end condition KV_OPEN, "
-              "KV_FLOAT or KV_PERIODIC.")
+              "KV_FLOAT or KV_PERIODIC, or (an irilike extension) the knot vector across them "
+              "as a list of numbers.")
 @_wrap("sfromcrvs")
-def _sfromcrvs(st: Any, lst: IritList, order: float, kv: float) -> Surface:
+def _sfromcrvs(st: Any, lst: IritList, order: float, kv: float | IritList) -> Surface:
     crvs = lst.items
     if not all(isinstance(c, Curve) for c in crvs):
         raise IritError("sfromcrvs: argument 1 must be a list of curves", arg=0)
+    if isinstance(kv, IritList):
+        return ff.sfromcrvs(crvs, _int(order, "sfromcrvs", 1, 2), knot_spec(kv, "sfromcrvs", 2))
     if kv not in _KV_OF:
         raise IritError("sfromcrvs: argument 3 must be KV_OPEN, KV_FLOAT or KV_PERIODIC", arg=2)
     return ff.sfromcrvs(crvs, _int(order, "sfromcrvs", 1, 2), _KV_OF[kv])

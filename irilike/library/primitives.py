@@ -133,9 +133,12 @@ def _point_list(lst: IritList, what: str) -> np.ndarray:
 
 
 @builtin("poly", P("points", IritList), P("is_polyline", NUM, 0.0), group="primitives",
-         help="poly(list of points, is_polyline): one polygon through the points in the given "
-              "order (its front side is the one they turn counter-clockwise around), or a "
-              "polyline when is_polyline is true.")
+         help="poly(list of points, is_polyline): one polygon through the points, or a "
+              "polyline when is_polyline is true. As in IRIT, a polygon's inside (the solid it "
+              "bounds, for Booleans and volume) is the side its points turn counter-clockwise "
+              "around: poly(list(point(0,0,0), point(1,0,0), point(0,1,0)), off) has the "
+              "IRIT plane normal +z and its solid lies above it. coord(p, i) gives the points "
+              "back in the order given.")
 def _poly(st, lst, is_polyline) -> PolyObj:
     return _geom(prim.poly, _point_list(lst, "poly"), bool(is_polyline), arg=0)
 
@@ -191,8 +194,8 @@ def _mergepoly(st, lst) -> PolyObj:
             raise IritError(f"mergepoly: item {i + 1} of the list is {type_name(item)}, "
                             "not a polygonal object", arg=0)
         objs.append(item)
-    if not objs:
-        raise IritError("mergepoly: the list is empty", arg=0)
+    if not objs:  # IRIT returns an empty polygonal object
+        return PolyObj(POLYGONS, np.zeros((0, 3)), [0], np.zeros(0, dtype=np.int64))
     return _geom(polyops.merge, objs, arg=0)
 
 
@@ -285,8 +288,14 @@ def _inter_crv(st: Any) -> bool:
     return type(v) is float and v != 0.0
 
 
+def _all_polylines(objs: list) -> bool:
+    return all(isinstance(o, PolyObj) and o.kind == POLYLINES for o in objs)
+
+
 def _bool_op(op: str) -> Callable[[Any, Any, Any], PolyObj]:
     def fn(a: Any, b: Any, st: Any = None) -> PolyObj:
+        if op == boo.UNION and _all_polylines([a, b]):
+            return _geom(boo.merge, a, b)  # IRIT: the union of polylines holds them all
         if _inter_crv(st):
             return _geom(boo.intersection_curves, a, b, op, _resolution(st))
         return _geom(boo.boolean, a, b, op, _resolution(st))
@@ -294,6 +303,8 @@ def _bool_op(op: str) -> Callable[[Any, Any, Any], PolyObj]:
 
 
 def _union_chain(objs: list, st: Any) -> PolyObj:
+    if _all_polylines(objs):
+        return _geom(polyops.merge, objs)
     if _inter_crv(st):
         # IRIT folds a chain pairwise; the curves are those of the first operand
         # against the union of the others.
@@ -311,6 +322,11 @@ def _merge_op(a: PolyObj, b: PolyObj) -> PolyObj:
     return _geom(boo.merge, a, b)
 
 
+def _cut_op(a: Any, b: Any, st: Any = None) -> PolyObj:
+    return _geom(boo.cut, a, b, _resolution(st))
+
+
+ops.binary("/", PolyObj, PolyObj, _cut_op, state=True)
 ops.binary("+", PolyObj, PolyObj, _bool_op(boo.UNION), state=True)
 ops.binary("*", PolyObj, PolyObj, _bool_op(boo.INTERSECTION), state=True)
 ops.binary("-", PolyObj, PolyObj, _bool_op(boo.DIFFERENCE), state=True)
@@ -321,3 +337,4 @@ for _l, _r in ((PolyObj, Surface), (Surface, PolyObj), (Surface, Surface)):
     ops.binary("+", _l, _r, _bool_op(boo.UNION), state=True)
     ops.binary("*", _l, _r, _bool_op(boo.INTERSECTION), state=True)
     ops.binary("-", _l, _r, _bool_op(boo.DIFFERENCE), state=True)
+    ops.binary("/", _l, _r, _cut_op, state=True)
