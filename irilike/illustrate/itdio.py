@@ -46,7 +46,8 @@ def drawing_to_objects(d: Drawing) -> list[Any]:
     brk[1:] = (sig[ps.obj[1:]] != sig[ps.obj[:-1]]) | (kind[1:] != kind[:-1])
     starts = np.flatnonzero(brk)
     ends = np.append(starts[1:], m)
-    for r0, r1 in zip(starts.tolist(), ends.tolist()):  # one step per output object
+    rec_attrs_of = _all_record_attrs(d, kind, starts)
+    for j, (r0, r1) in enumerate(zip(starts.tolist(), ends.tolist())):  # one step per output object
         style = d.styles.styles[int(ps.obj[r0])]
         p0, p1 = int(ps.offsets[r0]), int(ps.offsets[r1])
         verts = ps.points[p0:p1]
@@ -58,16 +59,7 @@ def drawing_to_objects(d: Drawing) -> list[Any]:
         elif k == 2:
             obj = PolyObj(POLYGONS, verts, offs, np.arange(len(verts)))
         else:
-            fl = ps.flags[r0:r1]
-            bits = (np.where(fl & FLAG_TRIM_START, 1, 0) | np.where(fl & FLAG_TRIM_END, 2, 0))
-            trim_ends = ps.ends[r0:r1] if ps.ends is not None else None
-            hid = (fl & FLAG_HIDDEN) != 0
-            phase = None
-            if ps.phase is not None:
-                # pieces drawn dashed: their own dash, or hidden ones of a "dashed" object
-                dashed = np.full(r1 - r0, style.dash is not None) | (hid & (style.hidden == "dashed"))
-                phase = np.where(dashed, ps.phase[r0:r1], 0.0)
-            rec_attrs = _record_attrs(bits, hid, (fl & FLAG_SILHOUETTE) != 0, trim_ends, phase)
+            rec_attrs = rec_attrs_of.get(j)
             obj = PolyObj(POLYLINES, verts, offs, np.arange(len(verts)), rec_attrs=rec_attrs)
         obj.name = style.name
         for key, (nm, val) in style.attrs.items():
@@ -99,21 +91,70 @@ def _style_groups(styles: list) -> np.ndarray:
     return out
 
 
+def _all_record_attrs(d: Drawing, kind: np.ndarray, starts: np.ndarray) -> dict[int, RecordAttrs]:
+    """``_record_attrs`` of every polyline output object at once: {object: table} for
+    the objects (runs starting at ``starts``) whose records carry some."""
+    ps = d.ps
+    styles = d.styles.styles
+    fl = ps.flags
+    bits = np.where(fl & FLAG_TRIM_START, 1, 0) | np.where(fl & FLAG_TRIM_END, 2, 0)
+    hid = (fl & FLAG_HIDDEN) != 0
+    phase = None
+    if ps.phase is not None:
+        # pieces drawn dashed: their own dash, or hidden ones of a "dashed" object
+        own = np.array([st.dash is not None for st in styles] or [False])
+        hdash = np.array([st.hidden == "dashed" for st in styles] or [False])
+        dashed = own[ps.obj] | (hid & hdash[ps.obj])
+        phase = np.where(dashed, ps.phase, 0.0)
+    has, vals = _record_columns(bits, hid, (fl & FLAG_SILHOUETTE) != 0, ps.ends, phase)
+    code = has.astype(np.int64) @ (1 << np.arange(len(_REC_NAMES)))
+    code[kind != 0] = 0
+    marked = np.flatnonzero(code)
+    if not len(marked):
+        return {}
+    obj = np.searchsorted(starts, marked, side="right") - 1
+    key = obj * (1 << len(_REC_NAMES)) + code[marked]
+    order = np.argsort(key, kind="stable")          # by object, then code; records in order
+    marked, key, obj = marked[order], key[order], obj[order]
+    cut = np.flatnonzero(np.diff(key)) + 1
+    lo = np.concatenate([[0], cut]).tolist()
+    hi = np.concatenate([cut, [len(key)]]).tolist()
+    groups: dict[int, list] = {}
+    cols_of: dict[int, tuple[tuple[str, ...], np.ndarray]] = {}
+    for a, b in zip(lo, hi):                        # one step per (object, combination)
+        c = int(key[a]) & ((1 << len(_REC_NAMES)) - 1)
+        names_cols = cols_of.get(c)
+        if names_cols is None:
+            cols = np.array([i for i in range(len(_REC_NAMES)) if c >> i & 1])
+            names_cols = cols_of[c] = (tuple(_REC_NAMES[i] for i in cols), cols)
+        names, cols = names_cols
+        j = int(obj[a])
+        recs = marked[a:b]
+        groups.setdefault(j, []).append((names, recs - int(starts[j]), vals[recs][:, cols]))
+    return {j: RecordAttrs(g) for j, g in groups.items()}
+
+
+def _record_columns(bits: np.ndarray, hidden: np.ndarray, sil: np.ndarray,
+                    ends: np.ndarray | None, phase: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+    """Per record, which of _REC_NAMES it carries (n, 6) bool and their values (n, 6)."""
+    n = len(bits)
+    e = np.asarray(ends, dtype=np.float64) if ends is not None else np.zeros((n, 2))
+    ph = np.asarray(phase, dtype=np.float64) if phase is not None else np.zeros(n)
+    # both end offsets go with a trimmed end, whichever it is: together they give the
+    # length of the whole trimmed polyline, which shortens the ramp of a short one
+    has = np.stack([bits != 0, (bits != 0) & (e[:, 0] > 0), (bits != 0) & (e[:, 1] > 0),
+                    np.asarray(hidden, bool), np.asarray(sil, bool), ph > 0], axis=1)
+    vals = np.stack([bits.astype(np.float64), e[:, 0], e[:, 1], np.ones(n), np.ones(n), ph], axis=1)
+    return has, vals
+
+
 def _record_attrs(bits: np.ndarray, hidden: np.ndarray, sil: np.ndarray,
                   ends: np.ndarray | None = None, phase: np.ndarray | None = None) -> RecordAttrs | None:
     """Record attributes of one polyline object: ``widenend`` (trimmed ends), ``trimstart``
     / ``trimend`` (arc length from a piece of a trimmed polyline to its start / end),
     ``hidden`` (a hidden piece), ``silhouette`` (a silhouette piece) and ``dashphase`` (a
     dashed piece's start along its polyline), on the records that have them."""
-    n = len(bits)
-    e = np.asarray(ends, dtype=np.float64) if ends is not None else np.zeros((n, 2))
-    ph = np.asarray(phase, dtype=np.float64) if phase is not None else np.zeros(n)
-    # which attributes each record carries, in the order they are written; both end
-    # offsets go with a trimmed end, whichever it is: together they give the length
-    # of the whole trimmed polyline, which shortens the ramp of a short one
-    has = np.stack([bits != 0, (bits != 0) & (e[:, 0] > 0), (bits != 0) & (e[:, 1] > 0),
-                    np.asarray(hidden, bool), np.asarray(sil, bool), ph > 0], axis=1)
-    vals = np.stack([bits.astype(np.float64), e[:, 0], e[:, 1], np.ones(n), np.ones(n), ph], axis=1)
+    has, vals = _record_columns(bits, hidden, sil, ends, phase)
     ncol = len(_REC_NAMES)
     code = has.astype(np.int64) @ (1 << np.arange(ncol))
     marked = np.flatnonzero(code)

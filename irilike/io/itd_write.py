@@ -311,13 +311,43 @@ class _Writer:
         return " ".join(p for p in parts if p is not None)
 
     # objects ------------------------------------------------------------------
-    def obj(self, v: Any, ind: int = 0) -> None:
+    def head(self, v: Any, ind: int = 0) -> str:
+        """The line that opens an object: '[OBJECT <attributes> NAME'."""
         pre = " " * (4 * ind)
         name = v.name if isinstance(v, IObj) else None
         attrs = self.attrs_literal(v.attr_items(), ind) if isinstance(v, IObj) else ""
-        self.lit(f"{pre}[OBJECT {attrs + ' ' if attrs else ''}{_safe_name(name)}\n")
+        return f"{pre}[OBJECT {attrs + ' ' if attrs else ''}{_safe_name(name)}\n"
+
+    def obj(self, v: Any, ind: int = 0) -> None:
+        pre = " " * (4 * ind)
+        self.lit(self.head(v, ind))
         self.body(v, ind + 1)
         self.lit(f"{pre}]\n")
+
+    def polyline_run(self, run: list[PolyObj]) -> None:
+        """Top-level polyline objects one after another (``plain_polylines``), written
+        as one body with the objects' heads between their records: the same text as
+        each written alone, at the cost of one (illustrt's output of tens of thousands
+        of small objects)."""
+        heads = [self.head(o, 0) for o in run]
+        nrec = np.array([o.n_records for o in run], dtype=np.int64)
+        first = np.concatenate([[0], np.cumsum(nrec)])
+        verts = np.concatenate([o.verts[o.index[o.offsets[0]:o.offsets[-1]]] for o in run])
+        counts = np.concatenate([np.diff(o.offsets) for o in run])
+        offsets = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+        by_names: dict[tuple[str, ...], tuple[list, list]] = {}
+        for o, base in zip(run, first[:-1].tolist()):   # one step per object
+            if isinstance(o.rec_attrs, RecordAttrs):  # (plain_polylines: columns or none)
+                for names, recs, vals in o.rec_attrs.groups:
+                    r, v = by_names.setdefault(names, ([], []))
+                    r.append(recs + base)
+                    v.append(vals)
+        ra = RecordAttrs([(n, np.concatenate(r), np.concatenate(v)) for n, (r, v) in by_names.items()])
+        merged = PolyObj.from_arrays(POLYLINES, verts, offsets, np.arange(len(verts), dtype=np.int64),
+                                     rec_attrs=ra if ra.groups else None)
+        self.lit(heads[0])
+        self.poly(merged, 1, first[1:-1], ["]\n" + h for h in heads[1:]])
+        self.lit("]\n")
 
     def body(self, v: Any, ind: int) -> None:
         pre = " " * (4 * ind)
@@ -416,9 +446,14 @@ class _Writer:
         self.rows(t.ctlpts.reshape(-1, t.ctlpts.shape[3]), pre + "    ")
         self.lit(f"{pre}]\n")
 
-    def poly(self, p: PolyObj, ind: int) -> None:
+    def poly(self, p: PolyObj, ind: int, starts: np.ndarray | None = None,
+             heads: list[str] | None = None) -> None:
         """Records and their vertices: the numbers in file order and the id of the text
-        after each, built with array indexing (Python work only for attributes)."""
+        after each, built with array indexing (Python work only for attributes).
+
+        With ``starts`` (record numbers) and ``heads`` (texts), heads[k] is written
+        before record starts[k]: how a run of objects goes out as one body
+        (``polyline_run``)."""
         pre = " " * (4 * ind)
         vpre = pre + "    "
         kw = {POLYGONS: "POLYGON", POLYLINES: "POLYLINE", POINTS: "POINTLIST"}[p.kind]
@@ -487,11 +522,28 @@ class _Writer:
             ids[zpos] = self.sid("]\n" + lead_def)  # the next vertex's lead
         # after a record's last number: its close and the next record's head (or nothing)
         nxt = np.append(rec_grp[1:], len(prefixes))
-        shut = np.array([self.sid("]\n" + close + h) for h in prefixes + [""]], dtype=np.int32)
-        shut0 = np.array([self.sid("\n" + close + h) for h in prefixes + [""]], dtype=np.int32)
         has = counts > 0
         zl = zpos[np.maximum(last_corner, 0)] if K else np.zeros(M, dtype=np.int64)
-        ids[np.where(has, zl, cnt_pos)] = np.where(has, shut[nxt], shut0[nxt])
+        after = prefixes + [""]
+        if starts is None or heads is None or not len(starts):
+            shut = np.array([self.sid("]\n" + close + h) for h in after], dtype=np.int32)
+            shut0 = np.array([self.sid("\n" + close + h) for h in after], dtype=np.int32)
+            ids[np.where(has, zl, cnt_pos)] = np.where(has, shut[nxt], shut0[nxt])
+        else:
+            # the text after a record: its close, the head of an object starting at the
+            # next record, that record's own head; one table entry per combination
+            before = np.full(M + 1, -1, dtype=np.int64)
+            before[np.asarray(starts, dtype=np.int64)] = np.arange(len(starts))
+            key = (before[1:] + 1) * len(after) + nxt
+            uk, inv = np.unique(key, return_inverse=True)
+            t1, t0 = [], []
+            for k in uk.tolist():   # one step per object of the run
+                b, g = divmod(k, len(after))
+                h = (heads[b - 1] if b else "") + after[g]
+                t1.append(self.sid("]\n" + close + h))
+                t0.append(self.sid("\n" + close + h))
+            ids[np.where(has, zl, cnt_pos)] = np.where(has, np.array(t1, dtype=np.int32)[inv],
+                                                       np.array(t0, dtype=np.int32)[inv])
         for c in sorted(leads):
             r = int(rec_of_corner[c])
             if c == first_corner[r]:
@@ -581,14 +633,32 @@ def dumps_itd(obj: Any, digits: int | None = None) -> str:
     return w.finish()
 
 
+def plain_polylines(obj: Any) -> bool:
+    """A polyline object that ``_Writer.polyline_run`` writes with others: records, no
+    per-corner data, record attributes in columns (or none)."""
+    if type(obj) is not PolyObj or obj.kind != POLYLINES or obj.n_records == 0:
+        return False
+    return (obj.normals is None and obj.internal is None and not obj.corner_attrs
+            and (obj.rec_attrs is None or isinstance(obj.rec_attrs, RecordAttrs)))
+
+
 def dumps_many_itd(objs: list[Any], digits: int | None = None) -> str:
     """The data-file text of several objects, one after another: ``dumps_itd`` of each,
     joined, with every number of them formatted in one pass (many small objects, as
     illustrt writes, cost little more than one big one)."""
     w = _Writer(digits)
     try:
-        for obj in objs:
-            w.obj(obj, 0)
+        i = 0
+        while i < len(objs):
+            j = i
+            while j < len(objs) and plain_polylines(objs[j]):
+                j += 1
+            if j - i >= 2:
+                w.polyline_run(objs[i:j])
+                i = j
+                continue
+            w.obj(objs[i], 0)
+            i += 1
     except RecursionError:
         raise IritError("cannot write: objects nested too deeply") from None
     return w.finish()
