@@ -748,7 +748,10 @@ class Interpreter:
         try:
             stmts, texts = parse_program(src)
             comp = Compiler(self)
-            return [(s, comp.compile(s), t) for s, t in zip(stmts, texts)]
+            # a top-level 'a : b : c' echoes each of its bare expressions, as IRIT does:
+            # its items are compiled apart (one statement still, for undo and the log)
+            return [(s, _Items([comp.compile(i) for i in s.items]) if isinstance(s, ast.Seq)
+                     else comp.compile(s), t) for s, t in zip(stmts, texts)]
         except RecursionError:
             # The parser and compiler recurse once per nesting level of the source.
             raise IritError("the source is nested too deeply (too many parentheses, operators "
@@ -773,7 +776,16 @@ class Interpreter:
                 before = journal.begin() if journal is not None else None
                 ok = False
                 try:
-                    result = code([])
+                    if isinstance(code, _Items):
+                        assert isinstance(node, ast.Seq)
+                        for item, item_code in zip(node.items, code.codes):
+                            result = item_code([])
+                            if echo and self._echoes(item, result) and item is not node.items[-1]:
+                                self.echo_value(item, result)
+                        node_echo = node.items[-1]
+                    else:
+                        result = code([])
+                        node_echo = node
                     ok = True
                 except RecursionError:
                     raise IritError("recursion too deep", node.span) from None
@@ -782,13 +794,19 @@ class Interpreter:
                 finally:
                     if journal is not None:
                         journal.end(before or [], stmt, node.span.where(), ok)
-                if echo and not isinstance(node, ast.Assign) and result is not None \
-                        and result is not _UNDEF_REF[0] and not _is_silent(node):
-                    self.echo_value(node, result)
+                if echo and self._echoes(node_echo, result):
+                    self.echo_value(node_echo, result)
         finally:
             self.running -= 1
             busy.__exit__(None, None, None)
         return result
+
+    @staticmethod
+    def _echoes(node: ast.Node, result: Any) -> bool:
+        """A statement's value is shown: a bare expression with a value (assignments,
+        control forms, definitions and procedures show nothing)."""
+        return (not isinstance(node, ast.Assign) and result is not None
+                and result is not _UNDEF_REF[0] and not _is_silent(node))
 
     def enable_journal(self) -> Journal:
         """Keep undo steps from now on (the shell, the notebook, a script calling undo)."""
@@ -849,9 +867,33 @@ class Interpreter:
         return None
 
 
+class _Items:
+    """The compiled items of a top-level ``a : b : c``: run as one statement, the value
+    the last item's (``run_text`` runs them one by one to echo each)."""
+
+    __slots__ = ("codes",)
+
+    def __init__(self, codes: list[Code]) -> None:
+        self.codes = codes
+
+    def __call__(self, f: list) -> Any:
+        r = None
+        for c in self.codes:
+            r = c(f)
+        return r
+
+
+#: calls that show no value when they set something: IRIT's procedures that irilike gives
+#: a value (viewstate returns the old setting; asked with its name alone, it shows it)
+_QUIET_SETTERS = {"viewstate"}
+
+
 def _is_silent(node: ast.Node) -> bool:
-    """Control forms and definitions do not echo their value."""
-    return isinstance(node, ast.Call) and node.name.lower() in _CONTROL
+    """Control forms, definitions and IRIT's setting procedures do not echo their value."""
+    if not isinstance(node, ast.Call):
+        return False
+    low = node.name.lower()
+    return low in _CONTROL or (low in _QUIET_SETTERS and len(node.args) >= 2)
 
 
 def format_error(e: IritError) -> str:
