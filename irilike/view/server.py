@@ -85,6 +85,9 @@ class _Worker:
                 loop.call_soon_threadsafe(_settle, fut, result, error)
             except RuntimeError:  # the loop has closed: nobody waits any more
                 pass
+            del result, error, fn, job
+            if self._jobs.empty():
+                _give_back_memory()
 
     def submit(self, fn: Callable[[], Any]) -> "asyncio.Future[Any]":
         loop = asyncio.get_running_loop()
@@ -94,6 +97,26 @@ class _Worker:
 
     def stop(self) -> None:
         self._jobs.put(None)
+
+
+_TRIM: list[Any] = []
+
+
+def _give_back_memory() -> None:
+    """Return the C heap's free memory to the system (glibc's malloc_trim): the drawing
+    thread's heap otherwise keeps the high-water mark of every picture it made, so a
+    long session's resident size creeps up.  Elsewhere nothing."""
+    if not _TRIM:
+        fn = None
+        try:
+            import ctypes
+            fn = ctypes.CDLL("libc.so.6").malloc_trim
+            fn.argtypes, fn.restype = [ctypes.c_size_t], ctypes.c_int
+        except (OSError, AttributeError):
+            fn = None
+        _TRIM.append(fn)
+    if _TRIM[0] is not None:
+        _TRIM[0](0)
 
 
 def _settle(fut: "asyncio.Future[Any]", result: Any, error: BaseException | None) -> None:
