@@ -406,43 +406,65 @@ def leaf_polylines(leaf: Any, attrs: dict, opts: Any,
 def _widen_flags(leaf: PolyObj) -> np.ndarray:
     """Record flags of polylines read back from a data file: trimmed ends ("widenend"
     1 start, 2 end), hidden pieces ("hidden" 1), silhouette pieces ("silhouette" 1)."""
-    n = leaf.n_records
-    flags = np.zeros(n, dtype=FLAG_DTYPE)
-    for key in ("widenend", "hidden", "silhouette"):
-        r, v = column_or_dicts(leaf.rec_attrs, key)
-        ok = (r >= 0) & (r < n) & np.isfinite(v)
-        r, bits = r[ok], np.trunc(np.clip(v[ok], -2.0 ** 62, 2.0 ** 62)).astype(np.int64)
-        if key == "widenend":
-            f = (np.where(bits & 1, FLAG_TRIM_START, 0) | np.where(bits & 2, FLAG_TRIM_END, 0))
-        else:
-            f = np.where(bits != 0, FLAG_HIDDEN if key == "hidden" else FLAG_SILHOUETTE, 0)
-        flags[r] |= f.astype(FLAG_DTYPE)
-    return flags
+    return _data_file_marks([leaf])[0]
 
 
 def _trim_distances(leaf: PolyObj) -> np.ndarray | None:
     """End offsets of polylines read back from a data file (illustrt's ``trimstart`` /
     ``trimend``: arc length from a piece back to its trimmed start, on to its trimmed end)."""
-    ends = None
-    for col, key in ((0, "trimstart"), (1, "trimend")):
-        r, v = column_or_dicts(leaf.rec_attrs, key)
-        ok = (r >= 0) & (r < leaf.n_records) & np.isfinite(v) & (v > 0)
-        if ok.any():
+    return _data_file_marks([leaf])[1]
+
+
+def _data_file_marks(leaves: list[PolyObj]) -> tuple[np.ndarray, np.ndarray | None, np.ndarray | None]:
+    """What illustrt's data file says of each record of polyline objects read back, all
+    records of ``leaves`` end to end: (flags: trimmed ends, hidden and silhouette
+    pieces; end offsets (n, 2) or None; dash phases or None).  One pass over every
+    record-attribute table."""
+    nrec = [leaf.n_records for leaf in leaves]
+    first_rec = np.concatenate([[0], np.cumsum(nrec)]).astype(np.int64)
+    n = int(first_rec[-1])
+    rr: list[int] = []
+    kk: list[str] = []
+    vv: list[float] = []
+    wanted = [k for k, _ in _REC_FLAGS] + list(_REC_COLUMNS)
+    for j, leaf in enumerate(leaves):
+        table = leaf.rec_attrs
+        if not table:
+            continue
+        base_r = int(first_rec[j])
+        for key in wanted:
+            r, v = column_or_dicts(table, key)
+            if len(r):
+                rr.extend((r + base_r).tolist())
+                kk.extend([key] * len(r))
+                vv.extend(v.tolist())
+    flags = np.zeros(n, dtype=FLAG_DTYPE)
+    ends = phase = None
+    if not rr:
+        return flags, ends, phase
+    r_a = np.asarray(rr, dtype=np.int64)
+    v_a = np.asarray(vv, dtype=np.float64)
+    k_a = np.asarray(kk)
+    ok = (r_a >= 0) & (r_a < n) & np.isfinite(v_a)
+    for key, bit in _REC_FLAGS:
+        sel = ok & (k_a == key)
+        r, bits = r_a[sel], np.trunc(np.clip(v_a[sel], -2.0 ** 62, 2.0 ** 62)).astype(np.int64)
+        if bit is None:
+            f = np.where(bits & 1, FLAG_TRIM_START, 0) | np.where(bits & 2, FLAG_TRIM_END, 0)
+        else:
+            f = np.where(bits != 0, bit, 0)
+        np.bitwise_or.at(flags, r, f.astype(FLAG_DTYPE))
+    for col, key in enumerate(("trimstart", "trimend")):
+        sel = ok & (k_a == key) & (v_a > 0)
+        if sel.any():
             if ends is None:
-                ends = np.zeros((leaf.n_records, 2))
-            ends[r[ok], col] = v[ok]
-    return ends
-
-
-def _dash_phases(leaf: PolyObj) -> np.ndarray | None:
-    """Dash phases of polylines read back from a data file (illustrt's ``dashphase``)."""
-    r, v = column_or_dicts(leaf.rec_attrs, "dashphase")
-    ok = (r >= 0) & (r < leaf.n_records) & np.isfinite(v) & (v > 0)
-    if not ok.any():
-        return None
-    phase = np.zeros(leaf.n_records)
-    phase[r[ok]] = v[ok]
-    return phase
+                ends = np.zeros((n, 2))
+            ends[r_a[sel], col] = v_a[sel]
+    sel = ok & (k_a == "dashphase") & (v_a > 0)
+    if sel.any():
+        phase = np.zeros(n)
+        phase[r_a[sel]] = v_a[sel]
+    return flags, ends, phase
 
 
 def _vertex_points(leaf: Any) -> np.ndarray:
@@ -520,9 +542,7 @@ def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
             pts, off, flag = leaf.verts[leaf.index], leaf.offsets, FLAG_FILL
         ends = phase = None
         if not is_pts and isinstance(leaf, PolyObj) and leaf.kind == POLYLINES and leaf.rec_attrs:
-            flag = _widen_flags(leaf)
-            ends = _trim_distances(leaf)
-            phase = _dash_phases(leaf)
+            flag, ends, phase = _data_file_marks([leaf])
         vpts = to_view(matrix, pts)
         nop = attrs.get("illustrtnoprocess") if act else None
         ps = PolylineSet.from_csr(vpts, off, oi, flag)
@@ -600,9 +620,9 @@ def _lines_of_run(run: list[tuple[int, PolyObj, dict]], matrix: np.ndarray, styl
                   cache: dict[Any, int]) -> PolylineSet:
     """Consecutive plain polyline objects as one PolylineSet, each record with its
     object's style (made once for all objects of equal attributes), the record
-    attributes of data files (``_widen_flags``, ``_trim_distances``, ``_dash_phases``)
-    gathered in one pass over all of them: a file of many small objects (IRIT's
-    illustrt writes one per polyline) costs little more than one object."""
+    attributes of data files (``_data_file_marks``) gathered in one pass over all of
+    them: a file of many small objects (IRIT's illustrt writes one per polyline) costs
+    little more than one object."""
     oi = np.empty(len(run), dtype=np.int32)
     pts_l, cnt_l = [], []
     for j, (leaf_no, leaf, attrs) in enumerate(run):
@@ -633,52 +653,10 @@ def _lines_of_run(run: list[tuple[int, PolyObj, dict]], matrix: np.ndarray, styl
     keep = np.ones(len(d), dtype=bool)
     keep[(starts + nrec)[:-1]] = False   # the steps from one object's offsets to the next's
     counts = d[keep]
-    first_rec = np.concatenate([[0], np.cumsum(nrec)]).astype(np.int64)
-    n = int(first_rec[-1])
-    obj = np.repeat(oi, np.diff(first_rec))
+    obj = np.repeat(oi, nrec)
     off = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
     pts = np.concatenate(pts_l) if pts_l else np.zeros((0, 3))
-    # record attributes: every table's items once, as (record, key, value) columns
-    rr: list[int] = []
-    kk: list[str] = []
-    vv: list[float] = []
-    wanted = {k for k, _ in _REC_FLAGS} | set(_REC_COLUMNS)
-    for j, (_, leaf, _) in enumerate(run):
-        table = leaf.rec_attrs
-        if not table:
-            continue
-        base_r = int(first_rec[j])
-        for key in wanted:
-            r, v = column_or_dicts(table, key)
-            if len(r):
-                rr.extend((r + base_r).tolist())
-                kk.extend([key] * len(r))
-                vv.extend(v.tolist())
-    flags = np.zeros(n, dtype=FLAG_DTYPE)
-    ends = phase = None
-    if rr:
-        r_a = np.asarray(rr, dtype=np.int64)
-        v_a = np.asarray(vv, dtype=np.float64)
-        k_a = np.asarray(kk)
-        ok = (r_a >= 0) & (r_a < n) & np.isfinite(v_a)
-        for key, bit in _REC_FLAGS:
-            sel = ok & (k_a == key)
-            r, bits = r_a[sel], np.trunc(np.clip(v_a[sel], -2.0 ** 62, 2.0 ** 62)).astype(np.int64)
-            if bit is None:
-                f = np.where(bits & 1, FLAG_TRIM_START, 0) | np.where(bits & 2, FLAG_TRIM_END, 0)
-            else:
-                f = np.where(bits != 0, bit, 0)
-            np.bitwise_or.at(flags, r, f.astype(FLAG_DTYPE))
-        for col, key in enumerate(("trimstart", "trimend")):
-            sel = ok & (k_a == key) & (v_a > 0)
-            if sel.any():
-                if ends is None:
-                    ends = np.zeros((n, 2))
-                ends[r_a[sel], col] = v_a[sel]
-        sel = ok & (k_a == "dashphase") & (v_a > 0)
-        if sel.any():
-            phase = np.zeros(n)
-            phase[r_a[sel]] = v_a[sel]
+    flags, ends, phase = _data_file_marks([leaf for _, leaf, _ in run])
     ps = PolylineSet.from_csr(to_view(matrix, pts), off, obj, flags)
     if ends is not None:
         ps = ps.with_ends(ends)
