@@ -9,7 +9,7 @@ import io
 import numpy as np
 import pytest
 
-from irilike.illustrate.hidden import _PairRules
+from irilike.illustrate.hidden_rules import PairRules
 from irilike.illustrate.options import IllustrtOptions
 from irilike.model.transform import rot_axis, scale
 from irilike.model.values import IritList, Matrix
@@ -83,6 +83,6 @@ def test_own_sheet_is_near_in_parameters_wrapping_and_at_poles():
                     [0.0, 0.5, 3.0, 3.5],      # the same u, another sheet (v 3..3.5): not
                     [2.0, 2.5, 1.1, 1.3]])     # far in u, but the cell meets a pole: near
     free = np.array([[False, False], [False, False], [False, False], [True, False]])
-    rules = _PairRules(np.zeros(1), np.zeros(1), seg_uv=seg, tri_uv=tri, tri_free=free,
+    rules = PairRules(np.zeros(1), np.zeros(1), seg_uv=seg, tri_uv=tri, tri_free=free,
                        tri_period=np.tile([4.0, 0.0], (4, 1)))
     assert rules.near(np.zeros(4, dtype=np.int64), np.arange(4)).tolist() == [True, False, False, True]
