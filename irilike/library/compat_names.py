@@ -49,8 +49,29 @@ trimsrf trmsrfs tsbezier tsbspline tsderive tseval tsgregory tsnormal tvload tvp
 tvzrjacob uvpoly varlist vector view viewanim viewclear viewdisc viewexit viewobj viewremove
 viewsave viewset viewstate volume while zcollide zrotv
 """.split()
+# more built-ins of IRIT 11 that its manual does not list (its function table has them)
+_IRIT_FUNCTIONS_MORE = """
+bfrom2img bfrom3img c2rectrgn cbsp_fit chelix cnc2quad crvdiamtr csine csrfproj cvoronoicell
+decompose ffcmpcrvs ffrigidsim idynmem mfrom2img mfrom3img mindist2ff mtrisector munivzero
+pktri3crcs pktri6crcs ptscrcr sinteg skelndint sprbisect sshell ssilinfl sumbilic tintpsrfs
+uvecsonspr
+""".split()
+# functions IRIT's own start-up file defines (in its scripting language); ours,
+# stdlib/init.irs, defines some of them, and a call to one of the others is a call
+# to an IRIT function we lack, not to an unknown name
+_IRIT_STARTUP = """
+arrow3d bivariate2bezier boxsrf clntanim clntclear clntcloneobj clntdclear clntdisc clnteditcrv
+clnteditobj clnteditsrf clntexit clntgetobj clnthigh1 clnthigh2 clntimgsave clntmsave
+clntpickcrsr clntpickdone clntpickname clntpickobj clntremove clntstate clntunhigh clntview
+cntrintr cnvrtpolytocrv cnvrtpolytotube createbboxbox curvearrowend flatsrf
+freealluserdeffuncs freeuserdeffuncs genplgonstopllns genpllnstoplgons genrandomcolor
+getctlmeshpts getisocurves gridxy gridxyz makekvmarkers makepolynsides processobjsmaxedgelen
+putcrvmarkers rotline rotvec2z rotz2vec setnormalsinobjlist setnormalsinpoly
+setnormalsinpolyobj transpgrid transpgridaux transpgridticks univariate2bezier viewcloneobj
+viewdclear vieweditcrv vieweditobj vieweditsrf viewimgsave viewmsave
+""".split()
 
-IRIT_FUNCTIONS = frozenset(_IRIT_FUNCTIONS)
+IRIT_FUNCTIONS = frozenset(_IRIT_FUNCTIONS + _IRIT_FUNCTIONS_MORE + _IRIT_STARTUP)
 
 # IRIT's predefined constants and system variables (object types, colours,
 # point types, knot-vector and parametrisation kinds, machine ids, ...).

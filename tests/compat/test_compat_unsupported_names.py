@@ -45,3 +45,11 @@ def test_tables_cover_the_manual_names():
     assert not compat_names.is_irit_constant("nosuchvar")
     assert compat_names._IRIT_FUNCTIONS == sorted(set(compat_names._IRIT_FUNCTIONS))
     assert compat_names._IRIT_CONSTANTS == sorted(set(compat_names._IRIT_CONSTANTS))
+    for extra in (compat_names._IRIT_FUNCTIONS_MORE, compat_names._IRIT_STARTUP):
+        assert extra == sorted(set(extra)) and not set(extra) & set(compat_names._IRIT_FUNCTIONS)
+
+
+def test_start_up_file_functions_are_irit_functions():
+    # IRIT's start-up file defines these; a script calling one we lack stops by name
+    msg = _error("x = 1;\nviewdclear();")
+    assert "t.irs:2:1: error: 'viewdclear' is an IRIT function irilike does not support yet" in msg
