@@ -383,11 +383,13 @@ def _stangent(st: Any, s: Surface, d: float, u: float, v: float, norm: float) ->
 
 
 @builtin("snormal", P("surface", Surface), P("u", NUM), P("v", NUM), group="freeform",
-         help="snormal(srf, u, v): the unit normal of srf at (u, v), dS/du x dS/dv normalized.")
+         help="snormal(srf, u, v): the unit normal of srf at (u, v), dS/dv x dS/du normalized "
+              "(IRIT's direction: inward on a surfrev, outward on spheresrf).")
 @_wrap("snormal")
 def _snormal(st: Any, s: Surface, u: float, v: float) -> Vector:
     ff.check_srf_param(s, u, v, 1, 2)
-    return Vector(ts.surface_normals(s, np.array([u]), np.array([v]))[0])
+    # surface_normals is du x dv (the tessellator's winding); IRIT's snormal is the reverse
+    return Vector(0.0 - ts.surface_normals(s, np.array([u]), np.array([v]))[0])
 
 
 @builtin("csurface", P("surface", Surface), P("dir", NUM), P("t", NUM), group="freeform",

@@ -100,8 +100,9 @@ def test_surface_builtins(interp) -> None:
     sv = ev(interp, "r = stangent(s, ROW, 0.5, 0.5, 1);").xyz
     assert abs(np.linalg.norm(n.xyz) - 1) < 1e-12
     assert abs(n.xyz @ su) < 1e-12 and abs(n.xyz @ sv) < 1e-12
-    # u = 0.5 is the middle of the first (symmetric) 90 degree arc
-    assert np.allclose(n.xyz, [math.sqrt(0.5), math.sqrt(0.5), 0], atol=1e-12)
+    # u = 0.5 is the middle of the first (symmetric) 90 degree arc; IRIT's snormal is
+    # dS/dv x dS/du, inward here (IRIT prints -0.7071 -0.7071 0)
+    assert np.allclose(n.xyz, [-math.sqrt(0.5), -math.sqrt(0.5), 0], atol=1e-12)
     iso = ev(interp, "r = csurface(s, ROW, 0.5);")
     assert iso.order == 3 and iso.n == 9
     row = ev(interp, "r = cmesh(s, ROW, 1);")

@@ -1,0 +1,82 @@
+"""Built-ins of symbolic freeform arithmetic (IRIT's names): sums, differences,
+products, dot and cross products of curves or surfaces, and the normal surface."""
+from __future__ import annotations
+
+from typing import Any
+
+from ..geom import nurbs as nb
+from ..geom.freeform import DIR_U, DIR_V, FreeformError, sderive
+from ..geom.freeform import symbolic as sy
+from ..lang.builtins import P, builtin
+from ..lang.errors import IritError
+from ..model.geom import Curve, Surface
+from ..model.values import Point, Vector
+
+_FF = (Curve, Surface)
+
+
+def _apply(name: str, a: Any, b: Any, op: str) -> Curve | Surface:
+    if isinstance(b, (Vector, Point)):
+        b = sy.constant_curve(b.xyz, a) if isinstance(a, Curve) else sy.constant_surface(b.xyz, a)
+    if isinstance(a, Curve) != isinstance(b, Curve):
+        what = "curve" if isinstance(a, Curve) else "surface"
+        raise IritError(f"{name}: argument 2 must be a {what} like argument 1, got a "
+                        f"{b.TYPE_NAME}", arg=1)
+    try:
+        return sy.curve_op(a, b, op) if isinstance(a, Curve) else sy.surface_op(a, b, op)
+    except FreeformError as e:
+        raise IritError(f"{name}: {e}", arg=e.arg) from None
+    except nb.NurbsError as e:
+        raise IritError(f"{name}: {e}") from None
+
+
+@builtin("symbsum", P("ff1", _FF), P("ff2", _FF), group="freeform",
+         help="symbsum(a, b): the sum of two curves or two surfaces, coordinate by "
+              "coordinate, as an exact curve or surface (b is taken over a's domain).")
+def _symbsum(st: Any, a: Any, b: Any) -> Curve | Surface:
+    return _apply("symbsum", a, b, sy.SUM)
+
+
+@builtin("symbdiff", P("ff1", _FF), P("ff2", _FF), group="freeform",
+         help="symbdiff(a, b): the difference a - b of two curves or two surfaces as an "
+              "exact curve or surface.")
+def _symbdiff(st: Any, a: Any, b: Any) -> Curve | Surface:
+    return _apply("symbdiff", a, b, sy.DIFF)
+
+
+@builtin("symbprod", P("ff1", _FF), P("ff2", _FF), group="freeform",
+         help="symbprod(a, b): the product of two curves or two surfaces, coordinate by "
+              "coordinate (an E1 operand scales x and clears the rest), exact: the "
+              "degrees add.")
+def _symbprod(st: Any, a: Any, b: Any) -> Curve | Surface:
+    return _apply("symbprod", a, b, sy.PROD)
+
+
+@builtin("symbdprod", P("ff1", _FF), P("ff2", _FF + (Vector, Point)), group="freeform",
+         help="symbdprod(a, b): the dot product of two curves or two surfaces, or of one and "
+              "a constant vector, as a scalar (E1, or P1 when rational) curve or surface; "
+              "symbdprod(c, c) of a derivative is its squared speed.")
+def _symbdprod(st: Any, a: Any, b: Any) -> Curve | Surface:
+    return _apply("symbdprod", a, b, sy.DOT)
+
+
+@builtin("symbcprod", P("ff1", _FF), P("ff2", _FF), group="freeform",
+         help="symbcprod(a, b): the cross product of two curves or two surfaces as an E3 "
+              "(P3 when rational) curve or surface.")
+def _symbcprod(st: Any, a: Any, b: Any) -> Curve | Surface:
+    return _apply("symbcprod", a, b, sy.CROSS)
+
+
+@builtin("snrmlsrf", P("surface", Surface), group="freeform",
+         help="snrmlsrf(srf): the surface of srf's unnormalised normals, the cross product of "
+              "its partial derivatives along u and v.")
+def _snrmlsrf(st: Any, s: Surface) -> Surface:
+    if min(s.orders) < 2:
+        raise IritError(f"snrmlsrf: the surface has order {min(s.orders)} in one direction: "
+                        "no derivative there, no normal", arg=0)
+    try:
+        # IRIT's normal is dS/dv x dS/du (ROW derivative first): snormal's direction
+        return sy.surface_op(sderive(s, DIR_V), sderive(s, DIR_U), sy.CROSS)
+    except FreeformError as e:
+        raise IritError(f"snrmlsrf: {e}", arg=0) from None
+

@@ -1,0 +1,53 @@
+"""symbsum, symbdiff, symbprod, symbdprod, symbcprod and snrmlsrf through the language."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from irilike.geom import nurbs as nb
+from irilike.lang.errors import IritError
+
+C = ("c1 = cbspline(3, list(ctlpt(E2, 0, 0), ctlpt(E2, 1, 2), ctlpt(E2, 2, 0), ctlpt(E2, 3, 1)),"
+     " list(KV_OPEN));"
+     " d = cbspline(3, list(ctlpt(E3, 0, 0, 0), ctlpt(E3, 1, 2, 1), ctlpt(E3, 2, 0, 3),"
+     " ctlpt(E3, 3, 1, 0)), list(KV_OPEN));")
+
+
+def test_speed_squared_of_a_curve(run):
+    st = run(C + " dc = cderive(d); s = symbdprod(dc, dc); x = symbdiff(d, d); v = symbdprod(d, vector(1, 2, 3));")
+    s, d = st.get("s"), st.get("d")
+    t = np.linspace(0, 1, 11)
+    speed = nb.curve_derivs(d, t, 1)[1]
+    assert s.ptype == "E1" and np.allclose(nb.curve_eval(s, t)[:, 0], (speed ** 2).sum(axis=1))
+    assert np.allclose(st.get("x").ctlpts, 0)
+    assert np.allclose(nb.curve_eval(st.get("v"), t)[:, 0], nb.curve_eval(d, t) @ [1, 2, 3])
+
+
+def test_cross_and_sum_types(run):
+    st = run(C + " x = symbcprod(d, d * rotx(30)); s = symbsum(c1, d);")
+    assert st.get("x").ptype == "E3" and st.get("x").order == 5
+    assert st.get("s").ptype == "E3" and st.get("s").order == 3
+
+
+def test_normal_surface_points_as_snormal(run):
+    st = run("s = sbezier(list(list(ctlpt(E3, 0, 0, 0), ctlpt(E3, 0, 1, 1)),"
+             " list(ctlpt(E3, 1, 0, 1), ctlpt(E3, 1, 1, 0))));"
+             " n = snrmlsrf(s); a = seval(n, 0.2, 0.7); b = snormal(s, 0.2, 0.7);")
+    # IRIT prints these two for the same surface: CTLPT E3 -0.6 0.4 1 and
+    # VECTOR -0.48666426339229 0.32444284226153 0.81110710565381
+    assert np.allclose(st.get("a").coords, [-0.6, 0.4, 1.0])
+    assert np.allclose(st.get("b").xyz, [-0.48666426339229, 0.32444284226153, 0.81110710565381])
+
+
+@pytest.mark.parametrize("src,msg", [
+    ("r = symbsum(c1, sbezier(list(list(ctlpt(E3, 0, 0, 0), ctlpt(E3, 0, 1, 1)),"
+     " list(ctlpt(E3, 1, 0, 1), ctlpt(E3, 1, 1, 0)))));", "argument 2 must be a curve"),
+    ("r = symbprod(c1, 3);", "symbprod"),
+    ("r = symbsum(c1, c1 * trans(vector(0, 0, 0)) ); r = symbsum(c1, creparam(c1, 2, 3));",
+     "do not overlap"),
+    ("r = snrmlsrf(sbspline(1, 2, list(list(ctlpt(E3, 0, 0, 0)), list(ctlpt(E3, 0, 1, 0))),"
+     " list(list(KV_OPEN), list(KV_OPEN))));", "order 1"),
+])
+def test_errors(run, src, msg):
+    with pytest.raises(IritError, match=msg):
+        run(C + src)
