@@ -15,6 +15,7 @@ BUILTINS = {
     'awidth': ('attributes', 'attributes', 'awidth'),
     'bbox': ('primitives', 'polygons', 'bbox'),
     'beep': ('session', 'misc', 'beep'),
+    'blossom': ('symbolic', 'freeform', 'blossom'),
     'box': ('primitives', 'primitives', 'box'),
     'cbezier': ('freeform', 'freeform', 'cbezier'),
     'cbspline': ('freeform', 'freeform', 'cbspline'),

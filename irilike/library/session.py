@@ -254,10 +254,10 @@ _NOT_MODELLED = {
     "primratsrfs": "primitives stay polygonal",
     "boolfreeform": "freeform Boolean operands are faceted at the resolution",
     "coplanar": "coplanar faces are always handled exactly",
-    "bspprodmethod": "products of B-splines are not supported",
+    "bspprodmethod": "products of B-splines are exact, in the smallest spline space",
     "triangulate": "polygons keep their shape",
     "gmeps": "geometric tolerances are fixed",
-    "cmpobjeps": "objects compare exactly",
+    "cmpobjeps": "points, control points and matrices compare to 1e-10",
 }
 
 

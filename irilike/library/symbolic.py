@@ -4,13 +4,15 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+
 from ..geom import nurbs as nb
-from ..geom.freeform import DIR_U, DIR_V, FreeformError, sderive
+from ..geom.freeform import DIR_U, DIR_V, FreeformError, sderive, to_bspline_any
 from ..geom.freeform import symbolic as sy
 from ..lang.builtins import P, builtin
 from ..lang.errors import IritError
 from ..model.geom import Curve, Surface
-from ..model.values import Point, Vector
+from ..model.values import CtlPt, IritList, Point, Vector
 
 _FF = (Curve, Surface)
 
@@ -80,3 +82,35 @@ def _snrmlsrf(st: Any, s: Surface) -> Surface:
     except FreeformError as e:
         raise IritError(f"snrmlsrf: {e}", arg=0) from None
 
+
+
+def _values(v: Any, what: str) -> list[float]:
+    items = v.items if isinstance(v, IritList) else None
+    if items is None or not all(type(x) is float for x in items):
+        raise IritError(f"blossom: {what} must be a list of numbers", arg=1)
+    return list(items)
+
+
+@builtin("blossom", P("ff", _FF), P("values", IritList), group="freeform",
+         help="blossom(crv, list(u1, .., u[k-1])): the blossom (polar form) of a curve of order k "
+              "at k - 1 values, a control point: at a control point's knots it is that point, "
+              "at k - 1 equal values t the curve's point at t. blossom(srf, list(list(u..), "
+              "list(v..))) likewise for a surface, u then v.")
+def _blossom(st: Any, ff: Any, vals: IritList) -> CtlPt:
+    try:
+        if isinstance(ff, Curve):
+            b = to_bspline_any(ff)
+            assert b.knots is not None
+            raw = sy.blossom_curve(b.knots, b.order, nb.curve_arrays(b)[2], np.array(_values(vals, "argument 2")))
+        else:
+            if len(vals.items) != 2 or not all(isinstance(x, IritList) for x in vals.items):
+                raise IritError("blossom: for a surface, argument 2 must be list(u values, v values)", arg=1)
+            (ku, kv), tu, tv, p = nb.surface_arrays(to_bspline_any(ff))
+            uu = np.array(_values(vals.items[0], "the u values"))
+            vv = np.array(_values(vals.items[1], "the v values"))
+            # u along each row first (rows are v), then v down the column that leaves
+            col = sy.blossom_curve(tu, ku, np.moveaxis(p, 1, 0), uu)
+            raw = sy.blossom_curve(tv, kv, col, vv)
+    except FreeformError as e:
+        raise IritError(f"blossom: {e}", arg=e.arg) from None
+    return CtlPt(ff.ptype, raw)

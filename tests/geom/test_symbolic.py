@@ -142,3 +142,31 @@ def test_normal_surface_of_a_rational_surface_of_revolution():
     radial = np.column_stack([p[:, 0], p[:, 1], np.zeros(len(u))])
     cos = np.einsum("ij,ij->i", nn, radial) / np.linalg.norm(nn, axis=1) / np.linalg.norm(radial, axis=1)
     assert np.allclose(np.abs(cos), 1.0, atol=1e-9)
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(2, 5), st.integers(0, 4), st.integers(0, 10_000))
+def test_blossom_gives_control_points_and_curve_points(k, extra, seed):
+    rng = np.random.default_rng(seed)
+    n = k + extra
+    # a floating (unclamped) knot vector with a repeated knot now and then
+    kn = np.sort(np.round(rng.uniform(0, 10, n + k), 1))
+    kn += np.arange(n + k) * 1e-3 * (np.diff(kn, prepend=-1) == 0)   # no k-fold knots
+    pts = rng.uniform(-1, 1, (n, 2))
+    lo, hi = kn[k - 1], kn[n]
+    if not hi > lo:
+        return
+    for i in range(n):
+        nbhd = kn[i + 1:i + k]
+        # the pieces a control point belongs to: spans i .. i + k - 1 within the domain
+        mean = nbhd.mean() if k > 1 else lo
+        span = int(nb.find_spans(kn, k, n, np.array([mean]))[0])
+        if i <= span <= i + k - 1:
+            assert np.allclose(sy.blossom_curve(kn, k, pts, nbhd), pts[i])
+    t = rng.uniform(lo, hi, 5)
+    c = Curve(k, "E2", pts, kn)
+    for x in t:
+        assert np.allclose(sy.blossom_curve(kn, k, pts, np.full(k - 1, x)), nb.curve_eval(c, [x])[0])
+    if k > 2:
+        u = rng.uniform(lo, hi, k - 1)
+        assert np.allclose(sy.blossom_curve(kn, k, pts, u), sy.blossom_curve(kn, k, pts, u[::-1]))

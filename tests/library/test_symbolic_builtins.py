@@ -51,3 +51,17 @@ def test_normal_surface_points_as_snormal(run):
 def test_errors(run, src, msg):
     with pytest.raises(IritError, match=msg):
         run(C + src)
+
+
+def test_blossom_of_curves_and_surfaces(run):
+    st = run("c = cbezier(list(ctlpt(E2, 1.7, 0), ctlpt(E2, 0.7, 0.7), ctlpt(E2, 1.7, 0.3)));"
+             " a = blossom(c, list(0, 1)) == coord(c, 1); b = blossom(c, list(0.3, 0.3)) == ceval(c, 0.3);"
+             " s = sbezier(list(list(ctlpt(E3, 0, 0, 0), ctlpt(E3, 0, 1, 1)),"
+             " list(ctlpt(E3, 1, 0, 1), ctlpt(E3, 1, 1, 0))));"
+             " p = blossom(s, list(list(0.2), list(0.7))); q = seval(s, 0.2, 0.7);")
+    assert st.get("a") == 1.0 and st.get("b") == 1.0
+    assert np.allclose(st.get("p").coords, st.get("q").coords)
+    with pytest.raises(IritError, match="blossom of 2 values"):
+        run("r = blossom(c, list(0, 1, 1));")
+    with pytest.raises(IritError, match="list of numbers"):
+        run("r = blossom(c, list(0, c));")

@@ -279,3 +279,28 @@ def constant_surface(vec: np.ndarray, like: Surface) -> Surface:
     return Surface((1, 1), make_ptype(len(vec), False),
                    np.asarray(vec, dtype=np.float64)[None, None, :], np.array([u0, u1]),
                    np.array([v0, v1]))
+
+
+def blossom_curve(knots: np.ndarray, order: int, pts: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """The blossom (polar form) of a B-spline's raw control points at ``values`` (k - 1 of
+    them): de Boor's recursion with a different parameter at each level.
+
+    A spline's blossom is one per polynomial piece; the piece is the one over the
+    values' mean, within the domain, so that a control point's own knot
+    neighbourhood gives back that control point and equal values give the curve
+    point (IRIT's blossom does the same).  ``pts`` may have trailing axes."""
+    k = order
+    u = np.asarray(values, dtype=np.float64).reshape(-1)
+    if len(u) != k - 1:
+        raise FreeformError(f"a curve of order {k} has a blossom of {k - 1} values, got {len(u)}", 1)
+    n = pts.shape[0]
+    j = int(nb.find_spans(knots, k, n, np.array([u.mean() if len(u) else knots[k - 1]]))[0])
+    q = pts[j - k + 1:j + 1].astype(np.float64)
+    for r in range(1, k):
+        i = np.arange(j - k + 1 + r, j + 1)
+        lo, hi = knots[i], knots[i + k - r]
+        den = hi - lo
+        a = np.divide(u[r - 1] - lo, den, out=np.zeros_like(den), where=den != 0)
+        a = a.reshape((-1,) + (1,) * (q.ndim - 1))
+        q = (1.0 - a) * q[:-1] + a * q[1:]
+    return q[0]
