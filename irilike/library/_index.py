@@ -47,6 +47,7 @@ BUILTINS = {
     'ctlpt': ('freeform', 'freeform', 'ctlpt'),
     'ctrimsrf': ('trimmed', 'freeform', 'ctrimsrf'),
     'cylin': ('primitives', 'primitives', 'cylin'),
+    'duality': ('symbolic', 'freeform', 'duality'),
     'error': ('session', 'misc', 'error'),
     'exit': ('session', 'misc', 'exit'),
     'exp': ('numbers', 'numbers', 'exp'),

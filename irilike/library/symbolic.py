@@ -114,3 +114,14 @@ def _blossom(st: Any, ff: Any, vals: IritList) -> CtlPt:
     except FreeformError as e:
         raise IritError(f"blossom: {e}", arg=e.arg) from None
     return CtlPt(ff.ptype, raw)
+
+
+@builtin("duality", P("ff", _FF), group="freeform",
+         help="duality(crv): the dual of a planar curve, each tangent line n . X + c = 0 "
+              "(n = (-y', x')) as the point n / c, a rational curve; duality(srf): the "
+              "dual of a surface, each tangent plane as a point likewise.")
+def _duality(st: Any, ff: Any) -> Curve | Surface:
+    try:
+        return sy.dual_curve(ff) if isinstance(ff, Curve) else sy.dual_surface(ff)
+    except FreeformError as e:
+        raise IritError(f"duality: {e}", arg=e.arg) from None

@@ -170,3 +170,50 @@ def test_blossom_gives_control_points_and_curve_points(k, extra, seed):
     if k > 2:
         u = rng.uniform(lo, hi, k - 1)
         assert np.allclose(sy.blossom_curve(kn, k, pts, u), sy.blossom_curve(kn, k, pts, u[::-1]))
+
+
+def _circle(r: float, c=(0.0, 0.0)) -> Curve:
+    w = np.sqrt(0.5)
+    sq = np.array([[1, 0], [1, 1], [0, 1], [-1, 1], [-1, 0], [-1, -1], [0, -1], [1, -1], [1, 0]], float)
+    wt = np.array([1, w, 1, w, 1, w, 1, w, 1])
+    p = np.column_stack([wt, wt * (c[0] + r * sq[:, 0]), wt * (c[1] + r * sq[:, 1])])
+    return Curve(3, "P2", p, np.array([0, 0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 4], float))
+
+
+@pytest.mark.parametrize("r", [0.5, 1.1, 3.0])
+def test_dual_of_a_circle_is_the_circle_of_inverse_radius(r):
+    d = sy.dual_curve(_circle(r))
+    # IRIT's order and C0 joins at the quarters: order 6, interior knots 5 times
+    assert d.order == 6 and list(np.unique(d.knots[6:-6], return_counts=True)[1]) == [5, 5, 5]
+    pts = nb.curve_eval(d, np.linspace(0, 4, 41))
+    assert np.allclose(np.linalg.norm(pts, axis=1), 1.0 / r)
+
+
+def test_dual_of_a_polyline_jumps_at_its_corners_and_maps_lines_to_points():
+    poly = Curve(2, "E2", np.array([[0, 0], [1, 0.2], [1, 1]], float), np.array([0, 0, .5, 1, 1]))
+    d = sy.dual_curve(poly)
+    assert d.order == 2 and list(d.knots) == [0, 0, .5, .5, 1, 1]
+    # the line through (0, 0) and (1, 0.2) has no finite dual (it meets the origin): w = 0;
+    # the line x = 1 is the point (-1, 0) (n = (-1, 0), c = 1)
+    assert np.allclose(d.ctlpts[:2, 0], 0)
+    assert np.allclose(nb.curve_eval(d, [0.75])[0], [-1, 0])
+
+
+def test_dual_of_a_sphere_is_the_sphere_of_inverse_radius():
+    w = np.sqrt(0.5)
+    # an octant of the sphere of radius 2: the product of two rational quarter arcs
+    ring = np.array([[1, 0], [1, 1], [0, 1]], float)        # (x, y), round z
+    prof = np.array([[0, 1], [1, 1], [1, 0]], float)        # (radius, z), pole down
+    wt = np.array([1, w, 1])
+    pts = np.zeros((3, 3, 4))
+    for j in range(3):
+        for i in range(3):
+            x = 2 * np.array([ring[i, 0] * prof[j, 0], ring[i, 1] * prof[j, 0], prof[j, 1]])
+            pts[j, i] = wt[i] * wt[j] * np.array([1.0, *x])
+    s = Surface((3, 3), "P3", pts)
+    grid = np.linspace(0, 1, 5)
+    assert np.allclose(np.linalg.norm(nb.surface_grid(s, grid, grid), axis=2), 2)
+    d = sy.dual_surface(s)
+    assert d.orders == (11, 11)           # IRIT's orders for a rational biquadratic
+    g = nb.surface_grid(d, np.linspace(0.05, 0.95, 5), np.linspace(0.05, 0.95, 5))
+    assert np.allclose(np.linalg.norm(g, axis=2), 0.5, atol=1e-8)

@@ -304,3 +304,129 @@ def blossom_curve(knots: np.ndarray, order: int, pts: np.ndarray, values: np.nda
         a = a.reshape((-1,) + (1,) * (q.ndim - 1))
         q = (1.0 - a) * q[:-1] + a * q[1:]
     return q[0]
+
+
+def _dual_knots(knots: np.ndarray, order: int, new_order: int) -> np.ndarray:
+    """Knots of a dual's space: where the operand is C^c the dual (a product with a
+    derivative) is C^(c - 1), which an order-``new_order`` spline has with
+    multiplicity new_order - c."""
+    vals, cont = _continuity(knots, order)
+    if np.any(cont < 1):
+        raise FreeformError("a C0 knot must be split off first", 0)
+    mult = np.clip(new_order - cont, 0, new_order)
+    d0, d1 = knots[order - 1], knots[-order]
+    return np.concatenate([np.full(new_order, d0), np.repeat(vals, mult), np.full(new_order, d1)])
+
+
+def dual_curve(crv: Curve) -> Curve:
+    """The dual of a planar curve: each tangent line n . X + c = 0 (n = (-y', x'),
+    c = -n . C) as the point n / c, a rational P2 curve.  In homogeneous form, with
+    D = N'w - Nw', the weight is N_x D_y - N_y D_x and the coordinates w (-D_y, D_x):
+    of order 2k - 2 (3k - 3 for a rational curve), as IRIT makes it.  At a C0 knot the
+    pieces are done apart and joined continuously where they meet (a circle's
+    quarters), with a jump where they do not (a polyline's corners)."""
+    b = to_bspline_any(crv)
+    assert b.knots is not None
+    k, kn, p = b.order, b.knots, b.ctlpts
+    if k < 2:
+        raise FreeformError("a curve of order 1 has no tangents, so no dual", 0)
+    rational = ptype_rational(crv.ptype)
+    order = 3 * k - 3 if rational else 2 * k - 2
+    vals, cont = _continuity(kn, k)
+    pieces = []
+    for c in vals[cont < 1]:
+        left, (kn, p) = nb.split(kn, k, p, float(c))
+        pieces.append(_dual_piece(*left, k, order, rational))
+    pieces.append(_dual_piece(kn, p, k, order, rational))
+    knots, pts = pieces[0]
+    for kk, pp in pieces[1:]:
+        scale = max(1.0, float(np.abs(pts).max()), float(np.abs(pp).max()))
+        if np.allclose(pts[-1], pp[0], rtol=0, atol=1e-9 * scale):
+            knots, pts = np.concatenate([knots[:-1], kk[order:]]), np.concatenate([pts, pp[1:]])
+        else:
+            knots, pts = np.concatenate([knots, kk[order:]]), np.concatenate([pts, pp])
+    out = Curve(order, "P2", pts, knots)
+    if crv.is_bezier:
+        out.knots = None
+    return out
+
+
+def _dual_piece(kn: np.ndarray, p: np.ndarray, k: int, order: int, rational: bool
+                ) -> tuple[np.ndarray, np.ndarray]:
+    knots = _dual_knots(kn, k, order)
+
+    def values(t: np.ndarray) -> np.ndarray:
+        a, da = nb.raw_derivatives(kn, k, p, t, 1)
+        (w, x), (dw, dx) = _homogeneous(a, rational, 2), _homogeneous(da, rational, 2)
+        if not rational:
+            dw = np.zeros_like(dw)      # the constant weight 1 does not change
+        d = dx * w - x * dw
+        weight = x[:, 0] * d[:, 1] - x[:, 1] * d[:, 0]
+        return np.column_stack([weight, -w[:, 0] * d[:, 1], w[:, 0] * d[:, 0]])
+
+    return knots, nb.collocate(knots, order, len(knots) - order, values)
+
+
+def dual_surface(srf: Surface) -> Surface:
+    """The dual of a surface: each tangent plane n . X + c = 0 (n = S_v x S_u, IRIT's
+    normal, c = -n . S) as the point n / c, a rational P3 surface.  In homogeneous
+    form, with D_u = N_u w - N w_u and likewise D_v, n = D_v x D_u, the weight is
+    -n . N and the coordinates w n: of orders 3k - 3, or 5k - 4 for a rational
+    surface (IRIT's orders).  Between C0 knots the patches are done apart and joined
+    with full multiplicity, as IRIT joins them."""
+    b = to_bspline_any(srf)
+    (ku, kv), tu, tv, p = nb.surface_arrays(b)
+    if min(ku, kv) < 2:
+        raise FreeformError("a surface of order 1 in a direction has no tangent plane, so no dual", 0)
+    rational = ptype_rational(srf.ptype)
+    ou, ov = (5 * ku - 4, 5 * kv - 4) if rational else (3 * ku - 3, 3 * kv - 3)
+    strips_u = _split_c0(tu, ku, p, axis=1)
+    cols = []
+    for kn_u, pu in strips_u:
+        patches = [_dual_patch((ku, kv), kn_u, kn_v, pv, (ou, ov), rational)
+                   for kn_v, pv in _split_c0(tv, kv, pu, axis=0)]
+        knots_v = np.concatenate([patches[0][1]] + [q[1][ov:] for q in patches[1:]])
+        cols.append((patches[0][0], knots_v, np.concatenate([q[2] for q in patches], axis=0)))
+    knots_u = np.concatenate([cols[0][0]] + [c[0][ou:] for c in cols[1:]])
+    pts = np.concatenate([c[2] for c in cols], axis=1)
+    out = Surface((ou, ov), "P3", pts, knots_u, cols[0][1])
+    if srf.is_bezier:
+        out.knots_u = out.knots_v = None
+    return out
+
+
+def _split_c0(kn: np.ndarray, k: int, p: np.ndarray, axis: int) -> list[tuple[np.ndarray, np.ndarray]]:
+    """The pieces between C0 (or weaker) knots along one axis of the control points."""
+    vals, cont = _continuity(kn, k)
+    out = []
+    for c in vals[cont < 1]:
+        left, (kn, p) = nb.split(kn, k, p, float(c), axis)
+        out.append(left)
+    out.append((kn, p))
+    return out
+
+
+def _dual_patch(orders: tuple[int, int], tu: np.ndarray, tv: np.ndarray, p: np.ndarray,
+                new: tuple[int, int], rational: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    (ku, kv), (ou, ov) = orders, new
+    knots_u, knots_v = _dual_knots(tu, ku, ou), _dual_knots(tv, kv, ov)
+    nu, nv = len(knots_u) - ou, len(knots_v) - ov
+    su = np.clip(nb.greville(knots_u, ou, nu), knots_u[ou - 1], knots_u[nu])
+    sv = np.clip(nb.greville(knots_v, ov, nv), knots_v[ov - 1], knots_v[nv])
+    piece = Surface(orders, "P3" if rational else "E3", p, tu, tv)
+
+    def grid(du: int, dv: int) -> tuple[np.ndarray, np.ndarray]:
+        raw = nb.surface_grid_raw(piece, su, sv, du, dv).reshape(nv * nu, -1)
+        return _homogeneous(raw, rational, 3)
+
+    (w, x), (wu, xu), (wv, xv) = grid(0, 0), grid(1, 0), grid(0, 1)
+    if not rational:
+        wu, wv = np.zeros_like(wu), np.zeros_like(wv)   # the weight 1 is constant
+    normal = np.cross(xv * w - x * wv, xu * w - x * wu)
+    # the plane n . X + c = 0 becomes the point n / c, c = -n . S (the curves' rule too)
+    vals = np.column_stack([-np.einsum("ij,ij->i", normal, x), w * normal]).reshape(nv, nu, 4)
+    bu = nb.basis_matrix(knots_u, ou, nu, su)
+    bv = nb.basis_matrix(knots_v, ov, nv, sv)
+    tmp = np.linalg.solve(bv, vals.reshape(nv, -1)).reshape(nv, nu, 4)
+    pts = np.linalg.solve(bu, tmp.transpose(1, 0, 2).reshape(nu, -1)).reshape(nu, nv, 4)
+    return knots_u, knots_v, pts.transpose(1, 0, 2).copy()
