@@ -154,6 +154,7 @@ BUILTINS = {
     'view': ('illustrate', 'display', 'view'),
     'viewanim': ('irit_compat', 'display', 'viewanim'),
     'viewclear': ('illustrate', 'display', 'viewclear'),
+    'viewdclear': ('illustrate', 'display', 'viewdclear'),
     'viewobj': ('illustrate', 'display', 'viewobj'),
     'viewremove': ('illustrate', 'display', 'viewremove'),
     'viewstate': ('illustrate', 'display', 'viewstate'),

@@ -68,7 +68,7 @@ freealluserdeffuncs freeuserdeffuncs genplgonstopllns genpllnstoplgons genrandom
 getctlmeshpts getisocurves gridxy gridxyz makekvmarkers makepolynsides processobjsmaxedgelen
 putcrvmarkers rotline rotvec2z rotz2vec setnormalsinobjlist setnormalsinpoly
 setnormalsinpolyobj transpgrid transpgridaux transpgridticks univariate2bezier viewcloneobj
-viewdclear vieweditcrv vieweditobj vieweditsrf viewimgsave viewmsave
+vieweditcrv vieweditobj vieweditsrf viewimgsave viewmsave
 """.split()
 
 IRIT_FUNCTIONS = frozenset(_IRIT_FUNCTIONS + _IRIT_FUNCTIONS_MORE + _IRIT_STARTUP)

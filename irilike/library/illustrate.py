@@ -449,7 +449,7 @@ def _show(st, obj: Any, clear: bool, name: str = "view") -> None:
     _display_call(st, name)
     # first: a preview file that has just changed is finished with what it showed
     mark_preview_dirty(st)
-    if clear:
+    if clear or (obj is not None and st.states.pop(_DCLEAR, False)):
         st.display.clear()
     if obj is not None:
         # (an object held by a variable carries the variable's name: viewremove finds it)
@@ -501,6 +501,19 @@ def _viewclear(st) -> None:
     _display_call(st, "viewclear")
     mark_preview_dirty(st)  # before the change (see _show)
     st.display.clear()
+    st.states.pop(_DCLEAR, None)
+
+
+# a delayed clear waits in the states (not a user's state name: it has a space)
+_DCLEAR = "view dclear"
+
+
+@builtin("viewdclear", group="display",
+         help="viewdclear(): a delayed clear: the display list is emptied when the next object "
+              "is shown, so an animation's frames replace each other without a blank between.")
+def _viewdclear(st) -> None:
+    _display_call(st, "viewdclear")
+    st.states[_DCLEAR] = True
 
 
 def _named(obj: Any, key: str) -> bool:

@@ -51,5 +51,5 @@ def test_tables_cover_the_manual_names():
 
 def test_start_up_file_functions_are_irit_functions():
     # IRIT's start-up file defines these; a script calling one we lack stops by name
-    msg = _error("x = 1;\nviewdclear();")
-    assert "t.irs:2:1: error: 'viewdclear' is an IRIT function irilike does not support yet" in msg
+    msg = _error("x = 1;\nviewmsave(\"a\");")
+    assert "t.irs:2:1: error: 'viewmsave' is an IRIT function irilike does not support yet" in msg

@@ -49,6 +49,16 @@ def test_illustrate_svg_and_display_list(interp, tmp_path):
         (tmp_path / "e.ps").stat().st_size < 3000
 
 
+def test_delayed_clear_waits_for_the_next_object(interp):
+    it, _ = interp
+    it.run_text(SCENE + "viewobj(c);\nviewobj(s);\nviewdclear();", "<t>")
+    assert len(it.state.display) == 2            # nothing cleared yet
+    it.run_text("viewobj(s);\nviewobj(c);", "<t>")
+    assert [o.name for o in it.state.display] == ["s", "c"]   # cleared once, then kept
+    it.run_text("viewdclear();\nviewclear();\nviewobj(c);\nviewobj(s);", "<t>")
+    assert len(it.state.display) == 2            # a clear cancels the delayed one
+
+
 def test_view_file_state_and_interact_never_block(interp, tmp_path):
     it, _ = interp
     it.run_text(SCENE + 'iritstate("ViewFile", "pv.svg");\ninteract(s);\nviewstate("DrawStyle", 1);', "<t>")
