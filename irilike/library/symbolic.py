@@ -12,7 +12,8 @@ from ..geom.freeform import symbolic as sy
 from ..lang.builtins import P, builtin
 from ..lang.errors import IritError
 from ..model.geom import Curve, Surface
-from ..model.values import CtlPt, IritList, Point, Vector
+from ..model.values import CtlPt, IritList, Point, Vector, make_ptype, ptype_dim, ptype_rational
+from .constants import DIR_CONSTANTS
 
 _FF = (Curve, Surface)
 
@@ -125,3 +126,40 @@ def _duality(st: Any, ff: Any) -> Curve | Surface:
         return sy.dual_curve(ff) if isinstance(ff, Curve) else sy.dual_surface(ff)
     except FreeformError as e:
         raise IritError(f"duality: {e}", arg=e.arg) from None
+
+
+@builtin("cmoebius", P("curve", Curve), P("ratio", float), group="freeform",
+         help="cmoebius(crv, ratio): the same curve with its weights rebalanced by a Moebius "
+              "reparametrisation (weight i times ratio^i, the largest made 1): the shape stays, "
+              "the speed changes; ratio 0 makes the first and last weights equal.")
+def _cmoebius(st: Any, c: Curve, ratio: float) -> Curve:
+    try:
+        pts = sy.moebius(c.ctlpts, ptype_rational(c.ptype), ratio, 0)
+    except FreeformError as e:
+        raise IritError(f"cmoebius: {e}", arg=e.arg) from None
+    out = c.copy()
+    out.ptype, out.ctlpts = make_ptype(ptype_dim(c.ptype), True), pts
+    return out
+
+
+@builtin("smoebius", P("surface", Surface), P("ratio", float), P("dir", float), group="freeform",
+         help="smoebius(srf, ratio, dir): cmoebius along COL (u) or ROW (v) of a surface; ratio 0 "
+              "makes the first and last weights of the first row or column equal.")
+def _smoebius(st: Any, s: Surface, ratio: float, d: float) -> Surface:
+    if d not in (DIR_CONSTANTS["COL"], DIR_CONSTANTS["ROW"]):
+        raise IritError("smoebius: argument 3 must be ROW or COL", arg=2)
+    axis = 1 if d == DIR_CONSTANTS["COL"] else 0       # control points are (v, u, w)
+    try:
+        pts = sy.moebius(s.ctlpts, ptype_rational(s.ptype), ratio, axis)
+    except FreeformError as e:
+        raise IritError(f"smoebius: {e}", arg=e.arg) from None
+    out = s.copy()
+    out.ptype, out.ctlpts = make_ptype(ptype_dim(s.ptype), True), pts
+    return out
+
+
+@builtin("ffpoles", P("ff", _FF), group="freeform",
+         help="ffpoles(ff): 1 if the curve or surface may have poles (zeros of its weight): "
+              "its control weights are not all of one strict sign (IRIT's test), else 0.")
+def _ffpoles(st: Any, ff: Any) -> float:
+    return 1.0 if sy.has_poles(ff) else 0.0

@@ -65,3 +65,30 @@ def test_blossom_of_curves_and_surfaces(run):
         run("r = blossom(c, list(0, 1, 1));")
     with pytest.raises(IritError, match="list of numbers"):
         run("r = blossom(c, list(0, c));")
+
+
+def test_moebius_keeps_the_shape_and_rebalances_the_weights(run):
+    st = run("c = cbezier(list(ctlpt(P2, 1, 0, 0), ctlpt(P2, 2, 2, 2), ctlpt(P2, 4, 4, 0)));"
+             " a = cmoebius(c, 0); b = cmoebius(c, 2);"
+             " s = sbezier(list(list(ctlpt(P3, 1, 0, 0, 0), ctlpt(P3, 2, 0, 2, 2)),"
+             " list(ctlpt(P3, 3, 3, 0, 3), ctlpt(P3, 1, 1, 1, 0)))); r = smoebius(s, 0, ROW);")
+    a, b, c = st.get("a"), st.get("b"), st.get("c")
+    # IRIT: weights 1 1 1 and 0.0625 0.25 1, the same Euclidean control points
+    assert np.allclose(a.ctlpts[:, 0], [1, 1, 1]) and np.allclose(b.ctlpts[:, 0], [0.0625, 0.25, 1])
+    e = c.ctlpts[:, 1:] / c.ctlpts[:, :1]
+    assert np.allclose(a.ctlpts[:, 1:] / a.ctlpts[:, :1], e) and np.allclose(b.ctlpts[:, 1:] / b.ctlpts[:, :1], e)
+    # the same points, other parameters: the traces agree
+    t = np.linspace(0, 1, 50)
+    pa, pc = nb.curve_eval(a, t), nb.curve_eval(c, t)
+    dense = nb.curve_eval(c, np.linspace(0, 1, 4001))
+    assert np.linalg.norm(pa[:, None, :] - dense[None], axis=2).min(axis=1).max() < 2e-3
+    assert not np.allclose(pa, pc)
+    # IRIT printed these weights for ROW: 0.5 1 / 0.5 0.1667
+    assert np.allclose(st.get("r").ctlpts[..., 0], [[0.5, 1], [0.5, 1 / 6]])
+
+
+def test_poles_follow_irit_s_weight_test(run):
+    st = run("a = ffpoles(cbezier(list(ctlpt(P2, 1, 0, 0), ctlpt(P2, -0.1, 2, 2), ctlpt(P2, 1, 4, 0))));"
+             " b = ffpoles(cbezier(list(ctlpt(P2, -1, 0, 0), ctlpt(P2, -0.1, 2, 2), ctlpt(P2, -1, 4, 0))));"
+             " c = ffpoles(cbezier(list(ctlpt(E2, 1, 0), ctlpt(E2, 1, 1))));")
+    assert (st.get("a"), st.get("b"), st.get("c")) == (1.0, 0.0, 0.0)

@@ -430,3 +430,44 @@ def _dual_patch(orders: tuple[int, int], tu: np.ndarray, tv: np.ndarray, p: np.n
     tmp = np.linalg.solve(bv, vals.reshape(nv, -1)).reshape(nv, nu, 4)
     pts = np.linalg.solve(bu, tmp.transpose(1, 0, 2).reshape(nu, -1)).reshape(nu, nv, 4)
     return knots_u, knots_v, pts.transpose(1, 0, 2).copy()
+
+
+# ---------------------------------------------------------------- weights
+def moebius(pts: np.ndarray, rational: bool, ratio: float, axis: int) -> np.ndarray:
+    """Raw control points (weight first) after the Moebius reparametrisation along
+    ``axis``: weight i times c^i, the Euclidean points kept, so the shape stays and the
+    speed changes.  c = ratio, or with ratio 0 the c that makes the first and last
+    weights (of the first row or column) equal; the weights are then scaled so that
+    the largest is 1 (IRIT's normalisation)."""
+    p = np.moveaxis(pts, axis, 0).astype(np.float64)
+    if not rational:
+        p = np.concatenate([np.ones(p.shape[:-1] + (1,)), p], axis=-1)
+    n = p.shape[0] - 1
+    if n == 0:
+        return np.moveaxis(p, 0, axis)
+    if ratio == 0:
+        first = p[0].reshape(-1, p.shape[-1])[0, 0]
+        last = p[-1].reshape(-1, p.shape[-1])[0, 0]
+        if first == 0 or last == 0 or (first > 0) != (last > 0):
+            raise FreeformError("the first and last weights must be non-zero and of one sign to "
+                                "be made equal", 1)
+        c = (first / last) ** (1.0 / n)
+    elif ratio < 0:
+        raise FreeformError(f"the ratio must be positive (or 0), got {ratio:g}", 1)
+    else:
+        c = ratio
+    scale = (c ** np.arange(n + 1)).reshape((-1,) + (1,) * (p.ndim - 1))
+    q = p * scale     # the homogeneous point times the weight's factor: Euclidean kept
+    q /= np.abs(q[..., 0]).max()
+    return np.moveaxis(q, 0, axis)
+
+
+def has_poles(ff: Curve | Surface) -> bool:
+    """Whether a rational freeform may have poles (zeros of its weight): IRIT's test,
+    its control weights not all of one strict sign.  (A weight function with a zero
+    or mixed control weights may still never vanish; IRIT answers yes then too, and
+    so do we, so that scripts branch alike.)"""
+    if not ptype_rational(ff.ptype):
+        return False
+    w = ff.ctlpts[..., 0]
+    return not (bool(np.all(w > 0)) or bool(np.all(w < 0)))
