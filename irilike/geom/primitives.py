@@ -86,13 +86,16 @@ def _csr_polys(verts: np.ndarray, groups: list[np.ndarray],
 
 # Unit-cube corners (bit 0 -> v1, bit 1 -> v2, bit 2 -> v3) and its six faces,
 # counter-clockwise seen from outside for a right-handed (v1, v2, v3).
+# IRIT's order of a box's faces, and the vertex each starts at: -v1, +v2, +v1, -v2, +v3,
+# -v3 (scripts pick faces by number: coord(box, i), splitlst); corners are bit-coded
+# (+v1: 1, +v2: 2, +v3: 4), wound counter-clockwise from outside
 _CUBE_FACES = np.array([
-    [0, 2, 3, 1],  # -v3 side
-    [4, 5, 7, 6],  # +v3
-    [0, 1, 5, 4],  # -v2
-    [2, 6, 7, 3],  # +v2
-    [0, 4, 6, 2],  # -v1
+    [2, 0, 4, 6],  # -v1 side
+    [3, 2, 6, 7],  # +v2
     [1, 3, 7, 5],  # +v1
+    [0, 1, 5, 4],  # -v2
+    [4, 5, 7, 6],  # +v3
+    [2, 3, 1, 0],  # -v3
 ], dtype=np.int64)
 _CUBE_BITS = np.array([[(i >> 0) & 1, (i >> 1) & 1, (i >> 2) & 1] for i in range(8)], dtype=np.float64)
 

@@ -127,6 +127,7 @@ BUILTINS = {
     'snormal': ('freeform', 'freeform', 'snormal'),
     'snrmlsrf': ('symbolic', 'freeform', 'snrmlsrf'),
     'sphere': ('primitives', 'primitives', 'sphere'),
+    'splitlst': ('splitting', 'lists', 'splitlst'),
     'sprintf': ('printing', 'misc', 'sprintf'),
     'sqrt': ('numbers', 'numbers', 'sqrt'),
     'sraise': ('freeform', 'freeform', 'sraise'),

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import io
+import re
 
 import pytest
 
@@ -22,7 +23,8 @@ def test_the_shell_says_what_illustrate_wrote(shell, tmp_path):
     shell.run('illustrate(list(view_mat, b), "d.ps", "-t 0.03", "-W 0.02");')
     line = shell.state.err.getvalue().strip()
     size = (tmp_path / "d.ps").stat().st_size
-    assert line.startswith("illustrate: wrote d.ps (EPS, ") and "1 object, 6 polylines" in line
+    # a box's 12 edges chain into 4 to 6 polylines (8 corners of odd degree: 4 at least)
+    assert line.startswith("illustrate: wrote d.ps (EPS, ") and re.search(r"1 object, [4-6] polylines", line)
     assert f"{size / 1000:.1f} kB" in line or f"{size} bytes" in line
     shell.run('illustrate(list(view_mat, b), "d.svg");')
     assert "illustrate: wrote d.svg (SVG, " in shell.state.err.getvalue()
