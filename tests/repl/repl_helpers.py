@@ -26,12 +26,13 @@ class Screen(io.StringIO):
         raise io.UnsupportedOperation("no file behind the screen")
 
 
-def drive(keys: str | list[str], session: Session | None = None, init: bool = True,
-          pause: float = 0.5) -> tuple[int, str, str, Session, str]:
+def drive(keys: str | list[str | tuple[str, str]], session: Session | None = None,
+          init: bool = True, pause: float = 0.5) -> tuple[int, str, str, Session, str]:
     """Type ``keys`` into a shell ('\\n' is Enter); (exit status, stdout, stderr, session,
     what was drawn on the screen).  A list of chunks is typed with ``pause`` seconds
     between them, as a person would (Tab completes in the background: keys sent at once
-    would overtake it)."""
+    would overtake it); a chunk (marker, text) waits first until the screen shows the
+    marker (up to 30 s: a loaded machine may be slow to draw)."""
     if session is None:
         out, err = io.StringIO(), io.StringIO()
         session = Session(interp=new_interpreter(State(out=out, err=err), load_init=init))
@@ -41,7 +42,12 @@ def drive(keys: str | list[str], session: Session | None = None, init: bool = Tr
     with create_pipe_input() as inp:
         def typist() -> None:
             for i, chunk in enumerate(chunks):
-                if i:
+                if isinstance(chunk, tuple):
+                    marker, chunk = chunk
+                    deadline = time.monotonic() + 30.0
+                    while marker not in screen.getvalue() and time.monotonic() < deadline:
+                        time.sleep(0.05)
+                elif i:
                     time.sleep(pause)
                 inp.send_text(chunk.replace("\n", "\r"))
         t = threading.Thread(target=typist, daemon=True)

@@ -59,7 +59,8 @@ def test_tab_completes_attribute_and_file_names_inside_strings(tmp_path, monkeyp
 
 def test_long_output_goes_through_the_pager_and_short_output_does_not():
     many = "".join(f"v{i} = {i};\n" for i in range(60))
-    status, out, err, s, screen = drive([many + "varlist();\n", " ", "q" + "help(\"sphere\");\nexit();\n"])
+    status, out, err, s, screen = drive([many + "varlist();\n", ("lines 1-23 of", " "),
+                                         ("lines 24-46 of", "q" + "help(\"sphere\");\nexit();\n")])
     assert status == 0 and err == ""
     assert "v59" not in out                          # the lines went to the pager
     # a 24-line screen: 23 lines and the status bar; Space turned a page
