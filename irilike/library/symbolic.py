@@ -163,3 +163,38 @@ def _smoebius(st: Any, s: Surface, ratio: float, d: float) -> Surface:
               "its control weights are not all of one strict sign (IRIT's test), else 0.")
 def _ffpoles(st: Any, ff: Any) -> float:
     return 1.0 if sy.has_poles(ff) else 0.0
+
+
+@builtin("cinteg", P("curve", Curve), group="freeform",
+         help="cinteg(crv): the integral curve of a polynomial curve (its derivative is crv), "
+              "zero at the domain's start: one order more.")
+def _cinteg(st: Any, c: Curve) -> Curve:
+    if ptype_rational(c.ptype):
+        raise IritError("cinteg: the integral of a rational curve is not supported yet", arg=0)
+    b = to_bspline_any(c)
+    assert b.knots is not None
+    kn, q = sy.integral(b.knots, b.order, b.ctlpts)
+    out = Curve(b.order + 1, c.ptype, q, None if c.is_bezier else kn)
+    out.attrs = dict(c.attrs)
+    return out
+
+
+@builtin("sinteg", P("surface", Surface), P("dir", float), group="freeform",
+         help="sinteg(srf, dir): the integral surface of a polynomial surface along COL (u) or "
+              "ROW (v), zero at the domain's start in that direction.")
+def _sinteg(st: Any, s: Surface, d: float) -> Surface:
+    if d not in (DIR_CONSTANTS["COL"], DIR_CONSTANTS["ROW"]):
+        raise IritError("sinteg: argument 2 must be ROW or COL", arg=1)
+    if ptype_rational(s.ptype):
+        raise IritError("sinteg: the integral of a rational surface is not supported yet", arg=0)
+    b = to_bspline_any(s)
+    (ku, kv), tu, tv, p = nb.surface_arrays(b)
+    if d == DIR_CONSTANTS["COL"]:
+        tu, p = sy.integral(tu, ku, p, axis=1)
+        ku += 1
+    else:
+        tv, p = sy.integral(tv, kv, p, axis=0)
+        kv += 1
+    out = Surface((ku, kv), s.ptype, p, None if s.is_bezier else tu, None if s.is_bezier else tv)
+    out.attrs = dict(s.attrs)
+    return out

@@ -217,3 +217,17 @@ def test_dual_of_a_sphere_is_the_sphere_of_inverse_radius():
     assert d.orders == (11, 11)           # IRIT's orders for a rational biquadratic
     g = nb.surface_grid(d, np.linspace(0.05, 0.95, 5), np.linspace(0.05, 0.95, 5))
     assert np.allclose(np.linalg.norm(g, axis=2), 0.5, atol=1e-8)
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(1, 5), st.integers(0, 4), st.integers(0, 10_000))
+def test_the_integral_s_derivative_is_the_curve(k, extra, seed):
+    rng = np.random.default_rng(seed)
+    n = k + extra
+    kn = np.concatenate([np.zeros(k), np.sort(rng.uniform(0.1, 0.9, n - k)), np.ones(k)])
+    pts = rng.uniform(-1, 1, (n, 2))
+    ikn, q = sy.integral(kn, k, pts)
+    c, i = Curve(k, "E2", pts, kn), Curve(k + 1, "E2", q, ikn)
+    t = np.linspace(0, 1, 23)
+    assert np.allclose(nb.curve_derivs(i, t, 1)[1], nb.curve_eval(c, t), atol=1e-9)
+    assert np.allclose(nb.curve_eval(i, [0.0]), 0)

@@ -92,3 +92,20 @@ def test_poles_follow_irit_s_weight_test(run):
              " b = ffpoles(cbezier(list(ctlpt(P2, -1, 0, 0), ctlpt(P2, -0.1, 2, 2), ctlpt(P2, -1, 4, 0))));"
              " c = ffpoles(cbezier(list(ctlpt(E2, 1, 0), ctlpt(E2, 1, 1))));")
     assert (st.get("a"), st.get("b"), st.get("c")) == (1.0, 0.0, 0.0)
+
+
+def test_integrals(run):
+    st = run(C + " i = cinteg(c1); s = sbezier(list(list(ctlpt(E3, 0, 0, 0), ctlpt(E3, 0, 1, 1)),"
+                 " list(ctlpt(E3, 1, 0, 1), ctlpt(E3, 1, 1, 0)))); su = sinteg(s, COL); sv = sinteg(s, ROW);")
+    i = st.get("i")
+    # IRIT's cinteg of c1: order 4, knots 0 0 0 0 0.5 1 1 1 1, last point (1.5, 0.8333)
+    assert i.order == 4 and np.allclose(i.knots, [0, 0, 0, 0, .5, 1, 1, 1, 1])
+    assert np.allclose(i.ctlpts[-1], [1.5, 0.8333333333333333])
+    su, sv, s = st.get("su"), st.get("sv"), st.get("s")
+    assert su.orders == (3, 2) and sv.orders == (2, 3)
+    h = 1e-6
+    u, v = 0.3, 0.6
+    d = (nb.surface_eval(su, u + h, v) - nb.surface_eval(su, u - h, v)) / (2 * h)
+    assert np.allclose(d, nb.surface_eval(s, u, v), atol=1e-6)
+    with pytest.raises(IritError, match="rational"):
+        run("r = cinteg(cbezier(list(ctlpt(P2, 1, 0, 0), ctlpt(P2, 2, 2, 2))));")

@@ -471,3 +471,18 @@ def has_poles(ff: Curve | Surface) -> bool:
         return False
     w = ff.ctlpts[..., 0]
     return not (bool(np.all(w > 0)) or bool(np.all(w < 0)))
+
+
+# ---------------------------------------------------------------- integrals
+def integral(knots: np.ndarray, order: int, pts: np.ndarray, axis: int = 0
+             ) -> tuple[np.ndarray, np.ndarray]:
+    """The integral of a clamped polynomial B-spline along ``axis``, zero at the domain's
+    start: one order more, the end knots once more each, and control points
+    Q_0 = 0, Q_i = Q_(i-1) + P_(i-1) (t_(i+k-1) - t_(i-1)) / k."""
+    p = np.moveaxis(pts, axis, 0)
+    n, k = p.shape[0], order
+    step = (knots[k:k + n] - knots[:n]) / k
+    q = np.concatenate([np.zeros((1,) + p.shape[1:]),
+                        np.cumsum(p * step.reshape((-1,) + (1,) * (p.ndim - 1)), axis=0)])
+    kn = np.concatenate([knots[:1], knots, knots[-1:]])
+    return kn, np.moveaxis(q, 0, axis)
