@@ -18,6 +18,10 @@ from .polylines import FLAG_DTYPE, FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet, 
 
 _T_EPS = 1e-9      # a crossing this close to a segment end is at a vertex
 _MIN_PIECE = 1e-9  # pieces shorter than this (projected) are dropped
+_JOIN_EPS = 1e-7   # a far line's end this close (in 3D, relative to the scene) to the near line meets it
+# segments either side of the near one searched for that end (of its object: a polygonal
+# solid's edges are records of their own, neighbours in the segment order)
+_JOIN_REACH = 8
 
 
 @dataclass
@@ -77,8 +81,44 @@ def trim_intervals(ps: PolylineSet, delta: float, angular: bool = True, same_z: 
     arc = arc_lengths_2d(ps)
     s0 = arc[starts[far]]
     s = s0 + tf * (arc[starts[far] + 1] - s0)
-    keep = d > 0
+    keep = (d > 0) & ~_at_junction(ps, starts, recs, far, near, s, d, arc)
     return far_rec[keep], (s - d)[keep], (s + d)[keep]
+
+
+def _at_junction(ps: PolylineSet, starts: np.ndarray, recs: np.ndarray, far: np.ndarray,
+                 near: np.ndarray, s: np.ndarray, d: np.ndarray, arc: np.ndarray) -> np.ndarray:
+    """Per crossing: the far line ends on the near line within its trim of the crossing.
+    Such lines meet (an outline drawn over the facets ending on a rim it runs nearly
+    along); the near one passes over the far one only in the projection, just by the
+    junction, and a trim there (long at a shallow angle) would cut the far line off
+    the junction instead of haloing a crossing."""
+    rec = recs[far]
+    first, last = ps.offsets[:-1][rec], ps.offsets[1:][rec] - 1
+    to_start = s - arc[first]
+    to_end = arc[last] - s
+    pts = ps.points
+    scale = float(np.abs(pts).max()) if len(pts) else 1.0
+    tol = _JOIN_EPS * max(scale, 1e-300)
+    out = np.zeros(len(far), dtype=bool)
+    for end_pt, dist in ((first, to_start), (last, to_end)):
+        cand = np.flatnonzero(dist <= d)
+        if len(cand) == 0:
+            continue
+        e = pts[end_pt[cand]]
+        best = np.full(len(cand), np.inf)
+        for k in range(-_JOIN_REACH, _JOIN_REACH + 1):
+            seg = near[cand] + k
+            ok = (seg >= 0) & (seg < len(starts))
+            seg = np.clip(seg, 0, len(starts) - 1)
+            ok &= ps.obj[recs[seg]] == ps.obj[recs[near[cand]]]
+            a, b = pts[starts[seg]], pts[starts[seg] + 1]
+            ab = b - a
+            t = np.clip(np.einsum("ij,ij->i", e - a, ab) / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300),
+                        0.0, 1.0)
+            dist3 = np.linalg.norm(a + t[:, None] * ab - e, axis=1)
+            best = np.where(ok, np.minimum(best, dist3), best)
+        out[cand] |= best <= tol
+    return out
 
 
 def _merge(rec: np.ndarray, lo: np.ndarray, hi: np.ndarray

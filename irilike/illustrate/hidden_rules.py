@@ -170,9 +170,13 @@ def build_rules(pts: np.ndarray, off: np.ndarray, tri: np.ndarray, tri_index: np
         if eo.shape != (len(off) - 1,):
             raise ValueError(f"edge_on must be ({len(off) - 1},) bool, got {eo.shape}")
         seg_along = eo[seg_rec]
-        # only facets of curved surfaces rise beside a chord cut inside the outline
+        # only the facets of curved objects rise beside a chord cut inside the outline
+        # (a flat cap of a faceted cylinder too: the outline drawn over the side's facets
+        # runs just inside the cap's rim as it ends there)
         dev_t = np.asarray(tri_dev, dtype=np.float64).reshape(-1)[tri_index]
-        tri_size = np.where(dev_t > 1e-9 * scale, longest_edges(tri[tri_index]), 0.0)
+        curved = np.zeros(int(tri_ids.max(initial=-1)) + 2, dtype=bool)
+        curved[tri_ids[dev_t > 1e-9 * scale]] = True
+        tri_size = np.where(curved[tri_ids], longest_edges(tri[tri_index]), 0.0)
     seg_uv = t_uv = t_free = t_per = None
     if line_uv is not None and tri_uv is not None and tri_free is not None \
             and tri_period is not None and seg_obj is not None:

@@ -11,6 +11,7 @@ stage uses: ``fan_triangles`` and ``mesh_edge_owner``.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -133,10 +134,36 @@ def leaf_params(leaf: object, resolution: int, matrix: np.ndarray | None = None,
     if isinstance(leaf, PolyObj) and leaf.kind == POLYGONS and leaf.n_records:
         tris, _ = fan_triangles(leaf.verts, leaf.offsets, leaf.index)
         closed, mids = _closed_mesh(leaf.verts, leaf.offsets, leaf.index), tris.mean(axis=1)
+        if leaf.normals is not None:
+            mids = _smooth_middles(leaf, tris, mids)
     else:
         tris, closed, mids = np.zeros((0, 3, 3)), False, np.zeros((0, 3))
     n = len(tris)
     return tris, closed, mids, np.full((n, 4), np.nan), np.zeros((n, 2), bool), np.zeros((n, 2))
+
+
+def _smooth_middles(leaf: Any, tris: np.ndarray, mids: np.ndarray) -> np.ndarray:
+    """Where the smooth surface a faceted solid's corner normals describe passes over
+    each fan triangle's centre: off the facet along its normal by the largest sagitta
+    of its edges (an edge of length l whose end normals part by angle a bulges about
+    l a / 8).  The outline drawn from those normals (``smooth_silhouette``) runs over
+    the facets near the polygonal outline, behind their neighbours by about that
+    much: the hidden-line rules need to know the facets stand for a curved surface."""
+    nrm = np.asarray(leaf.normals, dtype=np.float64)
+    counts = np.diff(leaf.offsets)
+    ntri = np.maximum(counts - 2, 0)
+    poly = np.repeat(np.arange(len(counts)), ntri)
+    k = np.arange(len(poly)) - np.repeat(np.cumsum(ntri) - ntri, ntri)
+    base = leaf.offsets[:-1][poly]
+    cn = nrm[np.stack([base, base + k + 1, base + k + 2], axis=1)]          # (T, 3, 3)
+    cn = cn / np.maximum(np.linalg.norm(cn, axis=2, keepdims=True), 1e-300)
+    nxt = np.roll(np.arange(3), -1)
+    ang = np.arccos(np.clip(np.einsum("tij,tij->ti", cn, cn[:, nxt]), -1.0, 1.0))
+    ln = np.linalg.norm(tris[:, nxt] - tris, axis=2)
+    bulge = np.nan_to_num(np.max(ln * ang, axis=1) / 8.0)
+    fn = np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0])
+    fn /= np.maximum(np.linalg.norm(fn, axis=1, keepdims=True), 1e-300)
+    return mids + bulge[:, None] * fn
 
 
 def leaf_triangles(leaf: object, resolution: int, matrix: np.ndarray | None = None,

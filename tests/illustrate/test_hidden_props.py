@@ -196,7 +196,10 @@ def test_scene_occluders_from_a_value_tree():
     n_sphere = len(leaf_triangles(s, 8)[0])
     occ = scene_occluders(IritList([b, s]), IRIT_VIEW)
     tris, closed, leaf = occ.tris, occ.closed, occ.leaf
-    assert np.allclose(occ.deviation, 0.0, atol=1e-12)
+    # flat facets stand for themselves; the sphere's, whose corner normals describe a
+    # round surface, for one bulging about an edge's sagitta (l * angle / 8) off them
+    assert np.allclose(occ.deviation[:12], 0.0, atol=1e-12)
+    assert np.all(occ.deviation[12:] > 0.01) and np.all(occ.deviation[12:] < 0.2 * 0.5)
     assert n_sphere > 0 and len(tris) == 12 + n_sphere and closed.all()
     assert (leaf[:12] == 0).all() and (leaf[12:] == 1).all()
     assert np.allclose(tris[:12].reshape(-1, 3), leaf_triangles(b, 8)[0].reshape(-1, 3) @ IRIT_VIEW[:3, :3])
