@@ -21,11 +21,11 @@ result numbers operands left to right, continuing an operand's own
 numbering, so ``(a + b) + c`` gives 0, 1, 2.  Edges between two
 triangles from the same input face are flagged ``internal``.
 
-IRIT also accepts open operands.  An operand with boundary edges is closed
-when that cannot change the result of an intersection or subtraction: a lone
-planar polygon becomes the prism behind it (the half-space it bounds), and
-planar holes lying outside the other operands' extent get cap polygons (an
-uncapped cylinder through a box).  Anything else is reported as open.
+IRIT also accepts open operands (an uncapped cylinder, a lone polygon, a
+surface patch), as long as the curves where the two surfaces cross are
+closed: ``_open_boolean`` closes them with caps (openclose), lets manifold3d
+split and side every piece, and leaves the caps out, as IRIT's result has
+only the operands' own faces.  Such a result is open and read back at once.
 
 Results stay manifold3d's own objects (``LazySolid``) until something needs their
 polygons (drawing, saving, measuring, printing, a changed array): a running
@@ -81,6 +81,7 @@ class _Solid:
     planes: np.ndarray     # planes of obj's polygons
     source: np.ndarray     # obj's own per-polygon source numbers (zeros if none)
     inverted: bool         # the operand is inside out (a complement)
+    n_keep: int = -1       # polygons after the first n_keep are caps that closed it (-1: none)
 
 
 @dataclass
@@ -293,55 +294,12 @@ def _solids(objs: Sequence[Any], resolution: int, task: Any = progress.QUIET) ->
     n = len(objs)
     labels = [operand_label(i, n) for i in range(n)]
     polys = [_as_polyobj(o, labels[i], i, resolution) for i, o in enumerate(objs)]
-    capped: set[int] = set()
-    while True:
-        try:
-            arrays = _mesh_arrays_many(polys, labels)
-            break
-        except _OpenOperand as e:
-            # IRIT accepts open objects such as uncapped cylinders: close their planar
-            # holes once, then report what is still open.
-            i = e.operand
-            if i is None or i in capped:
-                raise
-            capped.add(i)
-            sheet = _sheet_prism(polys[i], polys)
-            if sheet is not None:
-                polys[i] = sheet
-                continue
-            others = [p.verts for k, p in enumerate(polys) if k != i and len(p.verts)]
-            box = ((np.min([v.min(axis=0) for v in others], axis=0),
-                    np.max([v.max(axis=0) for v in others], axis=0)) if others else None)
-            polys[i] = polyops.cap_planar_holes(polys[i], away_from=box)
+    arrays = _mesh_arrays_many(polys, labels)
     return [_solid(polys[i], arrays[i], i, labels[i], task) for i in range(n)]
 
 
-def _sheet_prism(poly: PolyObj, polys: list[PolyObj]) -> PolyObj | None:
-    """A single planar polygon as the solid behind it, or None if poly is not one.
-
-    IRIT classifies against a lone polygon by its side: what lies behind it
-    (against its normal), within its outline, is inside.  The prism reaches
-    past every operand, so it acts as that half-space.
-    """
-    from . import primitives
-
-    if poly.n_records != 1 or poly.counts()[0] < 3:
-        return None
-    pts = poly.verts[poly.index[poly.offsets[0]:poly.offsets[1]]]
-    normal = polyops.newell_vectors(poly)[0]
-    ln = float(np.linalg.norm(normal))
-    if ln == 0.0:
-        return None
-    normal = normal / ln
-    allv = np.concatenate([p.verts for p in polys])
-    depth = 2.0 * float(np.linalg.norm(allv.max(axis=0) - allv.min(axis=0))) + 1.0
-    prism = primitives.extrude_polygon(pts, -depth * normal, 3, True)
-    prism.copy_attrs_from(poly)
-    return prism
-
-
 def _solid(poly: PolyObj, arrays: tuple[np.ndarray, np.ndarray, np.ndarray], i: int, label: str,
-           task: Any = progress.QUIET) -> _Solid:
+           task: Any = progress.QUIET, n_keep: int = -1) -> _Solid:
     import manifold3d as m3d  # lazy: heavy import
 
     verts, tris, src = arrays
@@ -375,7 +333,7 @@ def _solid(poly: PolyObj, arrays: tuple[np.ndarray, np.ndarray, np.ndarray], i: 
             raise BooleanError(f"{label} is inside out and cannot be flipped", i)
     planes = poly.planes if poly.planes is not None else polyops.compute_planes(poly)
     source = poly.source.astype(np.int64) if poly.source is not None else np.zeros(poly.n_records, np.int64)
-    return _Solid(man, original_id, poly, planes, source, inverted)
+    return _Solid(man, original_id, poly, planes, source, inverted, n_keep)
 
 
 # (op, left inverted, right inverted) -> (op on the plain solids, swap operands, result is a complement)
@@ -485,12 +443,9 @@ def _parts(objs: Sequence[Any], resolution: int, task: Any = progress.QUIET) -> 
     labels = [operand_label(i, n) for i in range(n)]
     rest = [i for i, lz in enumerate(live) if lz is None]
     polys = {i: _as_polyobj(objs[i], labels[i], i, resolution) for i in rest}
-    try:
-        # (every operand may be a Boolean result still in manifold3d's form)
-        arrays = _mesh_arrays_many([polys[i] for i in rest], [labels[i] for i in rest]) if rest else []
-    except _OpenOperand:
-        # an open operand is closed against the others' extent: read them all back
-        return [_Part(s.manifold, s.inverted, [s], s.manifold) for s in _solids(objs, resolution, task)]
+    # (every operand may be a Boolean result still in manifold3d's form; an open one
+    # raises _OpenOperand, and the caller takes the open path)
+    arrays = _mesh_arrays_many([polys[i] for i in rest], [labels[i] for i in rest]) if rest else []
     parts = []
     for i, lz in enumerate(live):
         if lz is not None:
@@ -512,8 +467,11 @@ def boolean(a: Any, b: Any, op: str, resolution: int = DEFAULT_RESOLUTION,
     if op not in _OPS:
         raise ValueError(f"unknown Boolean operation {op!r}")
     t0 = time.perf_counter()
-    with progress.task("boolean: operands") as task:
-        pa, pb = _parts([a, b], resolution, task)
+    try:
+        with progress.task("boolean: operands") as task:
+            pa, pb = _parts([a, b], resolution, task)
+    except _OpenOperand:
+        return _open_boolean([a, b], op, resolution)
     t1 = time.perf_counter()
     real_op, swap, complement = _COMPLEMENT_TABLE[(op, pa.inverted, pb.inverted)]
     x, y = (pb, pa) if swap else (pa, pb)
@@ -526,6 +484,161 @@ def boolean(a: Any, b: Any, op: str, resolution: int = DEFAULT_RESOLUTION,
     return out
 
 
+def _closed_options(objs: Sequence[Any], resolution: int) -> tuple[list[list[tuple[PolyObj, Any, int]]],
+                                                                    list[PolyObj], list[str]]:
+    """Per operand, the ways to present it to manifold3d: (polygons, mesh arrays, n_keep);
+    a closed operand has one (n_keep -1), an open one each closure of openclose that is
+    a valid solid (its first n_keep polygons its own, the rest caps)."""
+    from . import openclose
+
+    n = len(objs)
+    labels = [operand_label(i, n) for i in range(n)]
+    polys = [_as_polyobj(o, labels[i], i, resolution) for i, o in enumerate(objs)]
+    allv = np.concatenate([p.verts for p in polys if len(p.verts)] + [np.zeros((1, 3))])
+    depth = 2.0 * float(np.linalg.norm(allv.max(axis=0) - allv.min(axis=0))) + 1.0
+    options: list[list[tuple[PolyObj, Any, int]]] = []
+    for i, p in enumerate(polys):
+        try:
+            options.append([(p, _mesh_arrays(p, labels[i], i), -1)])
+            continue
+        except _OpenOperand as e:
+            why = e
+        w, closed = openclose.closures(p, depth)
+        opts = []
+        for c in closed:
+            try:
+                opts.append((c, _mesh_arrays(c, labels[i], i), w.n_records))
+            except BooleanError:
+                continue  # (a closure that crosses itself, or encloses nothing)
+        if not opts:
+            raise _OpenOperand(f"{why}; its boundary cannot be closed for the Boolean (it does not "
+                               "form loops, and it is not a sheet facing one way)", i)
+        options.append(opts)
+    return options, polys, labels
+
+
+def _open_boolean(objs: Sequence[Any], op: str, resolution: int, cut: bool = False) -> PolyObj:
+    """``a op b`` when an operand is open, as IRIT does it.
+
+    IRIT needs only the curves where the two surfaces cross to be closed: each
+    face of one operand lies inside or outside the other by the side of the
+    other's faces it meets there, and keeps that side until it crosses such a
+    curve again.  Here every open operand is closed (see openclose), manifold3d
+    splits both surfaces and sides every piece against the closed forms (a union
+    and an intersection give all the pieces), the caps' pieces are dropped, and
+    each piece of the other operand takes the side it has next to the open
+    operand's own faces: across a curve where it only met a cap, its side is
+    carried over (a cap may pass anywhere the open operand does not).  A
+    stretch that meets the open operand's faces on both sides of an unclosed
+    curve is IRIT's failure, an error here.  Operands whose own faces never meet
+    follow IRIT's rule for disjoint objects: their union is both, their
+    intersection and difference are empty.  With ``cut`` (op DIFFERENCE) only the
+    first operand's faces are kept: IRIT's ``a / b``."""
+    options, polys, labels = _closed_options(objs, resolution)
+    solids: list[_Solid] | None = None
+    failure: BooleanError | None = None
+    with progress.task("boolean: operands") as task:
+        for k in range(max(len(o) for o in options)):  # the first closure that is a solid
+            try:
+                picks = [_nth(o, k) for o in options]
+                solids = [_solid(c, arr, i, labels[i], task, keep) for i, (c, arr, keep) in enumerate(picks)]
+                break
+            except BooleanError as e:
+                failure = failure or e
+    if solids is None:
+        assert failure is not None
+        raise failure
+    sa, sb = solids
+    union = _read_mesh(_apply(UNION, sa.manifold, sb.manifold), solids, False)
+    inter = _read_mesh(_apply(INTERSECTION, sa.manifold, sb.manifold), solids, False)
+    both = _Mesh(np.concatenate([union.verts, inter.verts]),
+                 np.concatenate([union.tris, inter.tris + len(union.verts)]),
+                 np.concatenate([union.operand, inter.operand]), np.concatenate([union.poly, inter.poly]),
+                 np.concatenate([union.known, inter.known]))
+    # per triangle: inside the other operand's closed form (union: outside, intersection: inside)
+    inside = np.r_[np.zeros(len(union.tris), bool), np.ones(len(inter.tris), bool)]
+    cap = both.caps(solids)
+    real = ~cap & both.known
+    _, vid = np.unique(both.verts, axis=0, return_inverse=True)  # one vertex per position
+    t = vid.reshape(-1)[both.tris]
+    # each corner's edge to the next corner, undirected, as one key
+    ea, eb = t.reshape(-1), np.roll(t, -1, axis=1).reshape(-1)
+    nv = int(t.max()) + 1 if len(t) else 1
+    ekey = np.minimum(ea, eb) * nv + np.maximum(ea, eb)
+    tri_of = np.repeat(np.arange(len(t)), 3)
+    owner = np.where(real, both.operand, -1)[tri_of]
+    # edges where the two operands' own faces meet (the intersection curves)
+    keys0, keys1 = np.unique(ekey[owner == 0]), np.unique(ekey[owner == 1])
+    curve = np.intersect1d(keys0, keys1)
+    if len(curve) == 0:
+        # IRIT's rule for operands whose surfaces do not cross
+        if op == UNION and not cut:
+            return polyops.merge([polys[0], polys[1]])
+        out = PolyObj(POLYGONS, np.zeros((0, 3)), np.zeros(1, np.int64), np.zeros(0, np.int64))
+        out.copy_attrs_from(polys[0])
+        return out
+    on_curve = np.isin(ekey, curve)
+    for k in (0, 1):
+        if solids[1 - k].n_keep >= 0:  # the other operand was closed by caps
+            inside = _carry_sides(k, inside, real & (both.operand == k), ekey, on_curve, tri_of, labels)
+    # the original operands: a complement's inside is the plain solid's outside
+    inv = np.array([sd.inverted for sd in solids])
+    opnd = np.maximum(both.operand, 0)
+    in_other = inside ^ inv[1 - opnd]
+    if op == UNION:
+        keep = ~in_other
+    elif op == INTERSECTION:
+        keep = in_other
+    else:
+        keep = np.where(opnd == 0, ~in_other, in_other)
+        if cut:
+            keep &= opnd == 0
+    keep &= real
+    # each triangle as its original operand faces (inside out for a complement, and for the
+    # second operand's faces in a difference)
+    flip = inv[opnd] ^ ((op == DIFFERENCE) & (opnd == 1))
+    tris = np.where(flip[:, None], both.tris[:, ::-1], both.tris)
+    result = _Mesh(both.verts, tris, both.operand, both.poly, both.known).select(keep)
+    return _build_poly(result, solids, objs[0])
+
+
+def _nth(options: list[Any], k: int) -> Any:
+    return options[min(k, len(options) - 1)]
+
+
+def _carry_sides(k: int, inside: np.ndarray, mine: np.ndarray, ekey: np.ndarray, on_curve: np.ndarray,
+                 tri_of: np.ndarray, labels: list[str]) -> np.ndarray:
+    """Operand k's pieces (``mine``) take the side they have next to the other operand's
+    own faces, carried across the curves where they met only its caps (see _open_boolean)."""
+    ntri = len(inside)
+    corner_mine = mine[tri_of]
+    # join k's triangles that share an edge off the intersection curves
+    sel = np.flatnonzero(corner_mine & ~on_curve)
+    order = sel[np.argsort(ekey[sel], kind="stable")]
+    ks = ekey[order]
+    same = ks[1:] == ks[:-1]
+    comp = polyops.component_labels(ntri, tri_of[order[:-1][same]], tri_of[order[1:][same]])
+    seeds = np.flatnonzero(corner_mine & on_curve)
+    if len(seeds) == 0:
+        return inside
+    seed_tri = tri_of[seeds]
+    seed_comp, seed_side = comp[seed_tri], inside[seed_tri]
+    n = int(comp.max()) + 1
+    votes_in = np.bincount(seed_comp, weights=seed_side, minlength=n)
+    votes_all = np.bincount(seed_comp, minlength=n)
+    mixed = (votes_in > 0) & (votes_in < votes_all)
+    if mixed.any():
+        raise BooleanError(f"the curves where the {labels[k]} meets the open {labels[1 - k]} are not "
+                           "closed (its open boundary passes through the other): IRIT's Booleans need "
+                           "them closed", 1 - k)
+    decided = votes_all > 0
+    out = inside.copy()
+    tri = np.flatnonzero(mine)
+    d = decided[comp[tri]]
+    out[tri[d]] = votes_in[comp[tri[d]]] > 0
+    return out
+
+
 def cut(a: Any, b: Any, resolution: int = DEFAULT_RESOLUTION) -> PolyObj:
     """IRIT's Boolean cut ``a / b``: the boundary of ``a`` that lies outside ``b``,
     without ``b``'s faces (so the result is open where ``b`` took a bite).
@@ -534,11 +647,15 @@ def cut(a: Any, b: Any, resolution: int = DEFAULT_RESOLUTION) -> PolyObj:
     try:
         pa, pb = _parts([a, b], resolution)
     except _OpenOperand as e:
-        if e.operand != 0:
-            raise
-        # an open first operand (a surface, or the result of an earlier cut)
-        return _cut_open(_as_polyobj(a, "left operand", 0, resolution),
-                         _as_polyobj(b, "right operand", 1, resolution), e)
+        if e.operand == 0:
+            # an open first operand (a surface, or the result of an earlier cut)
+            try:
+                return _cut_open(_as_polyobj(a, "left operand", 0, resolution),
+                                 _as_polyobj(b, "right operand", 1, resolution), e)
+            except BooleanError as not_convex:
+                if not_convex.operand != 0:
+                    raise
+        return _open_boolean([a, b], DIFFERENCE, resolution, cut=True)
     real_op, swap, complement = _COMPLEMENT_TABLE[(DIFFERENCE, pa.inverted, pb.inverted)]
     x, y = (pb, pa) if swap else (pa, pb)
     full = _from_manifold(_apply(real_op, x.manifold, y.manifold), pa.leaves + pb.leaves,
@@ -670,8 +787,15 @@ def union_all(objs: Sequence[Any], resolution: int = DEFAULT_RESOLUTION,
     if not objs:
         raise BooleanError("nothing to unite")
     t0 = time.perf_counter()
-    with progress.task("boolean: operands") as task:
-        parts = _parts(objs, resolution, task)
+    try:
+        with progress.task("boolean: operands") as task:
+            parts = _parts(objs, resolution, task)
+    except _OpenOperand:
+        # an open operand: one pair at a time, each as IRIT does it (see _open_boolean)
+        acc = objs[0]
+        for o in objs[1:]:
+            acc = boolean(acc, o, UNION, resolution)
+        return acc
     t1 = time.perf_counter()
     leaves = [leaf for p in parts for leaf in p.leaves]
     if any(p.inverted for p in parts):
@@ -737,13 +861,41 @@ def _from_manifold(result: Any, solids: list[_Solid], complement: bool, first: A
                    timing: Timing | None = None) -> PolyObj:
     """Read the result back (this is when manifold3d does the work, stoppable and with a
     progress line: wherever a LazySolid's polygons are first needed) into a PolyObj."""
+    t0 = time.perf_counter()
+    mesh = _read_mesh(result, solids, complement)
+    t1 = time.perf_counter()
+    out = _build_poly(mesh, solids, first)
+    if timing is not None:
+        timing.manifold = t1 - t0
+        timing.convert_out = time.perf_counter() - t1
+    return out
+
+
+@dataclass
+class _Mesh:
+    """A Boolean result as triangles, each with the operand and input polygon it came from."""
+
+    verts: np.ndarray
+    tris: np.ndarray
+    operand: np.ndarray   # per triangle: its operand (-1 if unknown)
+    poly: np.ndarray      # per triangle: its polygon in that operand
+    known: np.ndarray     # per triangle: operand and polygon are known
+
+    def caps(self, solids: list[_Solid]) -> np.ndarray:
+        """Per triangle: it comes from a cap that closed an open operand."""
+        n_keep = np.array([sd.n_keep if sd.n_keep >= 0 else np.iinfo(np.int64).max for sd in solids])
+        return self.known & (self.poly >= n_keep[np.maximum(self.operand, 0)])
+
+    def select(self, keep: np.ndarray) -> "_Mesh":
+        return _Mesh(self.verts, self.tris[keep], self.operand[keep], self.poly[keep], self.known[keep])
+
+
+def _read_mesh(result: Any, solids: list[_Solid], complement: bool) -> _Mesh:
     import manifold3d as m3d
 
-    t0 = time.perf_counter()
     with progress.task("boolean") as task:
         result = _evaluate(result, task)
         mesh = result.to_mesh64()
-    t1 = time.perf_counter()
     if result.status() != m3d.Error.NoError:
         raise BooleanError(f"the Boolean operation failed in manifold3d: {_status_text(result.status())}")
     verts = np.asarray(mesh.vert_properties, dtype=np.float64)[:, :3]
@@ -754,6 +906,15 @@ def _from_manifold(result: Any, solids: list[_Solid], complement: bool, first: A
     if len(poly) != len(tris):
         poly = np.zeros(len(tris), dtype=np.int64)
     operand = _triangle_operands(mesh, solids, len(tris))
+    npoly = np.array([len(sd.source) for sd in solids])
+    known = (operand >= 0) & (poly >= 0)
+    known[known] &= poly[known] < npoly[operand[known]]
+    return _Mesh(verts, tris, operand, poly, known)
+
+
+def _build_poly(m: _Mesh, solids: list[_Solid], first: Any) -> PolyObj:
+    """The triangles of m as a PolyObj with provenance: source, planes, internal edges."""
+    verts, tris, operand, poly, known = m.verts, m.tris, m.operand, m.poly, m.known
     # One table of every operand's polygons: source numbers continue from operand to operand.
     widths = np.array([int(sd.source.max()) + 1 if len(sd.source) else 1 for sd in solids])
     base = np.concatenate([[0], np.cumsum(widths)[:-1]])
@@ -761,8 +922,6 @@ def _from_manifold(result: Any, solids: list[_Solid], complement: bool, first: A
     first_poly = np.concatenate([[0], np.cumsum(npoly)[:-1]])
     all_source = np.concatenate([sd.source + base[k] for k, sd in enumerate(solids)] + [np.zeros(1, np.int64)])
     all_planes = np.concatenate([sd.planes for sd in solids] + [np.zeros((1, 4))])
-    known = (operand >= 0) & (poly >= 0)
-    known[known] &= poly[known] < npoly[operand[known]]
     row = np.where(known, first_poly[np.maximum(operand, 0)] + poly, len(all_source) - 1)
     source = all_source[row]
     planes = all_planes[row].copy()
@@ -781,9 +940,6 @@ def _from_manifold(result: Any, solids: list[_Solid], complement: bool, first: A
     out.internal = _same_face_edges(tris, fid, operand, planes)
     if isinstance(first, (PolyObj, Surface)):
         out.copy_attrs_from(first)
-    if timing is not None:
-        timing.manifold = t1 - t0
-        timing.convert_out = time.perf_counter() - t1
     return out
 
 

@@ -602,60 +602,6 @@ def _drop_repeats(obj: PolyObj, verts: np.ndarray, index: np.ndarray) -> PolyObj
     return out
 
 
-def cap_planar_holes(obj: PolyObj, rel_tol: float = 1e-6,
-                     away_from: tuple[np.ndarray, np.ndarray] | None = None) -> PolyObj:
-    """Close every planar boundary loop of a polygon set with one cap polygon.
-
-    IRIT's Booleans accept open operands (an uncapped cylinder, an extruded
-    profile without caps); capping their planar ends makes the solid they
-    bound.  With ``away_from`` (a box lo, hi: the other operands' extent) only
-    holes wholly outside that box are capped, where a cap can never reach the
-    result of an intersection or subtraction.  Loops that are not planar, and
-    boundaries that do not form simple loops, are left open (the Boolean then
-    reports them).
-    """
-
-    w = weld(obj)
-    if w.n_records == 0:
-        return obj
-    rec, _, nxt = corner_layout(w)
-    a, b = w.index, w.index[nxt]
-    nv = len(w.verts)
-    key, twin = a * nv + b, b * nv + a
-    order = np.argsort(key, kind="stable")
-    pos = np.minimum(np.searchsorted(key[order], twin), len(key) - 1)
-    open_edge = key[order][pos] != twin
-    if not open_edge.any():
-        return obj
-    ids = np.arange(nv, dtype=np.float64)[:, None]
-    pts, offs = chain_edges(a[open_edge], b[open_edge], ids)
-    loops = []
-    size = float(np.linalg.norm(w.verts.max(axis=0) - w.verts.min(axis=0))) or 1.0
-    for i in range(len(offs) - 1):  # one iteration per hole (a handful)
-        vid = pts[offs[i]:offs[i + 1], 0].astype(np.int64)
-        if len(vid) < 4 or vid[0] != vid[-1]:
-            continue  # not a closed loop
-        vid = vid[:-1]
-        p = w.verts[vid]
-        c = p.mean(axis=0)
-        _, sv, vt = np.linalg.svd(p - c, full_matrices=False)
-        if sv[-1] > rel_tol * size * np.sqrt(len(vid)):
-            continue  # not planar
-        if away_from is not None:
-            lo, hi = away_from
-            pad = 1e-9 * size
-            if np.all(p.max(axis=0) >= lo - pad) and np.all(p.min(axis=0) <= hi + pad):
-                continue  # the cap could show in the result: leave the hole to be reported
-        loops.append(vid[::-1])  # walked against the surface's edges: consistent orientation
-    if not loops:
-        return obj
-    caps = PolyObj(POLYGONS, w.verts, np.concatenate([[0], np.cumsum([len(loop) for loop in loops])]),
-                   np.concatenate(loops))
-    out = merge([w, caps], keep_source=True, track=False)
-    out.copy_attrs_from(obj)
-    return out
-
-
 def edge_stats(obj: PolyObj) -> tuple[int, int]:
     """(boundary edges, non-manifold edges) of a polygon set.
 

@@ -150,9 +150,12 @@ printf("%.6f %.6f %.6f\\n", list(area(c2), area(c3), area(c4)));
     # c2: three 0.5 x 0.5 squares less; c3: the second box also takes three unit-corner
     # squares of 0.5 x 0.5 from the faces at y = 0, z = 0 and x = 2 near (2, 0, 0)
     assert out == "20.250000 19.500000 20.250000\n"
-    with pytest.raises(IritError, match="convex cutters"):
-        run("a = box(vector(0, 0, 0), 2, 2, 2) / box(vector(1, 1, 1), 2, 2, 2);"
-            "b = a / (box(vector(-1, -1, -1), 1.5, 1.5, 1.5) + box(vector(-1, -1, -1), 3, 0.5, 0.5));")
+    # a cutter that is not convex: the open object is closed for the cut instead (its hole
+    # is far from the cutter), and the same three squares go
+    out = run("a = box(vector(0, 0, 0), 2, 2, 2) / box(vector(1, 1, 1), 2, 2, 2);"
+              "b = a / (box(vector(-1, -1, -1), 1.5, 1.5, 1.5) + box(vector(-1, -1, -1), 3, 0.5, 0.5));"
+              'printf("%.6f\\n", list(area(b)));')
+    assert out == "20.250000\n"
 
 
 def test_uniform_knot_vectors_span_zero_to_one_as_in_irit():

@@ -187,14 +187,28 @@ def test_union_all_batch_matches_pairwise():
 
 # -- bad operands ------------------------------------------------------------------
 
-def test_open_operand_names_the_operand_and_counts_edges():
-    a = prim.box((0, 0, 0), 1, 1, 1)
-    open_cyl = prim.cylin((0, 0, 0), (0, 0, 1), 0.3, 0, 6)
-    with pytest.raises(boo.BooleanError, match=r"right operand is not a closed solid: 12 boundary edges") as e:
-        boo.boolean(a, open_cyl, U)
+def test_open_operand_whose_boundary_crosses_the_other_names_it():
+    # A square sheet with two edges inside the box: the curves where it meets the box
+    # are not closed; IRIT's Boolean fails there too ("Failed to find vertex").
+    a = prim.box((-1, -1, -1), 2, 2, 2)
+    sheet = prim.poly([(-0.5, -0.5, 0), (2, -0.5, 0), (2, 2, 0), (-0.5, 2, 0)], False)
+    with pytest.raises(boo.BooleanError, match="open right operand are not closed") as e:
+        boo.boolean(a, sheet, D)
     assert e.value.operand == 1
-    with pytest.raises(boo.BooleanError, match=r"left operand is not a closed solid: 6 boundary edges"):
-        boo.boolean(prim.cylin((0, 0, 0), (0, 0, 1), 0.3, 1, 6), a, D)
+
+
+def test_open_operand_on_the_others_faces():
+    # an uncapped-top cylinder standing in the box's corner, its ends on the box's faces:
+    # what is left is its part outside the box (the top still open) and the box's two
+    # faces inside it, as in IRIT
+    a = prim.box((0, 0, 0), 1, 1, 1)
+    cup = prim.cylin((0, 0, 0), (0, 0, 1), 0.3, 1, 6)
+    rest = boo.boolean(cup, a, D)
+    lo, hi = polyops.bbox(rest)
+    assert hi[2] == pytest.approx(1.0) and lo[2] == pytest.approx(0.0)
+    assert polyops.area(rest) == pytest.approx(2.1436, abs=1e-4)  # IRIT: 2.1436
+    _, inner = polyops.bbox(boo.boolean(cup, a, ISECT))
+    assert rest.n_records and inner[0] <= 0.3 + 1e-12
 
 
 def test_polyline_points_and_empty_operands():
@@ -248,9 +262,14 @@ def test_surface_operands_are_tessellated():
     tess = pytest.importorskip("irilike.geom.tessellate")
     ff = pytest.importorskip("irilike.geom.freeform")
     from irilike.model.geom import Surface
-    open_patch = Surface((2, 2), "E3", np.array([[[0, 0, 0], [1, 0, 0]], [[0, 1, 0], [1, 1, 0]]], float))
-    with pytest.raises(boo.BooleanError, match="right operand is not a closed solid"):
-        boo.boolean(prim.box((0, 0, -1), 1, 1, 2), open_patch, U)
+    # an open patch through a box splits it as IRIT does: the union is the box's half
+    # on the patch's outer side and the patch around it (an open result)
+    open_patch = Surface((2, 2), "E3", np.array([[[-1, -1, 0], [2, -1, 0]], [[-1, 2, 0], [2, 2, 0]]], float))
+    half = boo.boolean(prim.box((0, 0, -1), 1, 1, 2), open_patch, U)
+    assert polyops.area(half) == pytest.approx(5 + 8, rel=1e-9)
+    lo, hi = polyops.bbox(half)
+    assert np.ptp([lo[2], hi[2]]) == pytest.approx(1.0) and lo[0] == pytest.approx(-1.0)
+    assert vol(boo.boolean(prim.box((0, 0, -1), 1, 1, 2), open_patch, ISECT)) == pytest.approx(1.0)
     # A unit sphere surface of revolution against a box holding one octant of it.
     half_circle = moved(ff.arc360(np.zeros(3), 1.0, -90, 90), tf.rot_axis(0, 90))
     ball = ff.surfrev(half_circle)

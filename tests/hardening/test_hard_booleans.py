@@ -1,5 +1,5 @@
-"""Booleans on hostile meshes: an IritError with a message or a valid closed solid,
-never another exception or a crash."""
+"""Booleans on hostile meshes: an IritError with a message or a valid closed solid
+(open where an open operand makes it so, as in IRIT), never another exception or a crash."""
 from __future__ import annotations
 
 import numpy as np
@@ -21,6 +21,8 @@ OPERANDS = {
     "polyline": "poly(list(point(0,0,0), point(1,0,0), point(1,1,0)), 1)",
     "duplicate_faces": f"mergepoly(list({BOX}, {BOX}))",
 }
+
+OPEN = {"open_triangle", "bowtie"}
 
 
 def _closed(p: PolyObj) -> bool:
@@ -57,6 +59,8 @@ def test_boolean_with_hostile_operand(interp, left, op):
         assert isinstance(r, PolyObj)
         if r.kind == "polygons" and r.n_records:
             assert np.isfinite(r.verts).all()
+            if left in OPEN:
+                continue  # IRIT's Booleans with an open operand give open results
             assert _closed(r), f"{a} {op} {b} is not a closed solid"
             ev = run_guarded(interp, "v = volume(r);")
             if "inside_out" in (a, b):

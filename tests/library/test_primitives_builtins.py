@@ -61,8 +61,10 @@ y = box(vector(0, 0, 0), 2, 2, 2) - sphere(point(1, 1, 1), 0.5);""")
 
 def test_boolean_errors_name_the_operand_and_the_session_goes_on(run):
     run("a = box(vector(0, 0, 0), 1, 1, 1); open = cylin(vector(0, 0, 0), vector(0, 0, 1), 0.2, 0);")
-    with pytest.raises(IritError, match="right operand is not a closed solid: 40 boundary edges"):
-        run("resolution = 20; c = a + cylin(vector(0, 0, 0), vector(0, 0, 1), 0.2, 0);")
+    # a sheet whose edges pass through the box: IRIT's Boolean fails there too
+    with pytest.raises(IritError, match="meets the open right operand are not closed"):
+        run("c = a - poly(list(point(0.5, 0.5, 0.5), point(2, 0.5, 0.5), point(2, 2, 0.5), "
+            "point(0.5, 2, 0.5)), false);")
     with pytest.raises(IritError, match="left operand is a polyline object"):
         run("c = poly(list(point(0, 0, 0), point(1, 1, 1)), true) * a;")
     # an empty result is still an operand, as in IRIT: nothing united with a is a
