@@ -14,7 +14,6 @@ import numpy as np
 
 from ..model.geom import POINTS, POLYGONS, POLYLINES, PolyObj
 from ..model.values import Point
-from .chains import chain_edges
 
 
 class GeometryError(ValueError):
