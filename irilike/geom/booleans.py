@@ -484,11 +484,10 @@ def boolean(a: Any, b: Any, op: str, resolution: int = DEFAULT_RESOLUTION,
     return out
 
 
-def _closed_options(objs: Sequence[Any], resolution: int) -> tuple[list[list[tuple[PolyObj, Any, int]]],
-                                                                    list[PolyObj], list[str]]:
-    """Per operand, the ways to present it to manifold3d: (polygons, mesh arrays, n_keep);
-    a closed operand has one (n_keep -1), an open one each closure of openclose that is
-    a valid solid (its first n_keep polygons its own, the rest caps)."""
+def _closed_options(objs: Sequence[Any], resolution: int) -> tuple[list[list[Any]], list[PolyObj], list[str]]:
+    """Per operand, the ways to present it to manifold3d, each (polygons, mesh arrays,
+    n_keep): a closed operand has one (n_keep -1), an open one each closure of openclose
+    (its first n_keep polygons its own, the rest caps), its mesh made when tried."""
     from . import openclose
 
     n = len(objs)
@@ -496,7 +495,7 @@ def _closed_options(objs: Sequence[Any], resolution: int) -> tuple[list[list[tup
     polys = [_as_polyobj(o, labels[i], i, resolution) for i, o in enumerate(objs)]
     allv = np.concatenate([p.verts for p in polys if len(p.verts)] + [np.zeros((1, 3))])
     depth = 2.0 * float(np.linalg.norm(allv.max(axis=0) - allv.min(axis=0))) + 1.0
-    options: list[list[tuple[PolyObj, Any, int]]] = []
+    options: list[list[Any]] = []
     for i, p in enumerate(polys):
         try:
             options.append([(p, _mesh_arrays(p, labels[i], i), -1)])
@@ -504,16 +503,10 @@ def _closed_options(objs: Sequence[Any], resolution: int) -> tuple[list[list[tup
         except _OpenOperand as e:
             why = e
         w, closed = openclose.closures(p, depth)
-        opts = []
-        for c in closed:
-            try:
-                opts.append((c, _mesh_arrays(c, labels[i], i), w.n_records))
-            except BooleanError:
-                continue  # (a closure that crosses itself, or encloses nothing)
-        if not opts:
-            raise _OpenOperand(f"{why}; its boundary cannot be closed for the Boolean (it does not "
-                               "form loops, and it is not a sheet facing one way)", i)
-        options.append(opts)
+        if not closed:
+            raise _OpenOperand(f"{why}; its boundary cannot be closed for the Boolean (its "
+                               "edges do not form loops)", i)
+        options.append([_LazyOption(c, labels[i], i, w.n_records) for c in closed])
     return options, polys, labels
 
 
@@ -535,19 +528,28 @@ def _open_boolean(objs: Sequence[Any], op: str, resolution: int, cut: bool = Fal
     intersection and difference are empty.  With ``cut`` (op DIFFERENCE) only the
     first operand's faces are kept: IRIT's ``a / b``."""
     options, polys, labels = _closed_options(objs, resolution)
-    solids: list[_Solid] | None = None
     failure: BooleanError | None = None
-    with progress.task("boolean: operands") as task:
-        for k in range(max(len(o) for o in options)):  # the first closure that is a solid
-            try:
+    for k in range(max(len(o) for o in options)):  # closures in turn, until one works
+        try:
+            with progress.task("boolean: operands") as task:
                 picks = [_nth(o, k) for o in options]
                 solids = [_solid(c, arr, i, labels[i], task, keep) for i, (c, arr, keep) in enumerate(picks)]
-                break
-            except BooleanError as e:
-                failure = failure or e
-    if solids is None:
-        assert failure is not None
-        raise failure
+            return _open_attempt(solids, objs[0], polys, labels, op, cut)
+        except _Unclosed as e:
+            failure = e        # (a cap crossed the other operand: the next closure may not)
+        except BooleanError as e:
+            failure = failure or e
+    assert failure is not None
+    raise failure
+
+
+class _Unclosed(BooleanError):
+    """The curves where an open operand meets the other are not closed."""
+
+
+def _open_attempt(solids: list[_Solid], first: Any, polys: list[PolyObj], labels: list[str], op: str,
+                  cut: bool) -> PolyObj:
+    """One try of _open_boolean with the operands closed one way."""
     sa, sb = solids
     union = _read_mesh(_apply(UNION, sa.manifold, sb.manifold), solids, False)
     inter = _read_mesh(_apply(INTERSECTION, sa.manifold, sb.manifold), solids, False)
@@ -578,7 +580,7 @@ def _open_boolean(objs: Sequence[Any], op: str, resolution: int, cut: bool = Fal
         out.copy_attrs_from(polys[0])
         return out
     on_curve = np.isin(ekey, curve)
-    for k in (0, 1):
+    for k in (0,) if cut else (0, 1):  # (a cut keeps the first operand's faces only)
         if solids[1 - k].n_keep >= 0:  # the other operand was closed by caps
             inside = _carry_sides(k, inside, real & (both.operand == k), ekey, on_curve, tri_of, labels)
     # the original operands: a complement's inside is the plain solid's outside
@@ -599,7 +601,18 @@ def _open_boolean(objs: Sequence[Any], op: str, resolution: int, cut: bool = Fal
     flip = inv[opnd] ^ ((op == DIFFERENCE) & (opnd == 1))
     tris = np.where(flip[:, None], both.tris[:, ::-1], both.tris)
     result = _Mesh(both.verts, tris, both.operand, both.poly, both.known).select(keep)
-    return _build_poly(result, solids, objs[0])
+    return _build_poly(result, solids, first)
+
+
+class _LazyOption:
+    """A closure of an open operand; its mesh arrays are made when it is tried."""
+
+    def __init__(self, poly: PolyObj, label: str, i: int, n_keep: int) -> None:
+        self.args = (poly, label, i, n_keep)
+
+    def __iter__(self) -> Any:
+        poly, label, i, n_keep = self.args
+        return iter((poly, _mesh_arrays(poly, label, i), n_keep))
 
 
 def _nth(options: list[Any], k: int) -> Any:
@@ -628,7 +641,7 @@ def _carry_sides(k: int, inside: np.ndarray, mine: np.ndarray, ekey: np.ndarray,
     votes_all = np.bincount(seed_comp, minlength=n)
     mixed = (votes_in > 0) & (votes_in < votes_all)
     if mixed.any():
-        raise BooleanError(f"the curves where the {labels[k]} meets the open {labels[1 - k]} are not "
+        raise _Unclosed(f"the curves where the {labels[k]} meets the open {labels[1 - k]} are not "
                            "closed (its open boundary passes through the other): IRIT's Booleans need "
                            "them closed", 1 - k)
     decided = votes_all > 0

@@ -18,7 +18,10 @@ Two ways to close, tried in this order by :func:`closures`:
 * a sheet whose faces all face one way (every line along its mean normal
   crosses it once) becomes a prism: its boundary swept far behind it and a
   reversed copy of the sheet there (a lone polygon is the half-space behind
-  it, as in IRIT).
+  it, as in IRIT);
+* the boundary loops swept to one far plane, each capped there by its
+  shadow: behind the sheet's mean normal, then along each axis (an arch
+  whose feet stand outside the other operand).
 """
 from __future__ import annotations
 
@@ -119,7 +122,8 @@ def _loop_caps(w: PolyObj, loops: list[np.ndarray], fans: bool = False, rel_tol:
     counts = np.array([len(r) for r in recs])
     caps = PolyObj(POLYGONS, np.concatenate(verts), np.concatenate([[0], np.cumsum(counts)]),
                    np.concatenate(recs))
-    base = PolyObj(POLYGONS, caps.verts, w.offsets, w.index, planes=w.planes, source=w.source)
+    base = PolyObj(POLYGONS, caps.verts, w.offsets, w.index, planes=w.planes, source=w.source,
+                   normals=w.normals, internal=w.internal)
     return polyops.merge([base, caps], keep_source=True, track=False)
 
 
@@ -141,8 +145,38 @@ def _prism(w: PolyObj, a: np.ndarray, b: np.ndarray, depth: float) -> PolyObj | 
     back = polyops.reverse_records(back)
     walls = PolyObj(POLYGONS, verts, np.arange(0, 4 * len(a) + 1, 4),
                     np.stack([b, a, a + nv, b + nv], axis=1).reshape(-1))
-    base = PolyObj(POLYGONS, verts, w.offsets, w.index, planes=w.planes, source=w.source)
+    base = PolyObj(POLYGONS, verts, w.offsets, w.index, planes=w.planes, source=w.source,
+                   normals=w.normals, internal=w.internal)
     return polyops.merge([base, back, walls], keep_source=True, track=False)
+
+
+def _swept_caps(w: PolyObj, loops: list[np.ndarray], d: np.ndarray, depth: float) -> PolyObj:
+    """w closed by sweeping each boundary loop along d to one far plane across d, where
+    the loop's shadow caps it (a sheet whose edges all lie on one side of the rest)."""
+    far = float((w.verts @ d).max()) + depth
+    nv = len(w.verts)
+    verts = [w.verts]
+    recs: list[np.ndarray] = []
+    for vid in loops:  # one pass per loop (a handful)
+        p = w.verts[vid]
+        k = len(vid)
+        shadow = p + (far - p @ d)[:, None] * d[None, :]
+        new = nv + np.arange(k)
+        verts.append(shadow)
+        nv += k
+        nxt = np.roll(np.arange(k), -1)
+        # the wall of edge v[j] -> v[j+1] runs against it, as the surface's neighbour would
+        recs.extend(np.stack([vid[nxt], vid, new, new[nxt]], axis=1))
+        recs.append(new[::-1])
+    counts = np.array([len(r) for r in recs])
+    caps = PolyObj(POLYGONS, np.concatenate(verts), np.concatenate([[0], np.cumsum(counts)]),
+                   np.concatenate(recs))
+    base = PolyObj(POLYGONS, caps.verts, w.offsets, w.index, planes=w.planes, source=w.source,
+                   normals=w.normals, internal=w.internal)
+    return polyops.merge([base, caps], keep_source=True, track=False)
+
+
+_AXES = np.concatenate([np.eye(3), -np.eye(3)])
 
 
 def closures(obj: PolyObj, depth: float) -> tuple[PolyObj, list[PolyObj]]:
@@ -171,4 +205,10 @@ def closures(obj: PolyObj, depth: float) -> tuple[PolyObj, list[PolyObj]]:
         prism = _prism(w, a, b, depth)
         if prism is not None:
             out.append(prism)
+    if loops:
+        # the loops swept away from the sheet: along its mean normal's back, then the axes
+        total = polyops.newell_vectors(w).sum(axis=0)
+        lt = float(np.linalg.norm(total))
+        dirs = ([-total / lt] if lt > 0 else []) + list(_AXES)
+        out.extend(_swept_caps(w, loops, d, depth) for d in dirs)
     return w, out
