@@ -285,12 +285,14 @@ def ruled_polys(a: PolyObj, b: PolyObj) -> PolyObj:
 
 
 def circpoly(normal: ArrayLike, center: ArrayLike, r: float, n: int) -> PolyObj:
-    """A regular ``n``-gon of radius ``r`` around ``center``, counter-clockwise about ``normal``."""
+    """A regular ``n``-gon of radius ``r`` around ``center``, its IRIT order counter-clockwise
+    about ``normal`` (as IRIT makes it): stored reversed, like ``poly``'s points, so its
+    inside (for Booleans) is on the side ``normal`` points to."""
     n = _check_res(n)
     if not r > 0:
         raise GeometryError("the radius must be positive")
     u, v, _, _ = axis_frame(normal)
-    verts = _ring(_vec(center), u, v, r, n)
+    verts = _ring(_vec(center), u, v, r, n)[::-1]
     return fill_planes(PolyObj(POLYGONS, verts, [0, n], np.arange(n)))
 
 

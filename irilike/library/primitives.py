@@ -145,7 +145,9 @@ def _poly(st, lst, is_polyline) -> PolyObj:
 
 @builtin("circpoly", P("normal", Vector), P("center", PT), P("radius", NUM), group="primitives",
          help="circpoly(normal, center, r): a flat regular polygon with `resolution` vertices at "
-              "distance r from center, in the plane through center perpendicular to normal.")
+              "distance r from center, in the plane through center perpendicular to normal. As in "
+              "IRIT, its points turn counter-clockwise about normal, so the solid it bounds in a "
+              "Boolean lies on the side normal points to.")
 def _circpoly(st, normal, center, r) -> PolyObj:
     _dir_arg(normal, 0)
     _radius_arg(r, 2)

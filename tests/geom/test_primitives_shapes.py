@@ -180,7 +180,9 @@ def test_poly_and_circpoly():
     assert pl.kind == "polylines" and pl.planes is None
     c = prim.circpoly((0, 0, 2), (1, 1, 1), 0.5, 24)
     assert c.n_records == 1 and len(c.verts) == 24
-    assert np.allclose(c.planes[0], [0, 0, 1, -1])
+    # as IRIT makes it: counter-clockwise about the normal in IRIT's order (its plane +z,
+    # checked against IRIT), so our (outward) plane faces -z: the solid lies above
+    assert np.allclose(c.planes[0], [0, 0, -1, 1])
     assert polyops.area(c) == pytest.approx(ngon_area(0.5, 24))
     with pytest.raises(GeometryError, match="at least 3"):
         prim.poly([(0, 0, 0), (1, 0, 0)], False)
