@@ -543,6 +543,20 @@ def _open_boolean(objs: Sequence[Any], op: str, resolution: int, cut: bool = Fal
     raise failure
 
 
+def _open_solids(objs: Sequence[Any], resolution: int, task: Any) -> list[_Solid]:
+    """The operands as solids, each open one closed by the first of its closures that is one."""
+    options, _, labels = _closed_options(objs, resolution)
+    failure: BooleanError | None = None
+    for k in range(max(len(o) for o in options)):
+        try:
+            picks = [_nth(o, k) for o in options]
+            return [_solid(c, arr, i, labels[i], task, keep) for i, (c, arr, keep) in enumerate(picks)]
+        except BooleanError as e:
+            failure = failure or e
+    assert failure is not None
+    raise failure
+
+
 class _Unclosed(BooleanError):
     """The curves where an open operand meets the other are not closed."""
 
@@ -984,7 +998,12 @@ def intersection_curves(a: Any, b: Any, op: str = UNION, resolution: int = DEFAU
     if op not in _OPS:
         raise ValueError(f"unknown Boolean operation {op!r}")
     with progress.task("boolean: operands") as task:
-        sa, sb = _solids([a, b], resolution, task)
+        try:
+            sa, sb = _solids([a, b], resolution, task)
+        except _OpenOperand:
+            # an open operand (IRIT's contours: a solid against one polygon) is closed by
+            # caps, whose crossings are no part of the curves
+            sa, sb = _open_solids([a, b], resolution, task)
         real_op, swap, _ = _COMPLEMENT_TABLE[(op, sa.inverted, sb.inverted)]
         x, y = (sb, sa) if swap else (sa, sb)
         result = _evaluate(_apply(real_op, x.manifold, y.manifold), task)
@@ -994,6 +1013,10 @@ def intersection_curves(a: Any, b: Any, op: str = UNION, resolution: int = DEFAU
     verts = np.asarray(mesh.vert_properties, dtype=np.float64)[:, :3]
     tris = np.asarray(mesh.tri_verts, dtype=np.int64).reshape(-1, 3)
     operand = _triangle_operands(mesh, [sa, sb], len(tris))
+    face = np.asarray(mesh.face_id, dtype=np.int64).reshape(-1)
+    if len(face) == len(tris):
+        n_keep = np.array([sd.n_keep if sd.n_keep >= 0 else np.iinfo(np.int64).max for sd in (sa, sb)])
+        operand = np.where((operand >= 0) & (face >= n_keep[np.maximum(operand, 0)]), -1, operand)
     if len(tris) == 0:
         return PolyObj("polylines", np.zeros((0, 3)), np.zeros(1, np.int64), np.zeros(0, np.int64))
     # manifold3d may split a vertex by property; weld by position so edges match.
