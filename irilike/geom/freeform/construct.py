@@ -257,6 +257,20 @@ def sfromcrvs(curves: Sequence[Curve], order: int, kv: Any) -> Surface:
     return Surface((a.order, order), a.ptype, pts, tu, tv, a.periodic, pv)
 
 
+def _start_normal(t0: np.ndarray, d2: np.ndarray) -> np.ndarray:
+    """The axis's principal normal at its start (T0, second derivative d2), or where it
+    has no curvature there, z x T0 (x for an axis along z)."""
+    bend = d2 - np.dot(d2, t0) * t0
+    lb = float(np.linalg.norm(bend))
+    if lb > 1e-9 * max(float(np.linalg.norm(d2)), 1e-300) and lb > 1e-12:
+        return bend / lb
+    side = np.cross([0.0, 0.0, 1.0], t0)
+    ls = float(np.linalg.norm(side))
+    if ls < 1e-9:
+        return np.array([1.0, 0.0, 0.0])
+    return side / ls
+
+
 def _frames(axis: Curve, t: np.ndarray, frame: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(T, N, B) unit frames of an axis curve at parameters t for sweepsrf."""
     d = nb.curve_derivs(axis, t, 2)
@@ -298,11 +312,12 @@ def _frames(axis: Curve, t: np.ndarray, frame: Any) -> tuple[np.ndarray, np.ndar
             raise FreeformError("the frame direction is parallel to the axis tangent", 2)
         N = N / nl
     else:
-        # rotation-minimizing frame by double reflection, started from any normal
+        # rotation-minimizing frame by double reflection, started where IRIT starts it
+        # (checked against IRIT's sweeps along straight and bent axes): the cross-section's
+        # x axis against the axis's curvature normal, or where the axis starts straight,
+        # against z x T (against x for an axis along z)
         N = np.zeros_like(T)
-        x0 = np.array([0, 0, 1.0]) if abs(T[0, 2]) < 0.9 else np.array([1.0, 0, 0])
-        n0 = x0 - np.dot(x0, T[0]) * T[0]
-        N[0] = n0 / np.linalg.norm(n0)
+        N[0] = -_start_normal(T[0], nb.pad3(d[2])[0])
         P = nb.pad3(d[0])
         for i in range(len(t) - 1):  # sequential by nature: each frame depends on the previous
             v1 = P[i + 1] - P[i]
