@@ -277,9 +277,10 @@ def _surfprev(st: Any, c: Curve) -> Surface:
 @builtin("sweepsrf", P("cross", Curve), P("axis", Curve), P("frame", (float, Vector, Curve), 0.0),
          group="freeform",
          help="sweepsrf(cross, axis, frame): sweeps the cross-section curve (its XY plane "
-              "perpendicular to the axis) along the axis curve. frame OFF uses a rotation-"
-              "minimizing frame, a vector fixes the cross-section's x direction, a curve gives it "
-              "per axis parameter.")
+              "perpendicular to the axis) along the axis curve, one copy per axis control point "
+              "(refine the axis for a closer sweep). frame OFF carries the cross-section's x "
+              "along with the least turning, a vector is the binormal (the cross-section's y "
+              "stays nearest it), a curve gives that binormal per axis parameter.")
 @_wrap("sweepsrf")
 def _sweepsrf(st: Any, cross: Curve, axis: Curve, frame: Any) -> Surface:
     return _keep(cross, ff.sweepsrf(cross, axis, sweep_frame(frame, "sweepsrf", 2)))

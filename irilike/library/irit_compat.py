@@ -115,8 +115,8 @@ def _silhouette(st: Any, obj: Any, view: Vector, eps: float) -> Any:
          help="swpsclsrf(cross, axis, scale, frame, refine): sweeps the cross-section along the "
               "axis like sweepsrf, scaling it by scale, a number or a curve whose domain follows "
               "the axis (a scalar curve gives the scale, an E2 curve its Y coordinate). frame is OFF, "
-              "a vector or a curve as in sweepsrf; refine adds "
-              "that many knots to the axis first so a varying scale is followed closely.")
+              "a vector or a curve as in sweepsrf; refine n cuts each knot span of the "
+              "axis into n equal parts first so a varying scale is followed closely.")
 def _swpsclsrf(st: Any, cross: Curve, axis: Curve, scale: Any, frame: Any, refine: float) -> Surface:
     frame = sweep_frame(frame, "swpsclsrf", 3)
     if not (0 <= refine <= 1000) or refine != int(refine):

@@ -5,7 +5,7 @@ raises ``FreeformError(message, arg)`` for bad input, where ``arg`` is the
 0-based index of the offending argument of the calling built-in when the
 caller passes it through (see ``irilike.library.freeform``).  ``base`` holds
 the shared plumbing, ``construct`` the constructors, ``ops`` the operations
-and ``morph`` metamorphosis and offsets; this package is their one namespace.
+``morph`` metamorphosis and offsets and ``sweep`` the sweep surfaces; this package is their one namespace.
 """
 from __future__ import annotations
 
@@ -46,8 +46,6 @@ from .construct import (  # noqa: F401
     sfromcrvs,
     surfprev,
     surfrev,
-    sweepsrf,
-    swpsclsrf,
 )
 from .morph import (  # noqa: F401
     cmorph,
@@ -77,3 +75,4 @@ from .ops import (  # noqa: F401
     sregion,
     sreparam,
 )
+from .sweep import refine_knots, sweepsrf, swpsclsrf  # noqa: F401
