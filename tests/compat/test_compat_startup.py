@@ -64,10 +64,12 @@ def test_curve_and_polygon_conversions():
 def test_iso_curve_tubes():
     _, v = run_vars("l = getIsoCurveTubes(planesrf(0, 0, 1, 1), 2, 3, 0.1);", "l")
     tubes = v["l"].items
-    assert len(tubes) == 5 and all(isinstance(t, Surface) for t in tubes)
-    # the first tube follows the iso curve u = 0.25 (x = 0.25 on this plane) at radius 0.1
-    g = _grid(tubes[0])
-    assert np.allclose(np.hypot(g[:, 0] - 0.25, g[:, 2]), 0.1, atol=1e-9)
+    # nu + 1 and nv + 1 tubes, both domain ends included (IRIT's count: 8, 4 gives 14)
+    assert len(tubes) == 7 and all(isinstance(t, Surface) for t in tubes)
+    # the tubes across u follow the iso curves u = 0, 0.5, 1 (x = u on this plane) at radius 0.1
+    for t, x in zip(tubes[:3], (0.0, 0.5, 1.0)):
+        g = _grid(t)
+        assert np.allclose(np.hypot(g[:, 0] - x, g[:, 2]), 0.1, atol=1e-9)
 
 
 def test_matrix_helpers_machine_names_and_no_op_display():
