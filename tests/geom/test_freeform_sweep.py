@@ -17,7 +17,7 @@ from irilike.geom import nurbs as nb
 from irilike.model.geom import Curve
 
 # the polyline (0.1, 0) - (0, 0.2) - (-0.1, 0): its points tell N (x) and B (y) apart
-CROSS = Curve(2, "E3", np.array([[0.1, 0, 0], [0, 0.2, 0], [-0.1, 0, 0]]), nb.knots_open(2, 3))
+CROSS = Curve(2, "E3", np.array([[0.1, 0, 0], [0, 0.2, 0], [-0.1, 0, 0]]), nb.knots_open(3, 2))
 
 
 def _bez(*pts: tuple[float, ...]) -> Curve:

@@ -258,8 +258,32 @@ def sfromcrvs(curves: Sequence[Curve], order: int, kv: Any) -> Surface:
 
 
 # ------------------------------------------------------------ joining
-def _line(p0: np.ndarray, p1: np.ndarray, ptype: str) -> Curve:
-    return Curve(2, ptype, np.stack([p0, p1]), nb.knots_open(2, 2))
+def _line(p0: np.ndarray, p1: np.ndarray, ptype: str, span: float = 1.0) -> Curve:
+    return Curve(2, ptype, np.stack([p0, p1]), np.array([0.0, 0.0, span, span]))
+
+
+def _speed(curves: Sequence[Curve]) -> float:
+    """Parameter per unit length over the curves: their domains' total over their
+    control polygons' total length (1 where they have no length)."""
+    dom = length = 0.0
+    for c in curves:
+        t0, t1 = nb.curve_domain(c)
+        dom += t1 - t0
+        e = nb.euclidean_ctlpts(c.ptype, c.ctlpts)
+        length += float(np.linalg.norm(np.diff(e, axis=0), axis=1).sum())
+    return dom / length if length > 1e-300 and dom > 0 else 1.0
+
+
+def _gap(ptype: str, p0: np.ndarray, p1: np.ndarray) -> float:
+    e = nb.euclidean_ctlpts(ptype, np.stack([p0, p1]))
+    return float(np.linalg.norm(e[1] - e[0]))
+
+
+def _bridge_span(gap: float, curves: Sequence[Curve]) -> float:
+    """The parameter length of a straight bridge: IRIT's, the gap at the speed of the
+    curves it joins, so a polyline built point by point is parametrized by chord length."""
+    span = gap * _speed(curves)
+    return span if span > 0 else 1.0
 
 
 def join(a: Curve, b: Curve) -> Curve:
@@ -275,8 +299,9 @@ def join(a: Curve, b: Curve) -> Curve:
     ea = nb.euclidean_ctlpts(pt, ca.ctlpts[-1:])[0]
     sb = nb.euclidean_ctlpts(pt, cb.ctlpts[:1])[0]
     scale = max(1.0, float(np.abs(ea).max()), float(np.abs(sb).max()))
-    if np.linalg.norm(ea - sb) > 1e-12 * scale:
-        bridge = craise(_line(ca.ctlpts[-1], cb.ctlpts[0], pt), k)
+    gap = float(np.linalg.norm(ea - sb))
+    if gap > 1e-12 * scale:
+        bridge = craise(_line(ca.ctlpts[-1], cb.ctlpts[0], pt, _bridge_span(gap, [a, b])), k)
         bridge = to_bspline(bridge)
         return join(join(ca, bridge), cb)
     # shift b's knots to start where a ends
@@ -296,19 +321,27 @@ def join_ctlpt(a: Curve | CtlPt, b: Curve | CtlPt) -> Curve:
     if isinstance(a, CtlPt) and isinstance(b, CtlPt):
         pt, arr = ctlpts_array([a, b])
         return _line(arr[0], arr[1], pt)
+    # the bridge to a point is as long in parameter as the curve's speed makes it, and
+    # the curve keeps its own parameters (IRIT's: a point put first starts below them)
     if isinstance(a, CtlPt):
         assert isinstance(b, Curve)  # two CtlPts are handled above
         pt = common_ptype([a.ptype, b.ptype])
         start = convert_points(b.ctlpts[:1], b.ptype, pt)[0]
-        line = _line(convert_points(a.coords[None], a.ptype, pt)[0], start, pt)
-        return join(line, b)
+        p0 = convert_points(a.coords[None], a.ptype, pt)[0]
+        gap = _gap(pt, p0, start)
+        span = _bridge_span(gap, [b])
+        out = join(_line(p0, start, pt, span), b)
+        assert out.knots is not None
+        out.knots = out.knots + (nb.curve_domain(b)[0] - span)
+        return out
     if isinstance(b, CtlPt):
         pt = common_ptype([a.ptype, b.ptype])
         k, kn, p = nb.curve_arrays(a)
         end = convert_points(nb.clamp(kn, k, p)[1][-1:] if a.knots is not None else a.ctlpts[-1:],
                              a.ptype, pt)[0]
-        line = _line(end, convert_points(b.coords[None], b.ptype, pt)[0], pt)
-        return join(a, line)
+        p1 = convert_points(b.coords[None], b.ptype, pt)[0]
+        gap = _gap(pt, end, p1)
+        return join(a, _line(end, p1, pt, _bridge_span(gap, [a])))
     return join(a, b)
 
 
