@@ -69,14 +69,32 @@ def constant_help(name: str) -> str | None:
     return "a direction of a surface (ROW: along v, COL: along u), for cmesh, sdivide, ..."
 
 
-def axes_object() -> Any:
-    """The three unit axes as polylines."""
-    import numpy as np
+# The axes as IRIT draws them: each a unit line from the (white) origin, coloured red,
+# green and blue, ending in its letter X, Y or Z drawn a tenth of a unit high.
+_Pts = list[tuple[float, float, float]]
+_AXIS_LINES: tuple[tuple[str, _Pts, _Pts | None], ...] = (
+    ("255,64,64", [(1, 0, 0), (1, 0.1, 0.1)], [(1, 0.1, 0), (1, 0, 0.1)]),
+    ("64,255,64", [(0, 1, 0), (0, 1, 0.06), (0.04, 1, 0.1), (0, 1, 0.06), (-0.04, 1, 0.1)], None),
+    ("64,64,255", [(0, 0, 1), (0.1, 0, 1), (0, 0.1, 1), (0.1, 0.1, 1)], None),
+)
 
-    from ..model.geom import PolyObj
-    o = np.zeros(3)
-    recs = [np.array([o, e]) for e in np.eye(3)]
-    return PolyObj.from_records("polylines", recs)
+
+def axes_object() -> Any:
+    """The predefined ``axes``: the three unit axes with their letters, as polylines
+    whose vertices carry IRIT's colours (an rgb attribute)."""
+    from ..io.itd_read import loads_itd
+
+    def line(pts: _Pts, rgbs: list[str]) -> str:
+        rows = "".join(f'        [[rgb "{c}"] {x:g} {y:g} {z:g}]\n' for c, (x, y, z) in zip(rgbs, pts))
+        return f"    [POLYLINE {len(pts)}\n{rows}    ]\n"
+
+    text = "[OBJECT axes\n"
+    for rgb, stem, extra in _AXIS_LINES:
+        origin: _Pts = [(0.0, 0.0, 0.0)]
+        text += line(origin + stem, ["255,255,255"] + [rgb] * len(stem))
+        if extra:
+            text += line(extra, [rgb] * len(extra))
+    return loads_itd(text + "]\n")[0]
 
 
 def named_matrix(name: str, m: Any) -> Any:

@@ -20,13 +20,6 @@ _ITD_EXT = (".itd", ".itd.gz")
 _MESH_EXT = (".stl", ".obj", ".ply")
 
 
-def format_data(obj: Any) -> str:
-    """An object in IRIT data-file form, as printf's %D specifier prints it."""
-    from ..io.itd import dumps_itd
-
-    return dumps_itd(obj)
-
-
 def _kind(path: str) -> str | None:
     low = path.lower()
     if low.endswith(_ITD_EXT):

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 import re
-from typing import Any
+from typing import Any, Callable
 
 from ..lang import ast
 from ..lang.builtins import STR, P, builtin, type_name
@@ -72,7 +72,7 @@ def _c_int(x: float, unsigned: bool) -> int:
     return i & 0xFFFFFFFF if unsigned and i < 0 else i
 
 
-def _one(spec: re.Match, v: Any, pos: int) -> str:
+def _one(spec: re.Match, v: Any, pos: int, bound: Callable[[Any], bool]) -> str:
     flags, width, prec = spec["flags"], spec["width"] or "", spec["prec"]
     conv = spec["conv"]
     # A width of 10^9 would build a gigabyte of padding before anything could check it.
@@ -92,8 +92,8 @@ def _one(spec: re.Match, v: Any, pos: int) -> str:
             raise IritError(f"printf: %{conv} (item {pos}) needs a {what}, got {type_name(v)}")
         return ", ".join((pfx + conv[1]) % float(c) for c in coords)
     if len(conv) == 2 and conv[0] == "D":
-        from .files import format_data
-        return format_data(v)
+        from ..io.itd_show import show_object
+        return show_object(v, pfx + conv[1], conv[1], bound)
     if conv in "diuoxXc":
         if type(v) is not float:
             raise IritError(f"printf: %{conv} (item {pos}) needs a number, got {type_name(v)}")
@@ -110,8 +110,34 @@ def _one(spec: re.Match, v: Any, pos: int) -> str:
     return (pfx + "s") % text
 
 
-def sprintf(fmt: str, items: list[Any]) -> str:
-    """Format ``items`` by the C-like ``fmt`` (see printf's help)."""
+def _unbound(v: Any) -> bool:
+    return False
+
+
+def bound_in(st: Any) -> Callable[[Any], bool]:
+    """Whether a variable of ``st`` named as the object holds it (list() holds copies,
+    so the same data-file form counts as the same object)."""
+    def bound(v: Any) -> bool:
+        name = getattr(v, "name", None)
+        cell = st.cells.get(name.lower()) if isinstance(name, str) else None
+        if cell is None:
+            return False
+        held = cell.peek()
+        if held is v:
+            return True
+        if type(held) is not type(v):
+            return False
+        from ..io.itd import dumps_itd
+        try:
+            return bool(dumps_itd(held) == dumps_itd(v))
+        except IritError:
+            return False
+    return bound
+
+
+def sprintf(fmt: str, items: list[Any], bound: Callable[[Any], bool] = _unbound) -> str:
+    """Format ``items`` by the C-like ``fmt`` (see printf's help); ``bound`` tells %D
+    which objects a variable holds (IRIT counts that reference in its header)."""
     fmt = expand_escapes(fmt)
     out: list[str] = []
     k = 0
@@ -125,7 +151,7 @@ def sprintf(fmt: str, items: list[Any]) -> str:
         if k >= len(items):
             raise IritError(f"printf: the format has more % specifiers than the {len(items)} "
                             f"item{'s' if len(items) != 1 else ''} given")
-        out.append(_one(m, items[k], k + 1))
+        out.append(_one(m, items[k], k + 1, bound))
         k += 1
     out.append(fmt[last:])
     check_string(sum(map(len, out)), "the printf result")
@@ -137,10 +163,12 @@ def sprintf(fmt: str, items: list[Any]) -> str:
 Specifiers: %d %i %u %o %x %X %c (numbers as integers), %e %f %g %E %F %G (reals),
 %s (strings; other values as the REPL shows them), 'l'/'h' length modifiers accepted,
 %pf %vf %Pf (each coordinate of a point, vector or plane, comma separated, e.g. %5.2pf),
-%Df (the object in IRIT data-file form). Width, precision and flags as in C.
+%Df %Dg %De (the object as IRIT shows it: a header line of its name, reference count and
+type, then its data-file form, each number by the format, a fixed one without trailing
+zeros; a list shows each item so). Width, precision and flags as in C.
 \\n, \\t and \\\\ in the format are expanded.""", group="misc")
 def _printf(st, fmt: str, items: IritList | None) -> None:
-    text = sprintf(fmt, items.items if items is not None else [])
+    text = sprintf(fmt, items.items if items is not None else [], bound_in(st))
     st.out.write(text)
     if hasattr(st.out, "flush"):
         st.out.flush()
@@ -153,4 +181,4 @@ def _printf(st, fmt: str, items: IritList | None) -> None:
          help="""sprintf(format, list(items...)): like printf but returns the text as a string.""",
          group="misc")
 def _sprintf(st, fmt: str, items: IritList | None) -> str:
-    return sprintf(fmt, items.items if items is not None else [])
+    return sprintf(fmt, items.items if items is not None else [], bound_in(st))

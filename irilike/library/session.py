@@ -213,7 +213,7 @@ VARIABLE_HELP = {
     "view_mat": "the view matrix used by view and illustrate (IRIT's VIEW_MAT); the live view's "
                 "Set view_mat button, and interact typed in the shell, make it the page's view",
     "prsp_mat": "the perspective matrix (IRIT's PRSP_MAT)",
-    "axes": "a polyline object of the three axes, for views",
+    "axes": "the three unit axes with their letters X, Y, Z (coloured polylines), for views",
     "poly_approx_opt": "how surfaces are turned into polygons (0: uniform)",
     "poly_approx_uv": "polygons carry uv values when non-zero",
     "poly_approx_tol": "tolerance of adaptive polygonization",

@@ -11,7 +11,7 @@ import pytest
 from irilike.lang.builtins import lookup
 from irilike.lang.errors import IritError
 from irilike.lang.state import State
-from irilike.library.files import format_data, load_path, save_path
+from irilike.library.files import load_path, save_path
 from irilike.library.setup import new_interpreter
 from irilike.model.geom import PolyObj
 from irilike.model.values import IritList, Matrix, Point
@@ -84,8 +84,8 @@ def test_loading_view_matrices_sets_the_view(interp):
 def test_printf_data_format(interp):
     run(interp, 'printf("%Df", list(point(1, 2, 3)));')
     text = interp.out.getvalue()
-    assert "[POINT 1 2 3]" in text
-    assert format_data(2.5) == "[OBJECT NONE\n    [NUMBER 2.5]\n]\n"
+    # IRIT's layout: a header line, then the data-file form with %f numbers sans trailing zeros
+    assert text == "\nNONE       (2) - Point     type\n[OBJECT NONE\n    [POINT 1. 2. 3.]\n]\n"
 
 
 def test_errors_are_user_errors(interp, tmp_path):
