@@ -19,6 +19,23 @@ from ..model.values import CtlPt, IritList, Point, Vector, ptype_dim, ptype_rati
 PT = (Point, Vector)
 
 
+def _srf_mode(st: Any) -> bool | None:
+    """None for polygonal primitives, else whether their surfaces are rational:
+    iritstate("PrimType", 1) asks for surfaces, "PrimRatSrfs" (on by default) for
+    exact rational ones rather than polynomial approximations."""
+    if st.states.get("primtype") != 1.0:
+        return None
+    return bool(st.states.get("primratsrfs", 1.0))
+
+
+def _srf(fn: Callable[..., Any], *args: Any) -> Any:
+    from ..geom import freeform as ff
+    try:
+        return fn(*args)
+    except ff.FreeformError as e:
+        raise IritError(str(e), arg=e.arg) from None
+
+
 def _geom(fn: Callable[..., Any], *args: Any, arg: int | None = None) -> Any:
     """Run a geometry function, turning its GeometryError into a user error."""
     try:
@@ -33,10 +50,16 @@ def _geom(fn: Callable[..., Any], *args: Any, arg: int | None = None) -> Any:
 
 @builtin("box", P("corner", PT), P("dx", NUM), P("dy", NUM), P("dz", NUM), group="primitives",
          help="box(corner, dx, dy, dz): an axis-parallel box with one corner at the given point "
-              "and edges dx, dy, dz along X, Y and Z (negative sizes go the other way).")
-def _box(st, corner, dx, dy, dz) -> PolyObj:
+              "and edges dx, dy, dz along X, Y and Z (negative sizes go the other way). "
+              "Under iritstate(\"PrimType\", 1) it is a list of its six faces as bilinear "
+              "surfaces, as cone, con2, cylin, sphere and torus are then surfaces (exact "
+              "rational ones unless iritstate(\"PrimRatSrfs\", off)).")
+def _box(st, corner, dx, dy, dz) -> Any:
     if dx == 0 or dy == 0 or dz == 0:
         raise IritError("box sizes must not be zero", arg=1 if dx == 0 else 2 if dy == 0 else 3)
+    if _srf_mode(st) is not None:
+        from ..geom.freeform import primsrf
+        return IritList(primsrf.box(corner.xyz, dx, dy, dz))
     return _geom(prim.box, corner.xyz, dx, dy, dz)
 
 
@@ -67,9 +90,12 @@ def _dir_arg(d: Vector, i: int) -> None:
          help="cone(center, dir, r, caps): a cone whose base circle of radius r is centred at "
               "center and whose apex is at center + dir; caps 1 closes the base (the default), "
               "0 leaves it open.")
-def _cone(st, center, d, r, caps) -> PolyObj:
+def _cone(st, center, d, r, caps) -> Any:
     _dir_arg(d, 1)
     _radius_arg(r, 2)
+    if (rat := _srf_mode(st)) is not None:
+        from ..geom.freeform import primsrf
+        return _srf(primsrf.cone, center.xyz, d.xyz, r, _caps_arg(caps, 3), rat)
     return _geom(prim.cone, center.xyz, d.xyz, r, _caps_arg(caps, 3), st.resolution)
 
 
@@ -77,12 +103,15 @@ def _cone(st, center, d, r, caps) -> PolyObj:
          group="primitives",
          help="con2(center, dir, r1, r2, caps): a truncated cone from radius r1 at center to r2 at "
               "center + dir; caps 0 none, 1 bottom, 2 top, 3 both (default).")
-def _con2(st, center, d, r1, r2, caps) -> PolyObj:
+def _con2(st, center, d, r1, r2, caps) -> Any:
     _dir_arg(d, 1)
     _radius_arg(r1, 2, allow_zero=True)
     _radius_arg(r2, 3, allow_zero=True)
     if r1 == 0 and r2 == 0:
         raise IritError("con2 needs at least one positive radius", arg=2)
+    if (rat := _srf_mode(st)) is not None:
+        from ..geom.freeform import primsrf
+        return _srf(primsrf.con2, center.xyz, d.xyz, r1, r2, _caps_arg(caps, 4), rat)
     return _geom(prim.con2, center.xyz, d.xyz, r1, r2, _caps_arg(caps, 4), st.resolution)
 
 
@@ -90,17 +119,23 @@ def _con2(st, center, d, r1, r2, caps) -> PolyObj:
          group="primitives",
          help="cylin(center, dir, r, caps): a cylinder of radius r from center to center + dir; "
               "caps 0 none, 1 bottom, 2 top, 3 both (default).")
-def _cylin(st, center, d, r, caps) -> PolyObj:
+def _cylin(st, center, d, r, caps) -> Any:
     _dir_arg(d, 1)
     _radius_arg(r, 2)
+    if (rat := _srf_mode(st)) is not None:
+        from ..geom.freeform import primsrf
+        return _srf(primsrf.cylinder, center.xyz, d.xyz, r, _caps_arg(caps, 3), rat)
     return _geom(prim.cylin, center.xyz, d.xyz, r, _caps_arg(caps, 3), st.resolution)
 
 
 @builtin("sphere", P("center", PT), P("radius", NUM), group="primitives",
          help="sphere(center, r): a faceted sphere with `resolution` facets around its Z axis "
               "and half as many from pole to pole.")
-def _sphere(st, center, r) -> PolyObj:
+def _sphere(st, center, r) -> Any:
     _radius_arg(r, 1)
+    if (rat := _srf_mode(st)) is not None:
+        from ..geom.freeform import primsrf
+        return _srf(primsrf.sphere, center.xyz, r, rat)
     return _geom(prim.sphere, center.xyz, r, st.resolution)
 
 
@@ -108,11 +143,14 @@ def _sphere(st, center, r) -> PolyObj:
          group="primitives",
          help="torus(center, normal, R, r): a faceted torus around the axis normal through "
               "center, with major radius R and tube radius r (r < R).")
-def _torus(st, center, normal, rmaj, rmin) -> PolyObj:
+def _torus(st, center, normal, rmaj, rmin) -> Any:
     _dir_arg(normal, 1)
     _radius_arg(rmin, 3)
     if not rmaj > rmin:
         raise IritError("the major radius must be larger than the minor radius", arg=2)
+    if (rat := _srf_mode(st)) is not None:
+        from ..geom.freeform import primsrf
+        return _srf(primsrf.torus, center.xyz, normal.xyz, rmaj, rmin, rat)
     return _geom(prim.torus, center.xyz, normal.xyz, rmaj, rmin, st.resolution)
 
 

@@ -246,12 +246,11 @@ def _stdlib_comment(st, name: str) -> str:
 
 
 # IRIT states irilike keeps (iritstate returns them) without acting on them, and why.
-# RandomInit, EchoSource, ViewFile, ViewOpen (the live view reads it), ViewIllustrt, ViewIrit2ps
-# and InterCrv are modelled; DumpLevel and PolySort only concern IRIT's own display and dumps,
-# so they are kept silently.
+# RandomInit, EchoSource, ViewFile, ViewOpen (the live view reads it), ViewIllustrt, ViewIrit2ps,
+# InterCrv, PrimRatSrfs and PrimType 0 / 1 are modelled; DumpLevel and PolySort only concern
+# IRIT's own display and dumps, so they are kept silently.
 _NOT_MODELLED = {
-    "primtype": "primitives stay polygonal",
-    "primratsrfs": "primitives stay polygonal",
+    "primtype": "model objects are not supported: PrimType 2 primitives stay polygonal",
     "boolfreeform": "freeform Boolean operands are faceted at the resolution",
     "coplanar": "coplanar faces are always handled exactly",
     "bspprodmethod": "products of B-splines are not supported",
@@ -277,7 +276,10 @@ _KNOWN_STATES = {n.lower() for n in IRITSTATES}
               "ViewOpen (on: the shell's live view opens a browser page when its "
               "server starts, at the first display call), ViewIllustrt and ViewIrit2ps (the "
               "flags the display list is drawn with, as viewstate \"Illustrt\" / \"Irit2ps\"), "
-              "DumpLevel, InterCrv, BoolFreeform, PrimType, PrimRatSrfs, PolySort, "
+              "PrimType (1: box, cone, con2, cylin, sphere and torus make surfaces; 2, "
+              "IRIT's model objects, is not supported), PrimRatSrfs (off: those surfaces are "
+              "polynomial approximations, not exact rational ones), "
+              "DumpLevel, InterCrv, BoolFreeform, PolySort, "
               "Coplanar, BspProdMethod. Unknown names give a warning, not an error.")
 def _iritstate(st, name: str, value: Any) -> Any:
     key = name.lower()
@@ -286,7 +288,7 @@ def _iritstate(st, name: str, value: Any) -> Any:
         return view_state(st, key[4:], value)
     if key not in _KNOWN_STATES:
         st.warn(f"iritstate: unknown state '{name}' (accepted, ignored)", once=True)
-    elif key in _NOT_MODELLED and value is not None:
+    elif key in _NOT_MODELLED and value is not None and not (key == "primtype" and value in (0.0, 1.0)):
         st.warn(f"iritstate: '{name}' is accepted but not modelled: {_NOT_MODELLED[key]}", once=True)
     old = st.states.get(key, UNDEF)
     if value is not None:
