@@ -76,3 +76,14 @@ def test_primtype_one_makes_surfaces() -> None:
     assert isinstance(v["b"], IritList) and len(v["b"].items) == 6
     assert isinstance(v["t"], Surface) and v["t"].ptype == "E3"        # PrimRatSrfs off
     assert isinstance(v["g"], PolyObj)                                 # polygons again
+
+
+def test_pcircle_forms_are_the_same_curve() -> None:
+    from irilike.geom import freeform as ff
+    c1 = ff.pcircle((0, 0, 0), 2.0)
+    c3 = ff.pcircle((0, 0, 0), 2.0, joints=True)
+    # IRIT's pcircle: ten control points, double knots; the surfaces' form keeps the joints
+    assert c1.ctlpts.shape == (10, 3) and np.allclose(c1.knots, [0, 0, 0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 4, 4])
+    assert c3.ctlpts.shape == (13, 3)
+    t = np.linspace(0, 4, 97)
+    assert np.allclose(nb.curve_eval(c1, t), nb.curve_eval(c3, t), atol=1e-14)

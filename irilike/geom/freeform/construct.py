@@ -93,8 +93,14 @@ def circle(center: Any, r: float) -> Curve:
     return _arc_pieces(c, float(r), 0.0, 2 * math.pi, np.array([1.0, 0, 0]), np.array([0, 1.0, 0]))
 
 
-def pcircle(center: Any, r: float) -> Curve:
-    """A polynomial (cubic, E3) approximation of the circle: four cubic Bezier quarter arcs."""
+def pcircle(center: Any, r: float, joints: bool = False) -> Curve:
+    """A polynomial (cubic, E3) approximation of the circle: four cubic Bezier quarter arcs.
+
+    As IRIT's pcircle the arcs meet with continuous tangents, so the curve has double
+    knots and ten control points (each joint is the midpoint of its neighbours);
+    ``joints`` keeps the joints as control points (triple knots, thirteen points), the
+    form IRIT's polynomial surfaces of revolution use.
+    """
     c = np.asarray(center, dtype=np.float64)
     kappa = 4.0 / 3.0 * (math.sqrt(2) - 1)
     pts = []
@@ -105,10 +111,11 @@ def pcircle(center: Any, r: float) -> Curve:
         t0 = np.array([-math.sin(a), math.cos(a), 0.0])
         t3 = np.array([-math.sin(b), math.cos(b), 0.0])
         seg = [p0, p0 + kappa * t0, p3 - kappa * t3]
-        pts.extend(seg)
+        pts.extend(seg if joints or q == 0 else seg[1:])
     pts.append(pts[0])
     arr = c + r * np.array(pts)
-    kn = np.concatenate([np.zeros(4), np.repeat([1.0, 2.0, 3.0], 3), np.full(4, 4.0)])
+    mult = 3 if joints else 2
+    kn = np.concatenate([np.zeros(4), np.repeat([1.0, 2.0, 3.0], mult), np.full(4, 4.0)])
     return Curve(4, "E3", arr, kn)
 
 
@@ -219,7 +226,7 @@ def surfrev(crv: Curve) -> Surface:
 
 def surfprev(crv: Curve) -> Surface:
     """A polynomial (cubic in u) approximation of the surface of revolution about Z."""
-    circ = pcircle((0, 0, 0), 1.0)
+    circ = pcircle((0, 0, 0), 1.0, joints=True)
     q = circ.ctlpts[:, :2]                   # unit circle control polygon (13, 2)
     c = with_ptype(crv, common_ptype([crv.ptype, "E3"]))
     raw = c.ctlpts

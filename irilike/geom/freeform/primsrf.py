@@ -21,7 +21,7 @@ from .ops import cregion
 
 
 def _circle(r: float, z: float, rational: bool) -> Curve:
-    c = circle((0.0, 0.0, 0.0), r) if rational else pcircle((0.0, 0.0, 0.0), r)
+    c = circle((0.0, 0.0, 0.0), r) if rational else pcircle((0.0, 0.0, 0.0), r, joints=True)
     return transform(c, translate((0.0, 0.0, z))) if z else c
 
 
