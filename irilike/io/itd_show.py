@@ -18,9 +18,9 @@ from irilike.model.values import IritList
 
 # IRIT's type names in the header line, by irilike's type names
 _KINDS = {"number": "Numeric", "string": "String", "point": "Point", "vector": "Vector",
-          "plane": "Plane", "ctlpt": "Control Pt", "matrix": "Matrix", "list": "Object List",
-          "poly": "Poly", "curve": "Curve", "surface": "Surface", "trimsrf": "Trimmed Srf",
-          "trivar": "Trivariate"}
+          "plane": "Plane", "ctlpt": "CtlPt", "matrix": "Matrix", "list": "Object List",
+          "poly": "Poly", "curve": "Curve", "surface": "Surface", "trimmed surface": "Trimmed Srf",
+          "trivariate": "Trivariate"}
 _NUM = re.compile(r"(?<![\w.\"])[-+]?(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+]?\d+)?(?![\w.\"])")
 _VALUE_HEADS = ("[NUMBER", "[POINT", "[VECTOR", "[PLANE", "[CTLPT", "[MATRIX")
 _KNOTS_PER_LINE = 5

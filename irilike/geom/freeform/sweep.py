@@ -87,7 +87,8 @@ def _start_normal(axis: Curve, size: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _transported(axis: Curve, g: np.ndarray, T: np.ndarray, size: float) -> np.ndarray:
-    """Frame-OFF normals at the placements g, each carried from the previous one."""
+    """Frame-OFF normals at the placements g, each carried from the previous one.
+    T[0] becomes the start frame's tangent (a degenerate start takes both a hair inside)."""
     t_start, n0 = _start_normal(axis, size)
     N = np.empty_like(T)
     N[0] = n0
