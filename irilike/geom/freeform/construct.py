@@ -12,7 +12,7 @@ from ...model.geom import Curve, Surface
 from ...model.values import CtlPt, make_ptype, ptype_rational
 from .. import nurbs as nb
 from .base import SQ2, FreeformError, common_ptype, convert_points, ctlpts_array, make_knots, to_bspline, with_ptype
-from .ops import check_order, craise, crefine, make_compatible
+from .ops import check_order, craise, make_compatible
 
 
 # ----------------------------------------------------------- constructors
@@ -93,8 +93,14 @@ def circle(center: Any, r: float) -> Curve:
     return _arc_pieces(c, float(r), 0.0, 2 * math.pi, np.array([1.0, 0, 0]), np.array([0, 1.0, 0]))
 
 
-def pcircle(center: Any, r: float) -> Curve:
-    """A polynomial (cubic, E3) approximation of the circle: four cubic Bezier quarter arcs."""
+def pcircle(center: Any, r: float, joints: bool = False) -> Curve:
+    """A polynomial (cubic, E3) approximation of the circle: four cubic Bezier quarter arcs.
+
+    As IRIT's pcircle the arcs meet with continuous tangents, so the curve has double
+    knots and ten control points (each joint is the midpoint of its neighbours);
+    ``joints`` keeps the joints as control points (triple knots, thirteen points), the
+    form IRIT's polynomial surfaces of revolution use.
+    """
     c = np.asarray(center, dtype=np.float64)
     kappa = 4.0 / 3.0 * (math.sqrt(2) - 1)
     pts = []
@@ -105,10 +111,11 @@ def pcircle(center: Any, r: float) -> Curve:
         t0 = np.array([-math.sin(a), math.cos(a), 0.0])
         t3 = np.array([-math.sin(b), math.cos(b), 0.0])
         seg = [p0, p0 + kappa * t0, p3 - kappa * t3]
-        pts.extend(seg)
+        pts.extend(seg if joints or q == 0 else seg[1:])
     pts.append(pts[0])
     arr = c + r * np.array(pts)
-    kn = np.concatenate([np.zeros(4), np.repeat([1.0, 2.0, 3.0], 3), np.full(4, 4.0)])
+    mult = 3 if joints else 2
+    kn = np.concatenate([np.zeros(4), np.repeat([1.0, 2.0, 3.0], mult), np.full(4, 4.0)])
     return Curve(4, "E3", arr, kn)
 
 
@@ -219,7 +226,7 @@ def surfrev(crv: Curve) -> Surface:
 
 def surfprev(crv: Curve) -> Surface:
     """A polynomial (cubic in u) approximation of the surface of revolution about Z."""
-    circ = pcircle((0, 0, 0), 1.0)
+    circ = pcircle((0, 0, 0), 1.0, joints=True)
     q = circ.ctlpts[:, :2]                   # unit circle control polygon (13, 2)
     c = with_ptype(crv, common_ptype([crv.ptype, "E3"]))
     raw = c.ctlpts
@@ -257,179 +264,33 @@ def sfromcrvs(curves: Sequence[Curve], order: int, kv: Any) -> Surface:
     return Surface((a.order, order), a.ptype, pts, tu, tv, a.periodic, pv)
 
 
-def _start_normal(t0: np.ndarray, d2: np.ndarray) -> np.ndarray:
-    """The axis's principal normal at its start (T0, second derivative d2), or where it
-    has no curvature there, z x T0 (x for an axis along z)."""
-    bend = d2 - np.dot(d2, t0) * t0
-    lb = float(np.linalg.norm(bend))
-    if lb > 1e-9 * max(float(np.linalg.norm(d2)), 1e-300) and lb > 1e-12:
-        return bend / lb
-    side = np.cross([0.0, 0.0, 1.0], t0)
-    ls = float(np.linalg.norm(side))
-    if ls < 1e-9:
-        return np.array([1.0, 0.0, 0.0])
-    return side / ls
-
-
-def _frames(axis: Curve, t: np.ndarray, frame: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(T, N, B) unit frames of an axis curve at parameters t for sweepsrf."""
-    d = nb.curve_derivs(axis, t, 2)
-    tan = nb.pad3(d[1])
-    ln = np.linalg.norm(tan, axis=1, keepdims=True)
-    bad = ln[:, 0] < 1e-14
-    if bad.any():
-        # A zero first derivative (two equal control points at an end, as IRIT's scripts
-        # write): the curve still leaves in a direction, the second derivative's; failing
-        # that, the tangent a hair further inside the domain.
-        tan[bad] = nb.pad3(d[2])[bad]
-        ln = np.linalg.norm(tan, axis=1, keepdims=True)
-        bad = ln[:, 0] < 1e-14
-        if bad.any():
-            t0, t1 = nb.curve_domain(axis)
-            h = 1e-6 * (t1 - t0)
-            tb = t[bad]
-            near = np.where(tb + h <= t1, tb + h, tb - h)
-            tan[bad] = nb.pad3(nb.curve_derivs(axis, near, 1)[1])
-            ln = np.linalg.norm(tan, axis=1, keepdims=True)
-            if np.any(ln < 1e-14):
-                raise FreeformError("the axis curve has a zero tangent", 1)
-    T = tan / ln
-    if isinstance(frame, Curve):
-        t0, t1 = nb.curve_domain(axis)
-        f0, f1 = nb.curve_domain(frame)
-        ref = nb.pad3(nb.curve_eval(frame, f0 + (t - t0) * (f1 - f0) / (t1 - t0)))
-    elif frame is not None:
-        try:
-            ref = np.broadcast_to(np.asarray(frame, dtype=np.float64).reshape(-1)[:3], T.shape)
-        except (TypeError, ValueError):
-            raise FreeformError("the frame must be a vector or a curve", 2) from None
-    else:
-        ref = None
-    if ref is not None:
-        N = ref - np.sum(ref * T, axis=1, keepdims=True) * T
-        nl = np.linalg.norm(N, axis=1, keepdims=True)
-        if np.any(nl < 1e-12):
-            raise FreeformError("the frame direction is parallel to the axis tangent", 2)
-        N = N / nl
-    else:
-        # rotation-minimizing frame by double reflection, started where IRIT starts it
-        # (checked against IRIT's sweeps along straight and bent axes): the cross-section's
-        # x axis against the axis's curvature normal, or where the axis starts straight,
-        # against z x T (against x for an axis along z)
-        N = np.zeros_like(T)
-        N[0] = -_start_normal(T[0], nb.pad3(d[2])[0])
-        P = nb.pad3(d[0])
-        for i in range(len(t) - 1):  # sequential by nature: each frame depends on the previous
-            v1 = P[i + 1] - P[i]
-            c1 = v1 @ v1
-            if c1 < 1e-30:
-                N[i + 1] = N[i]
-                continue
-            rL = N[i] - (2 / c1) * (v1 @ N[i]) * v1
-            tL = T[i] - (2 / c1) * (v1 @ T[i]) * v1
-            v2 = T[i + 1] - tL
-            c2 = v2 @ v2
-            N[i + 1] = rL - (2 / c2) * (v2 @ rL) * v2 if c2 > 1e-30 else rL
-    B = np.cross(T, N)
-    return T, N, B
-
-
-def sweepsrf(cross: Curve, axis: Curve, frame: Any = None) -> Surface:
-    """Sweep a cross-section along an axis curve.
-
-    ``frame`` is None (a rotation-minimizing frame), a vector (fixed orientation:
-    the cross-section's x axis follows that direction projected normal to the
-    axis) or a curve (the orientation at each axis parameter).  The cross-section
-    is placed at each axis control point (at its Greville parameter), which is
-    exact for straight axes and a close approximation otherwise; the axis is
-    refined first so that the approximation follows curved axes well.
-    """
-    ax = to_bspline(with_ptype(axis, common_ptype([axis.ptype, "E3"])))
-    assert ax.knots is not None
-    if ax.order > 2 and ax.n < 4 * ax.order:
-        t0, t1 = nb.curve_domain(ax)
-        mids = np.unique(np.concatenate([ax.knots[ax.order:-ax.order], np.linspace(t0, t1, 9)[1:-1]]))
-        have = set(np.round(ax.knots, 12).tolist())
-        ins = [m for m in mids if round(float(m), 12) not in have]
-        if ins:
-            ax = crefine(ax, False, ins)
-    kx = ax.order
-    assert ax.knots is not None  # crefine keeps a B-spline's knots
-    g = nb.greville(ax.knots, kx, ax.n)
-    T, N, B = _frames(ax, g, frame)
-    centers = nb.pad3(nb.euclidean_ctlpts(ax.ptype, ax.ctlpts))
-    cs = with_ptype(cross, common_ptype([cross.ptype, "E3"]))
-    rat = ptype_rational(cs.ptype)
-    off = 1 if rat else 0
-    cp = cs.ctlpts
-    w = cp[:, :1] if rat else np.ones((cp.shape[0], 1))
-    xyz = cp[:, off:off + 3]
-    # placed raw point = w * center + wx * N + wy * B + wz * T (affine, so exact in the cross direction)
-    placed = (w[None] * centers[:, None, :] + xyz[None, :, 0:1] * N[:, None, :]
-              + xyz[None, :, 1:2] * B[:, None, :] + xyz[None, :, 2:3] * T[:, None, :])
-    if rat:
-        pts = np.concatenate([np.broadcast_to(w[None], placed.shape[:2] + (1,)), placed], axis=2)
-    else:
-        pts = placed
-    tu = nb.bezier_knots(cs.order) if cs.knots is None else cs.knots
-    return Surface((cs.order, kx), cs.ptype, pts, tu, ax.knots, cs.periodic, False)
-
-
-def swpsclsrf(cross: Curve, axis: Curve, scale: float | Curve, frame: Any = None,
-              refine: int = 0) -> Surface:
-    """Sweep like :func:`sweepsrf`, the cross-section scaled along the axis.
-
-    ``scale`` is a number or a curve whose domain is mapped onto the axis's:
-    its first coordinate for a scalar curve, its second (Y) for a curve of
-    two or more coordinates.  The sweep places one copy of the
-    cross-section per axis control point; each copy is scaled about its axis
-    point by the scale at that point's Greville parameter.  ``refine`` adds that
-    many evenly spaced knots to the axis first, so a varying scale is followed
-    more closely.
-    """
-    if not isinstance(scale, Curve) and not np.isfinite(scale):
-        raise FreeformError("the scale is not a finite number", 2)
-    ax = axis
-    if refine > 0:
-        ax = to_bspline(axis)
-        t0, t1 = nb.curve_domain(ax)
-        ins = np.linspace(t0, t1, int(refine) + 2)[1:-1]
-        ax = crefine(ax, False, [float(t) for t in ins])
-    full = sweepsrf(cross, ax, frame)
-    # The same sweep of a cross-section shrunk to a point gives each row's axis point.
-    zero = Curve(cross.order, cross.ptype, _shrink(cross), cross.knots, cross.periodic)
-    centers = sweepsrf(zero, ax, frame).ctlpts
-    kv = full.knots_v
-    assert kv is not None  # sweepsrf's v knots are the B-spline axis's
-    g = nb.greville(kv, full.orders[1], full.ctlpts.shape[0])
-    if isinstance(scale, Curve):
-        a0, a1 = float(kv[full.orders[1] - 1]), float(kv[-full.orders[1]])
-        f0, f1 = nb.curve_domain(scale)
-        t = f0 + (g - a0) * (f1 - f0) / ((a1 - a0) or 1.0)
-        sv = nb.curve_eval(scale, np.clip(t, f0, f1))
-        # a scalar curve gives the scale; an E2 curve is (parameter, scale), IRIT's
-        # common form for profiles of the scale along the axis
-        sv = np.asarray(sv, dtype=np.float64).reshape(len(g), -1)
-        sv = sv[:, 1] if sv.shape[1] >= 2 else sv[:, 0]
-    else:
-        sv = np.full(len(g), float(scale))
-    pts = centers + sv[:, None, None] * (full.ctlpts - centers)
-    # (weights come out unchanged: both sweeps carry the same ones)
-    return Surface(full.orders, full.ptype, pts, full.knots_u, full.knots_v, full.periodic_u, full.periodic_v)
-
-
-def _shrink(crv: Curve) -> np.ndarray:
-    """Control points of the curve with every (weighted) coordinate zeroed, weights kept."""
-    pts = np.zeros_like(crv.ctlpts)
-    if ptype_rational(crv.ptype):
-        pts[:, 0] = crv.ctlpts[:, 0]
-    return pts
-
-
-
 # ------------------------------------------------------------ joining
-def _line(p0: np.ndarray, p1: np.ndarray, ptype: str) -> Curve:
-    return Curve(2, ptype, np.stack([p0, p1]), nb.knots_open(2, 2))
+def _line(p0: np.ndarray, p1: np.ndarray, ptype: str, span: float = 1.0) -> Curve:
+    return Curve(2, ptype, np.stack([p0, p1]), np.array([0.0, 0.0, span, span]))
+
+
+def _speed(curves: Sequence[Curve]) -> float:
+    """Parameter per unit length over the curves: their domains' total over their
+    control polygons' total length (1 where they have no length)."""
+    dom = length = 0.0
+    for c in curves:
+        t0, t1 = nb.curve_domain(c)
+        dom += t1 - t0
+        e = nb.euclidean_ctlpts(c.ptype, c.ctlpts)
+        length += float(np.linalg.norm(np.diff(e, axis=0), axis=1).sum())
+    return dom / length if length > 1e-300 and dom > 0 else 1.0
+
+
+def _gap(ptype: str, p0: np.ndarray, p1: np.ndarray) -> float:
+    e = nb.euclidean_ctlpts(ptype, np.stack([p0, p1]))
+    return float(np.linalg.norm(e[1] - e[0]))
+
+
+def _bridge_span(gap: float, curves: Sequence[Curve]) -> float:
+    """The parameter length of a straight bridge: IRIT's, the gap at the speed of the
+    curves it joins, so a polyline built point by point is parametrized by chord length."""
+    span = gap * _speed(curves)
+    return span if span > 0 else 1.0
 
 
 def join(a: Curve, b: Curve) -> Curve:
@@ -445,8 +306,9 @@ def join(a: Curve, b: Curve) -> Curve:
     ea = nb.euclidean_ctlpts(pt, ca.ctlpts[-1:])[0]
     sb = nb.euclidean_ctlpts(pt, cb.ctlpts[:1])[0]
     scale = max(1.0, float(np.abs(ea).max()), float(np.abs(sb).max()))
-    if np.linalg.norm(ea - sb) > 1e-12 * scale:
-        bridge = craise(_line(ca.ctlpts[-1], cb.ctlpts[0], pt), k)
+    gap = float(np.linalg.norm(ea - sb))
+    if gap > 1e-12 * scale:
+        bridge = craise(_line(ca.ctlpts[-1], cb.ctlpts[0], pt, _bridge_span(gap, [a, b])), k)
         bridge = to_bspline(bridge)
         return join(join(ca, bridge), cb)
     # shift b's knots to start where a ends
@@ -466,19 +328,27 @@ def join_ctlpt(a: Curve | CtlPt, b: Curve | CtlPt) -> Curve:
     if isinstance(a, CtlPt) and isinstance(b, CtlPt):
         pt, arr = ctlpts_array([a, b])
         return _line(arr[0], arr[1], pt)
+    # the bridge to a point is as long in parameter as the curve's speed makes it, and
+    # the curve keeps its own parameters (IRIT's: a point put first starts below them)
     if isinstance(a, CtlPt):
         assert isinstance(b, Curve)  # two CtlPts are handled above
         pt = common_ptype([a.ptype, b.ptype])
         start = convert_points(b.ctlpts[:1], b.ptype, pt)[0]
-        line = _line(convert_points(a.coords[None], a.ptype, pt)[0], start, pt)
-        return join(line, b)
+        p0 = convert_points(a.coords[None], a.ptype, pt)[0]
+        gap = _gap(pt, p0, start)
+        span = _bridge_span(gap, [b])
+        out = join(_line(p0, start, pt, span), b)
+        assert out.knots is not None
+        out.knots = out.knots + (nb.curve_domain(b)[0] - span)
+        return out
     if isinstance(b, CtlPt):
         pt = common_ptype([a.ptype, b.ptype])
         k, kn, p = nb.curve_arrays(a)
         end = convert_points(nb.clamp(kn, k, p)[1][-1:] if a.knots is not None else a.ctlpts[-1:],
                              a.ptype, pt)[0]
-        line = _line(end, convert_points(b.coords[None], b.ptype, pt)[0], pt)
-        return join(a, line)
+        p1 = convert_points(b.coords[None], b.ptype, pt)[0]
+        gap = _gap(pt, end, p1)
+        return join(a, _line(end, p1, pt, _bridge_span(gap, [a])))
     return join(a, b)
 
 
