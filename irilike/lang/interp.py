@@ -9,108 +9,46 @@ tree walker (see benchmarks/interp.py).
 from __future__ import annotations
 
 import math
-import operator
 import os
 import sys
 from typing import Any, Callable
 
-from . import ast, progress
+from . import ast, codegen, progress
 from . import operators as ops
 from .builtins import REGISTRY, Builtin, type_name
 from .errors import ExitRequest, Interrupt, IritError, Source, Span
 from .journal import Journal
 from .parser import parse_program
-from .state import State
+from .runtime import ARITH as _ARITH
+from .runtime import FOR_TOL as _FOR_TOL
+from .runtime import MAX_DEPTH, Code, UserFunction, chain_sum, chain_terms
+from .runtime import ORDER as _ORDER
+from .runtime import UNDEF_REF as _UNDEF_REF
+from .runtime import copy_value as _copy
+from .runtime import equal as _equal
+from .runtime import guarded as _guarded
+from .runtime import internal as _internal
+from .runtime import overflow as _overflow
+from .runtime import stopped as _stopped
+from .state import Cell, State
 
-Code = Callable[[list], Any]
-
-MAX_DEPTH = 1000          # user-function call depth before "recursion too deep"
 MAX_INCLUDE_DEPTH = 10    # as IRIT
 
 _CONTROL = ("for", "if", "while")
 
-
-class UserFunction:
-    """A function or procedure defined in the language."""
-
-    TYPE_NAME = "function"
-    __slots__ = ("name", "nparams", "nslots", "body", "ret_slot", "is_procedure", "span", "source")
-
-    def __init__(self, name: str, nparams: int, nslots: int, body: Code, ret_slot: int,
-                 is_procedure: bool, span: Span, source: str = ""):
-        self.name = name
-        self.nparams = nparams
-        self.nslots = nslots
-        self.body = body
-        self.ret_slot = ret_slot
-        self.is_procedure = is_procedure
-        self.span = span
-        self.source = source  # its definition's text ("function(n): ..."), as written
-
-    def summary(self) -> str:
-        kind = "procedure" if self.is_procedure else "function"
-        return f"{kind} {self.name} ({self.nparams} parameter{'s' if self.nparams != 1 else ''})"
-
-    def copy(self) -> "UserFunction":
-        return self
-
-
-def _copy(v: Any) -> Any:
-    t = type(v)
-    if t is float or t is str or t is UserFunction:
-        return v
-    c = getattr(v, "copy", None)
-    return c() if c is not None else v
-
-
-def _internal(e: BaseException, span: Span | None) -> IritError:
-    err = IritError(f"internal error: {type(e).__name__}: {e}", span)
-    err.__cause__ = e
-    return err
-
-
-def _overflow(a: float, op: str, b: float, span: Span) -> IritError:
-    """Numbers stay finite: an overflowing operation is an error, so infinity and
-    NaN never reach geometry or a file."""
-    return IritError(f"number overflow: {a:g} {op} {b:g} is not a finite number", span)
-
-
-def _stopped(e: BaseException, span: Span) -> IritError:
-    """Ctrl-C or a --timeout, located at the loop or call it stopped."""
-    why = e.why if isinstance(e, Interrupt) else "interrupted"
-    return IritError(why, span, kind="stopped")
-
-
-def _guarded(fn: Callable[..., Any], span: Span, *args: Any) -> Any:
-    """Run an overload-table row; errors leave it located at ``span``."""
-    try:
-        r = fn(*args)
-    except IritError as e:
-        raise _located(e, span) from None
-    except (Interrupt, KeyboardInterrupt) as e:  # Ctrl-C in a Boolean: located like any other
-        raise _stopped(e, span) from None
-    except (ExitRequest, RecursionError):
-        raise
-    except Exception as e:
-        raise _internal(e, span) from e
-    if type(r) is float and r - r != 0.0:
-        raise IritError("number overflow: the result is not a finite number", span)
-    return r
-
-
-def _located(e: IritError, span: Span | None) -> IritError:
-    if e.span is None:
-        e.span = span
-    return e
-
+__all__ = ["MAX_DEPTH", "MAX_INCLUDE_DEPTH", "Compiler", "Interpreter", "UserFunction"]
 
 class Compiler:
     """Turns AST nodes into closures ``code(frame) -> value``."""
 
-    def __init__(self, interp: "Interpreter", scope: dict[str, int] | None = None):
+    def __init__(self, interp: "Interpreter", scope: dict[str, int] | None = None,
+                 loops: bool = False):
         self.interp = interp
         self.st = interp.state
         self.scope = scope  # None at top level: every name is global
+        # loops compiled to Python (codegen) as they are compiled: a session's statements
+        # (a function's body is compiled to Python as a whole, on its first call)
+        self.loops = loops
 
     # names ----------------------------------------------------------------
     def _slot(self, name: str) -> int | None:
@@ -353,43 +291,13 @@ class Compiler:
 
     def _chain(self, node: ast.Binary) -> Code:
         """``a + b + c ...``: numbers summed fast; geometry through an n-ary row."""
-        terms: list[ast.Node] = []
-        spans: list[Span] = []
-        n: ast.Node = node
-        while isinstance(n, ast.Binary) and n.op == "+":
-            terms.append(n.right)
-            spans.append(n.span)
-            n = n.left
-        terms.append(n)
-        terms.reverse()
-        spans.reverse()
-        codes = [self.compile(t) for t in terms]
+        terms, spans = chain_terms(node)
+        rcodes = [self.compile(t) for t in terms][::-1]
         st = self.st
-        first_span = spans[0]
-
-        rcodes = codes[::-1]
 
         def code(f: list) -> Any:
             # IRIT evaluates a + b + c as (a + b) + c, right operands first: c, b, a
-            vals = [c(f) for c in rcodes][::-1]
-            acc = vals[0]
-            if type(acc) is float:
-                k = 1
-                while k < len(vals) and type(vals[k]) is float:
-                    acc += vals[k]
-                    k += 1
-                if k == len(vals):
-                    if acc - acc == 0.0:
-                        return acc
-                    raise IritError("number overflow: the sum is not a finite number", first_span)
-                if k > 1:  # numbers then something else: continue pairwise
-                    vals = [acc] + vals[k:]
-                    sp = spans[k - 1:]
-                else:
-                    sp = spans
-            else:
-                sp = spans
-            return _guarded(ops.apply_chain, sp[0] if sp else first_span, "+", vals, st)
+            return chain_sum([c(f) for c in rcodes][::-1], spans, st)
         return code
 
     def c_Unary(self, node: ast.Unary) -> Code:
@@ -431,6 +339,8 @@ class Compiler:
         body_items = [sub.compile(n) for n in node.body]
         ret_slot = scope["return"]
         nslots = len(scope)
+        interp = self.interp
+        bind = codegen.function_binder(sub, node, nslots, ret_slot)
         nparams = len(node.params)
         is_proc = node.is_procedure
         span = node.span
@@ -442,7 +352,8 @@ class Compiler:
             return f[ret_slot]
 
         def make(f: list) -> UserFunction:
-            return UserFunction("<anonymous>", nparams, nslots, body, ret_slot, is_proc, span, source)
+            return UserFunction("<anonymous>", nparams, nslots, body, ret_slot, is_proc, span, source,
+                                interp, bind)
         return make
 
     # calls ------------------------------------------------------------------
@@ -450,16 +361,40 @@ class Compiler:
         low = node.name.lower()
         if low in _CONTROL or low == "free":
             return getattr(self, "control_" + low)(node)
+        args = [self.compile(a) for a in node.args]
+        cell, lookup, call_builtin = self.call_parts(node)
+        span = node.span
+
+        def call(f: list) -> Any:
+            fn = cell.value
+            if type(fn) is UserFunction:
+                return fn.call([a(f) for a in args], span)
+            # (an unknown function is an error before its arguments run)
+            return call_builtin(lookup(), [a(f) for a in args])
+        return call
+
+    def call_parts(self, node: ast.Call) -> tuple[Cell, Callable[[], Builtin], Callable[[Builtin, list], Any]]:
+        """What a call of a name needs besides its arguments: the name's cell (a user
+        function is called through it), ``lookup()`` giving the built-in of that name
+        (or the error that there is none), and ``call_builtin(b, vals)``."""
+        low = node.name.lower()
         if low == "undo":  # code that undoes needs the journal (a script has none by default)
             self.interp.enable_journal()
         name, span = node.name, node.span
-        args = [self.compile(a) for a in node.args]
         arg_spans = [a.span for a in node.args]
-        nargs = len(args)
+        nargs = len(arg_spans)
         cell = self.st.cell(name)
         st = self.st
         interp = self.interp
         builtin_ref: list[Builtin | None] = [REGISTRY.get(low)]
+
+        def lookup() -> Builtin:
+            b = builtin_ref[0]
+            if b is None:
+                b = builtin_ref[0] = REGISTRY.get(low)
+                if b is None:
+                    raise IritError(interp.unknown_function_message(name), span)
+            return b
 
         def call_builtin(b: Builtin, vals: list) -> Any:
             try:
@@ -493,19 +428,7 @@ class Compiler:
             if hasattr(r, "dtype") and getattr(r, "shape", None) == ():
                 return float(r)
             return r
-
-        def call(f: list) -> Any:
-            fn = cell.value
-            if type(fn) is UserFunction:
-                vals = [a(f) for a in args]
-                return interp.invoke(fn, vals, span)
-            b = builtin_ref[0]
-            if b is None:
-                b = builtin_ref[0] = REGISTRY.get(low)
-                if b is None:
-                    raise IritError(interp.unknown_function_message(name), span)
-            return call_builtin(b, [a(f) for a in args])
-        return call
+        return cell, lookup, call_builtin
 
     # control forms ------------------------------------------------------------
     def _number(self, v: Any, what: str, span: Span) -> float:
@@ -551,6 +474,26 @@ class Compiler:
         return code
 
     def control_while(self, node: ast.Call) -> Code:
+        return self._loop(node, self._closure_while)
+
+    def control_for(self, node: ast.Call) -> Code:
+        return self._loop(node, self._closure_for)
+
+    def _loop(self, node: ast.Call, closures: Callable[[ast.Call], Code]) -> Code:
+        """A loop's code: Python compiled from it (codegen) where the compiler compiles
+        loops so, else (or when codegen cannot) the closures.  The closures are made
+        first in any case: they give the compile-time errors (and serve codegen as the
+        code of the nodes it does not write out)."""
+        if not self.loops:
+            return closures(node)
+        self.loops = False   # (a loop inside is written out with this one)
+        try:
+            code = closures(node)
+        finally:
+            self.loops = True
+        return codegen.compile_statement(self, node) or code
+
+    def _closure_while(self, node: ast.Call) -> Code:
         if len(node.args) != 2:
             raise IritError("while expects (condition, body)", node.span)
         cond = self.compile(node.args[0])
@@ -573,7 +516,7 @@ class Compiler:
                 raise _stopped(e, span) from None
         return code
 
-    def control_for(self, node: ast.Call) -> Code:
+    def _closure_for(self, node: ast.Call) -> Code:
         if len(node.args) != 4:
             raise IritError("for expects (start, step, end, body), e.g. for (i = 1, 1, 10, body)",
                             node.span)
@@ -652,23 +595,6 @@ class Compiler:
         return code
 
 
-_UNDEF_REF: list[Any] = [None]
-_FOR_TOL = 5e-6  # how far past its end a for loop still runs (IRIT's is in [1e-6, 1e-5))
-# the operators _shaped_binary specializes
-# (operator's functions are C calls: cheaper than a closure of our own)
-_ARITH: dict[str, Callable[[float, float], float]] = {"+": operator.add, "-": operator.sub, "*": operator.mul}
-_ORDER: dict[str, Callable[[Any, Any], bool]] = {"<": operator.lt, ">": operator.gt, "<=": operator.le,
-                                                 ">=": operator.ge}
-
-
-def _equal(a: Any, b: Any) -> bool:
-    if type(a) is not type(b):
-        return False
-    try:
-        return bool(a == b)
-    except Exception:
-        return a is b
-
 
 class Interpreter:
     """Runs source text against a :class:`State`."""
@@ -687,36 +613,8 @@ class Interpreter:
 
     # calling ------------------------------------------------------------------
     def invoke(self, fn: UserFunction, vals: list, span: Span) -> Any:
-        if len(vals) != fn.nparams:
-            raise IritError(f"{fn.name} expects {fn.nparams} argument"
-                            f"{'s' if fn.nparams != 1 else ''}, got {len(vals)}", span)
-        # the arguments' list becomes the frame (call sites make a new one each call)
-        frame: list[Any] = vals
-        for i, v in enumerate(vals):
-            if type(v) is not float:
-                frame[i] = _copy(v)
-        extra = fn.nslots - len(vals)
-        if extra:
-            frame.extend([None] * extra)
-        self.depth += 1
-        try:
-            if self.depth > MAX_DEPTH:
-                raise IritError(f"recursion too deep (more than {MAX_DEPTH} nested calls)", span)
-            r = fn.body(frame)
-        except IritError as e:
-            # every call is kept (the format shows the innermost and outermost ones)
-            e.chain.append(f"in {'procedure' if fn.is_procedure else 'function'} "
-                           f"{fn.name}, called at {span.where()}")
-            raise
-        except RecursionError:
-            raise IritError("recursion too deep", span) from None
-        finally:
-            self.depth -= 1
-        if fn.is_procedure:
-            return None
-        if r is None:
-            return _UNDEF_REF[0]
-        return r
+        """Call a user function with the argument values ``vals`` (the list becomes its frame)."""
+        return fn.call(vals, span)
 
     def unknown_function_message(self, name: str) -> str:
         hooks = self.state.hooks
@@ -747,7 +645,7 @@ class Interpreter:
         src = Source(name, text, first_line)
         try:
             stmts, texts = parse_program(src)
-            comp = Compiler(self)
+            comp = Compiler(self, loops=True)
             # a top-level 'a : b : c' echoes each of its bare expressions, as IRIT does:
             # its items are compiled apart (one statement still, for undo and the log)
             return [(s, _Items([comp.compile(i) for i in s.items]) if isinstance(s, ast.Seq)
