@@ -409,6 +409,14 @@ class _Gen:
         return self.ns[name]
 
 
+#: CPython 3.11 specializes a function's bytecode (the adaptive interpreter) only from
+#: its 8th call: a loop in a function called once ran at half speed.  Each generated
+#: function returns at once when called with None for its frame, and is so called this
+#: many times before it runs (later versions specialize from the first call: no harm).
+_WARM_CALLS = 8
+_WARM = "if f is None: return None  # (the warm-up calls)"
+
+
 def _type_name(v: Any) -> str:
     from .builtins import type_name
     return type_name(v)
@@ -422,9 +430,13 @@ def compile_statement(comp: "Compiler", node: ast.Node) -> Code | None:
     g = _Gen(comp)
     try:
         g.lines.append("def code(f):")
+        g.emit(_WARM)
         g.stmt(node)
         g.emit("return None")
-        return g.build("code")
+        code = g.build("code")
+        for _ in range(_WARM_CALLS):
+            code(None)
+        return code
     except (_Cannot, SyntaxError, RecursionError, MemoryError, ValueError, OverflowError):
         return None
 
@@ -457,6 +469,7 @@ def _function_factory(sub: "Compiler", node: ast.FuncDef, nslots: int, ret_slot:
     g.lines += ["def bind(u):", "    def call(f, span):"]
     g.ind = 2
     try:
+        g.emit(_WARM)
         g.emit(f"if len(f) != {nparams}: raise u.arity_error(f, span)")
         for i in range(nparams):
             g.emit(f"if type(f[{i}]) is not float: f[{i}] = _copy(f[{i}])")
@@ -486,6 +499,10 @@ def _function_factory(sub: "Compiler", node: ast.FuncDef, nslots: int, ret_slot:
             g.emit("return _UNDEF[0] if r is None else r")
         g.ind = 1
         g.emit("return call")
-        return g.build("bind")
+        bind = g.build("bind")
+        warm = bind(None)
+        for _ in range(_WARM_CALLS):
+            warm(None, None)
+        return bind
     except (_Cannot, SyntaxError, RecursionError, MemoryError, ValueError, OverflowError):
         return None

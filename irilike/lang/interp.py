@@ -4,7 +4,9 @@ Names are resolved at compile time: a function's parameters and locals become
 slots of a frame list, every other name becomes a global :class:`Cell`, and
 built-ins are looked up once.  Number arithmetic takes a fast path before the
 overload table.  This makes the interpreter several times faster than a plain
-tree walker (see benchmarks/interp.py).
+tree walker (see benchmarks/interp.py).  Loops of a session's statements and the
+bodies of user functions go one step further: ``codegen`` writes them out as Python
+source (it falls back on these closures for what it does not write out).
 """
 from __future__ import annotations
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import io
 import re
+import sys
 
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -15,8 +16,6 @@ from irilike.lang.errors import ExitRequest, IritError
 from irilike.lang.interp import MAX_DEPTH, set_recursion_limit
 from irilike.lang.state import State
 from irilike.library.setup import new_interpreter
-
-set_recursion_limit()   # as the command line: a deep recursion ends at MAX_DEPTH both ways
 
 # each runs at top level, as the body of a top-level loop, and inside a function
 BODIES = [
@@ -105,8 +104,9 @@ BODIES = [
 
 def _transcript(src: str, on: bool) -> str:
     """What running ``src`` shows (its output, then its error as printed), codegen on or off."""
-    saved = codegen.ENABLED
+    saved, limit = codegen.ENABLED, sys.getrecursionlimit()
     codegen.ENABLED = on
+    set_recursion_limit()   # as the command line: a deep recursion ends at MAX_DEPTH both ways
     out = io.StringIO()
     try:
         interp = new_interpreter(State(out=out, err=out), load_init=False)
@@ -118,6 +118,7 @@ def _transcript(src: str, on: bool) -> str:
             out.write("\nexit")
     finally:
         codegen.ENABLED = saved
+        sys.setrecursionlimit(limit)
     text = out.getvalue()
     # The one difference: a deep recursion through built-in calls can run out of Python's
     # stack in the closures (several Python frames a call) before MAX_DEPTH, which the
