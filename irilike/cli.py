@@ -7,10 +7,12 @@ import os
 import signal
 import sys
 import traceback
-from typing import Sequence
+from typing import TYPE_CHECKING, Sequence
 
 from . import __version__
-from .session import Session, report_error
+
+if TYPE_CHECKING:
+    from .session import Session
 
 SUBCOMMANDS = ("illustrt", "irit2ps", "illustrate")
 
@@ -112,6 +114,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         warnings.filterwarnings("ignore", category=RuntimeWarning)
     from .lang.interp import set_recursion_limit
     set_recursion_limit()
+    # (imported here: the filter subcommands, illustrt and irit2ps, run no session)
+    from .session import Session, report_error
     if args.compat_report:
         return _compat_report(args.scripts, args.debug)
     try:
@@ -192,6 +196,7 @@ def _compat_report(paths: list[str], debug: bool) -> int:
     from .lang.errors import IritError
     from .library import compat_names
     from .library.setup import load_builtin_modules
+    from .session import report_error
     load_builtin_modules()
     worst = 0
     for path in paths:

@@ -476,10 +476,29 @@ def _vertex_points(leaf: Any) -> np.ndarray:
     return v[np.sort(keep)]
 
 
+class SeededRng:
+    """``np.random.default_rng(seed)``, made when first used: importing numpy.random
+    costs some 20 ms of a filter's start-up, and most scenes draw nothing at random
+    (its numbers are the generator's own: the same sequence)."""
+
+    __slots__ = ("_seed", "_gen")
+
+    def __init__(self, seed: int) -> None:
+        self._seed = seed
+        self._gen: np.random.Generator | None = None
+
+    def __getattr__(self, name: str) -> Any:
+        gen = self._gen
+        if gen is None:
+            gen = self._gen = np.random.default_rng(self._seed)
+        return getattr(gen, name)
+
+
 def build_scene(value: Any, opts: IllustrtOptions, matrix: np.ndarray,
                 rng: np.random.Generator | None = None) -> Scene:
     """Algorithm 1 plus the view transform: the value tree to grouped polylines."""
-    rng = rng if rng is not None else np.random.default_rng(opts.seed if opts.seed is not None else 0)
+    rng = rng if rng is not None else cast("np.random.Generator",
+                                           SeededRng(opts.seed if opts.seed is not None else 0))
     styles = StyleTable()
     groups: dict[str, list[PolylineSet]] = {"pre": [], "main": [], "waves": [], "post": []}
     counts = {"objects": 0}
