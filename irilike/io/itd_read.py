@@ -6,7 +6,6 @@ during the walk and decoded afterwards, all at once (itd_polys).
 """
 from __future__ import annotations
 
-import gzip
 import zlib
 from typing import Any
 
@@ -594,6 +593,7 @@ def load_itd(path: str, warnings: list[str] | None = None) -> list[Any]:
     except OSError as e:
         raise IritError(f"cannot read '{path}': {e.strerror or e}") from None
     if data[:2] == b"\x1f\x8b":
+        import gzip  # (here: most files are not compressed)
         try:
             data = gzip.decompress(data)
         except (OSError, EOFError, zlib.error) as e:

@@ -9,7 +9,6 @@ byte matrix.
 from __future__ import annotations
 
 import functools
-import gzip
 import math
 import re
 from typing import Any
@@ -679,6 +678,7 @@ def save_itd(path: str, obj: Any, digits: int | None = None) -> None:
     if ibd.is_binary_name(path):
         data = ibd.pack(data)
     if path.lower().endswith(".gz"):
+        import gzip  # (here: most files are not compressed)
         data = gzip.compress(data, compresslevel=6)
     try:
         atomic_write(path, data)

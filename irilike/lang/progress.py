@@ -21,7 +21,6 @@ second once that task has run for 2 s, and the line is erased when it ends::
 """
 from __future__ import annotations
 
-import shutil
 import threading
 import time
 from typing import Any, Callable, TextIO
@@ -214,6 +213,7 @@ def _line(now: float) -> str:
         if top.total and top.probe is None:
             middle += f" ({top.done}/{top.total})"
     text = f"{label}{middle}  {now - _stack[0].t0:6.1f} s"
+    import shutil  # (here: shutil imports the compressors, a few ms of every start-up)
     width = shutil.get_terminal_size((80, 24)).columns
     return text[:max(10, width - 1)]
 
