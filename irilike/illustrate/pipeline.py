@@ -14,14 +14,13 @@ import os
 import sys
 import time
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..lang import progress
 from ..lang.errors import IritError
 from ..model.values import IritList
-from .halo import HaloStats, halo
 from .options import IllustrtOptions, Irit2psOptions, occluder_resolution
 from .polylines import FLAG_POINT, PolylineSet, concat
 from .scene import build_scene
@@ -29,7 +28,9 @@ from .split_sort import sort_by_depth, split_long
 from .style import style_drawing
 from .styletable import StyleTable
 from .view import scene_matrix
-from .visibility import HiddenStats, hidden_stage, mode_array, resolve_styles
+
+if TYPE_CHECKING:
+    from .visibility import HiddenStats
 
 OUTPUT_DECIMALS = 7
 
@@ -74,6 +75,7 @@ def hidden_lines(ps: PolylineSet, value: Any, matrix: np.ndarray, styles: StyleT
                  resolution: int = 20, stats: HiddenStats | None = None) -> PolylineSet:
     """Stage 4: visibility of the (haloed) lines against the scene's opaque faces, each
     object's hidden pieces removed or flagged as its resolved style says."""
+    from .visibility import hidden_stage
     return hidden_stage(ps, value, matrix, styles, resolution, stats)
 
 
@@ -112,6 +114,9 @@ def illustrt_stage(value: Any, opts: IllustrtOptions, default_view: np.ndarray |
     draw list.  ``hidden`` overrides the -H / -h mode of the options; ``budget`` keeps
     about that many of the scene's segments (``within_budget``; counts "scene segments"
     and "budget segments" in the report)."""
+    # (imported here: irit2ps, which draws what illustrt made, needs neither stage)
+    from .halo import HaloStats, halo
+    from .visibility import HiddenStats, mode_array, resolve_styles
     rep = report if report is not None else Report()
     t = time.perf_counter()
     value = _faces_of_trivariates(value)
