@@ -1,7 +1,9 @@
 """Interpreter speed: a 100 000-iteration for loop and a recursive fib(20).
 
-Prints the median of several runs of each (seconds). IRIT's own C interpreter
-runs both together in about 0.035 s on the reference machine.
+Prints the median of several runs of each, wall and CPU seconds (on a shared machine
+the CPU time moves less). IRIT's own C interpreter runs both together in about
+0.04 s of CPU here (vs_irit.py's interp row).  IRILIKE_CODEGEN=0 times the closures
+alone (loops and function bodies not compiled to Python: lang/codegen.py).
 """
 from __future__ import annotations
 
@@ -15,18 +17,21 @@ FIB = ("fib = function(n): if (n < 2, return = n, return = fib(n - 1) + fib(n - 
        "f = fib(20);")
 
 
-def bench(src: str, runs: int = 5) -> float:
+def bench(src: str, runs: int = 7) -> tuple[float, float]:
+    """(wall, CPU) medians of ``runs`` runs of ``src``, each parsed and compiled anew."""
     interp = new_interpreter(load_init=False)
-    times = []
+    walls, cpus = [], []
     for _ in range(runs):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         interp.run_text(src, "<bench>", echo=False)
-        times.append(time.perf_counter() - t)
-    return statistics.median(times)
+        walls.append(time.perf_counter() - t)
+        cpus.append(time.process_time() - c)
+    return statistics.median(walls), statistics.median(cpus)
 
 
 if __name__ == "__main__":
-    a, b = bench(LOOP), bench(FIB)
-    print(f"for loop, 100000 iterations: {a:.3f} s")
-    print(f"fib(20) recursive:            {b:.3f} s")
-    print(f"both:                         {a + b:.3f} s  (IRIT: about 0.035 s; target 0.35 s)")
+    (aw, ac), (bw, bc) = bench(LOOP), bench(FIB)
+    print("wall / CPU seconds, medians of 7")
+    print(f"for loop, 100000 iterations: {aw:.3f} / {ac:.3f}")
+    print(f"fib(20) recursive:            {bw:.3f} / {bc:.3f}")
+    print(f"both:                         {aw + bw:.3f} / {ac + bc:.3f}  (IRIT: about 0.04 s of CPU)")
