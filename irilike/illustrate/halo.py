@@ -82,7 +82,45 @@ def trim_intervals(ps: PolylineSet, delta: float, angular: bool = True, same_z: 
     s0 = arc[starts[far]]
     s = s0 + tf * (arc[starts[far] + 1] - s0)
     keep = (d > 0) & ~_at_junction(ps, starts, recs, far, near, s, d, arc)
-    return far_rec[keep], (s - d)[keep], (s + d)[keep]
+    z_near = np.maximum(zi, zj)
+    lo, hi = _behind_only(ps, arc, far_rec[keep], s[keep], (s - d)[keep], (s + d)[keep],
+                          z_near[keep] - same_z)
+    return far_rec[keep], lo, hi
+
+
+def _behind_only(ps: PolylineSet, arc: np.ndarray, rec: np.ndarray, s: np.ndarray,
+                 lo: np.ndarray, hi: np.ndarray, z_front: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """Trims clipped to the stretch of the far line around the crossing that stays behind
+    the near line's depth there: a far line that comes forward to it (a meridian seen
+    down the axis of a surface of revolution runs out along the bottom and back along
+    the shoulder above it, the turn between them of no length in the projection) keeps
+    the part in front; the trim stops at its first point there either way."""
+    if len(rec) == 0:
+        return lo, hi
+    counts = ps.counts()
+    total = arc[np.maximum(ps.offsets[1:] - 1, 0)]
+    # one increasing key over all records' points: arc plus the lengths of those before
+    shift = np.concatenate([[0.0], np.cumsum(total + 1.0)[:-1]])
+    key = arc + np.repeat(shift, counts)
+    i0 = np.searchsorted(key, lo + shift[rec], side="left")
+    i1 = np.searchsorted(key, hi + shift[rec], side="right")
+    i0 = np.maximum(i0, ps.offsets[:-1][rec])
+    i1 = np.minimum(i1, ps.offsets[1:][rec])
+    n = np.maximum(i1 - i0, 0)
+    if n.sum() == 0:
+        return lo, hi
+    k = np.repeat(np.arange(len(rec)), n)
+    pt = np.repeat(i0 - np.cumsum(n) + n, n) + np.arange(int(n.sum()))
+    front = ps.points[pt, 2] >= z_front[k]
+    a = arc[pt]
+    before = front & (a < s[k])
+    after = front & (a > s[k])
+    new_lo = lo.copy()
+    new_hi = hi.copy()
+    np.maximum.at(new_lo, k[before], a[before])
+    np.minimum.at(new_hi, k[after], a[after])
+    return new_lo, new_hi
 
 
 def _at_junction(ps: PolylineSet, starts: np.ndarray, recs: np.ndarray, far: np.ndarray,

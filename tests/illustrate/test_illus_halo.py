@@ -198,3 +198,24 @@ def test_chained_neighbours_are_skipped_and_nothing_else(seed):
     i, j, _, _ = find_crossings(a, b, chained=chained)
     ref = {(p, q) for p, q in brute_crossings(a, b) if not (q == p + 1 and chained[p])}
     assert set(zip(i.tolist(), j.tolist())) == ref
+
+
+def test_a_fold_in_the_projection_stops_the_trim():
+    """A line that runs out behind another and comes back over it in front (a meridian of
+    a surface of revolution seen down its axis: the bottom, then the shoulder above it,
+    the wall between them of no length in the projection) is trimmed only where it is
+    behind: the part in front keeps its length."""
+    import numpy as np
+
+    from irilike.illustrate.halo import trim_intervals
+    from irilike.illustrate.polylines import PolylineSet
+    # the record: out along x at z = 0, up the wall at x = 1, back along x at z = 1
+    merid = np.array([[0, 0, 0], [1, 0, 0], [1, 0, 1], [0.2, 0, 1]], float)
+    # a near line across it at x = 0.9, z = 1 (the shoulder's circle, say)
+    cross = np.array([[0.9, -1, 1.0], [0.9, 1, 1.0]])
+    ps = PolylineSet.from_csr(np.concatenate([merid, cross]), np.array([0, 4, 6]))
+    rec, lo, hi = trim_intervals(ps, 0.3, angular=False)
+    assert list(rec) == [0]
+    # the bottom is trimmed around x = 0.9 (arc 0.9) up to the wall (arc 1.0), not on
+    # into the shoulder (arc 1.0 to 1.2)
+    assert abs(lo[0] - 0.6) < 1e-9 and abs(hi[0] - 1.0) < 1e-9
