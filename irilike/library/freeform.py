@@ -18,7 +18,7 @@ from ..lang import operators as ops
 from ..lang import progress
 from ..lang.builtins import ANY, NUM, P, builtin
 from ..lang.errors import IritError
-from ..model.geom import Curve, PolyObj, Surface
+from ..model.geom import Curve, PolyObj, Surface, Trivar
 from ..model.values import PTYPES, CtlPt, IritList, Point, Vector, ptype_dim, ptype_rational
 from .constants import DIR_CONSTANTS, GEOM_CONSTANTS, KV_CONSTANTS, PARAM_CONSTANTS, PTYPE_CONSTANTS, TYPE_CONSTANTS  # noqa: F401
 
@@ -28,6 +28,8 @@ GTYPE_CONSTANTS: dict[str, float] = GEOM_CONSTANTS
 _PTYPE_OF = {v: k for k, v in PTYPE_CONSTANTS.items()}
 _KV_OF = {1201.0: nb.KV_OPEN, 1202.0: nb.KV_FLOAT, 1203.0: nb.KV_PERIODIC}
 FF = (Curve, Surface)
+# the queries below answer for trivariates too
+FFT = (Curve, Surface, Trivar)
 
 
 def _wrap(name: str) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
@@ -500,50 +502,59 @@ def _smerge(st: Any, s1: Surface, s2: Surface, d: float, same: float) -> Surface
     return _keep(s1, ff.smerge(s1, s2, _direction(d, "smerge", 2), bool(same)))
 
 
-@builtin("pdomain", P("freeform", FF), group="freeform",
+@builtin("pdomain", P("freeform", FFT), group="freeform",
          help="pdomain(ff): the parameter domain: list(t0, t1) of a curve, list(u0, u1, v0, v1) "
-              "of a surface.")
+              "of a surface, list(u0, u1, v0, v1, w0, w1) of a trivariate.")
 def _pdomain(st: Any, o: Any) -> IritList:
+    if isinstance(o, Trivar):
+        from ..geom.trivar import trivar_domain
+        return _nlist(trivar_domain(o))
     return _nlist(nb.curve_domain(o) if isinstance(o, Curve) else nb.surface_domain(o))
 
 
-@builtin("ffmsize", P("freeform", FF), group="freeform",
-         help="ffmsize(ff): the number of control points: list(n) for a curve, list(nu, nv) for a surface.")
+@builtin("ffmsize", P("freeform", FFT), group="freeform",
+         help="ffmsize(ff): the number of control points: list(n) for a curve, list(nu, nv) for a "
+              "surface, list(nu, nv, nw) for a trivariate.")
 def _ffmsize(st: Any, o: Any) -> IritList:
     return _nlist([o.n] if isinstance(o, Curve) else list(o.size))
 
 
-@builtin("fforder", P("freeform", FF), group="freeform",
-         help="fforder(ff): the order(s): list(k) for a curve, list(ku, kv) for a surface.")
+@builtin("fforder", P("freeform", FFT), group="freeform",
+         help="fforder(ff): the order(s): list(k) for a curve, list(ku, kv) for a surface, "
+              "list(ku, kv, kw) for a trivariate.")
 def _fforder(st: Any, o: Any) -> IritList:
     return _nlist([o.order] if isinstance(o, Curve) else list(o.orders))
 
 
-@builtin("ffctlpts", P("freeform", FF), group="freeform",
-         help="ffctlpts(ff): the control points as a list (a surface's row by row, u fastest).")
+@builtin("ffctlpts", P("freeform", FFT), group="freeform",
+         help="ffctlpts(ff): the control points as a list (a surface's row by row, u fastest; a "
+              "trivariate's likewise, w slowest).")
 def _ffctlpts(st: Any, o: Any) -> IritList:
     flat = o.ctlpts.reshape(-1, o.ctlpts.shape[-1])
     return IritList(_ctlpt_of(o.ptype, r) for r in flat)
 
 
-@builtin("ffkntvec", P("freeform", FF), group="freeform",
+@builtin("ffkntvec", P("freeform", FFT), group="freeform",
          help="ffkntvec(ff): the knot vectors as a list of number lists (one for a curve, u and v "
-              "for a surface); Bezier directions give their implicit 0..0 1..1 knots.")
+              "for a surface, u, v and w for a trivariate); Bezier directions give their implicit 0..0 1..1 knots.")
 def _ffkntvec(st: Any, o: Any) -> IritList:
     if isinstance(o, Curve):
         return IritList([_nlist(o.knots if o.knots is not None else nb.bezier_knots(o.order))])
+    if isinstance(o, Trivar):
+        return IritList([_nlist(k if k is not None else nb.bezier_knots(o.orders[d]))
+                         for d, k in enumerate(o.knots)])
     ku, kv = o.orders
     return IritList([_nlist(o.knots_u if o.knots_u is not None else nb.bezier_knots(ku)),
                      _nlist(o.knots_v if o.knots_v is not None else nb.bezier_knots(kv))])
 
 
-@builtin("ffpttype", P("freeform", FF), group="freeform",
+@builtin("ffpttype", P("freeform", FFT), group="freeform",
          help="ffpttype(ff): the point type of ff's control points as a constant (E2, P3, ...).")
 def _ffpttype(st: Any, o: Any) -> float:
     return PTYPE_CONSTANTS[o.ptype]
 
 
-@builtin("ffgtype", P("freeform", FF), group="freeform",
+@builtin("ffgtype", P("freeform", FFT), group="freeform",
          help="ffgtype(ff): BEZIER_TYPE or BSPLINE_TYPE.")
 def _ffgtype(st: Any, o: Any) -> float:
     return GTYPE_CONSTANTS["BEZIER_TYPE" if o.is_bezier else "BSPLINE_TYPE"]

@@ -217,9 +217,9 @@ def _sizeof(st, v: Any) -> float:
          help="coord(obj, i): the i-th element counting from 0: a coordinate of a point, vector "
               "or plane, a slot of a control point (0 is the weight, 1.. the coordinates, as in "
               "IRIT), a polygon of a polygonal object (a "
-              "vertex, as a point, when it holds one polygon), a control point of a curve or "
-              "surface; of a list (such as pdomain's) the i-th item counting from 1, as nth; of a "
-              "matrix its i-th number (0..15) row by row.")
+              "vertex, as a point, when it holds one polygon), a control point of a curve, "
+              "surface or trivariate (u fastest); of a list (such as pdomain's) the i-th item "
+              "counting from 1, as nth; of a matrix its i-th number (0..15) row by row.")
 def _coord(st, v: Any, i: float) -> Any:
     if isinstance(v, (Point, Vector, Plane)):
         return float(v.xyz[_index(i, len(v.xyz), 0, "coord", 1)])
@@ -244,8 +244,8 @@ def _coord(st, v: Any, i: float) -> Any:
         return out
     if isinstance(v, Curve):
         return CtlPt(v.ptype, v.ctlpts[_index(i, v.n, 0, "coord", 1)])
-    if isinstance(v, Surface):
-        flat = v.ctlpts.reshape(-1, v.ctlpts.shape[2])
+    if isinstance(v, (Surface, Trivar)):
+        flat = v.ctlpts.reshape(-1, v.ctlpts.shape[-1])
         return CtlPt(v.ptype, flat[_index(i, len(flat), 0, "coord", 1)])
     raise IritError(f"coord is not defined for {type_name(v)}", arg=0)
 
