@@ -42,6 +42,8 @@ def test_pcircle_is_close_and_polynomial() -> None:
     assert c.ptype == "E3"
     r = np.linalg.norm(samples(c)[:, :2], axis=1)
     assert np.abs(r - 2.0).max() < 2.0 * 3e-4
+    # as IRIT's (seen in its saved files): 10 control points, double knots (C1 joints)
+    assert c.n == 10 and list(c.knots) == [0, 0, 0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 4, 4]
 
 
 @settings(max_examples=40, deadline=None)

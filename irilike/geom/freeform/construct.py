@@ -94,21 +94,22 @@ def circle(center: Any, r: float) -> Curve:
 
 
 def pcircle(center: Any, r: float) -> Curve:
-    """A polynomial (cubic, E3) approximation of the circle: four cubic Bezier quarter arcs."""
+    """A polynomial (cubic, E3) approximation of the circle: four cubic Bezier quarter arcs
+    joined C1 as IRIT does (double knots, 10 control points: each joint, the midpoint
+    of its two neighbours, is not stored)."""
     c = np.asarray(center, dtype=np.float64)
     kappa = 4.0 / 3.0 * (math.sqrt(2) - 1)
-    pts = []
+    pts = [np.array([1.0, 0.0, 0.0])]
     for q in range(4):
         a, b = q * math.pi / 2, (q + 1) * math.pi / 2
         p0 = np.array([math.cos(a), math.sin(a), 0.0])
         p3 = np.array([math.cos(b), math.sin(b), 0.0])
         t0 = np.array([-math.sin(a), math.cos(a), 0.0])
         t3 = np.array([-math.sin(b), math.cos(b), 0.0])
-        seg = [p0, p0 + kappa * t0, p3 - kappa * t3]
-        pts.extend(seg)
+        pts.extend([p0 + kappa * t0, p3 - kappa * t3])
     pts.append(pts[0])
     arr = c + r * np.array(pts)
-    kn = np.concatenate([np.zeros(4), np.repeat([1.0, 2.0, 3.0], 3), np.full(4, 4.0)])
+    kn = np.concatenate([np.zeros(4), np.repeat([1.0, 2.0, 3.0], 2), np.full(4, 4.0)])
     return Curve(4, "E3", arr, kn)
 
 
