@@ -14,6 +14,7 @@ the argument of the calling built-in.
 """
 from __future__ import annotations
 
+from bisect import bisect_left, bisect_right
 from typing import Any, Sequence
 
 import numpy as np
@@ -153,11 +154,85 @@ def eval_raw(tv: Trivar, u: Any, v: Any, w: Any) -> np.ndarray:
     return np.einsum("nc,nb,na,ncbaw->nw", vals[2], vals[1], vals[0], g)
 
 
+class _Prepared:
+    """A trivariate unpacked for evaluation at one point at a time: knots as Python
+    lists, periodic directions wrapped, the domain.  Scripts warp models vertex by
+    vertex with teval, so a call must cost microseconds, not a numpy pipeline."""
+
+    __slots__ = ("tv", "key", "orders", "knots", "sizes", "dom", "pts")
+
+    def __init__(self, tv: Trivar) -> None:
+        self.tv = tv                     # held, so that its id is not reused while cached
+        self.key = _prep_key(tv)
+        self.orders = tv.orders
+        self.pts = wrapped(tv)
+        self.knots = [knots_of(tv, d).tolist() for d in range(3)]
+        self.sizes = [self.pts.shape[_axis(d)] for d in range(3)]
+        self.dom = trivar_domain(tv)
+
+    def basis(self, d: int, t: float) -> tuple[int, list[float]]:
+        """(first control point index, the k non-zero basis values) at t: Cox-de Boor
+        on floats, spans chosen as ``nurbs.find_spans`` does."""
+        kn, k, n = self.knots[d], self.orders[d], self.sizes[d]
+        lo, hi = kn[k - 1], kn[n]
+        if t >= hi:
+            span = bisect_left(kn, hi) - 1
+        elif t < lo:
+            span = k - 1
+        else:
+            span = bisect_right(kn, t) - 1
+        span = min(max(span, k - 1), bisect_left(kn, hi) - 1)
+        N = [1.0] + [0.0] * (k - 1)
+        left = [0.0] * k
+        right = [0.0] * k
+        for j in range(1, k):
+            left[j] = t - kn[span + 1 - j]
+            right[j] = kn[span + j] - t
+            saved = 0.0
+            for r in range(j):
+                den = right[r + 1] + left[j - r]
+                tmp = N[r] / den if den != 0 else 0.0
+                N[r] = saved + right[r + 1] * tmp
+                saved = left[j - r] * tmp
+            N[j] = saved
+        return span - k + 1, N
+
+    def point(self, u: float, v: float, w: float) -> np.ndarray:
+        (iu, bu), (iv, bv), (iw, bw) = self.basis(0, u), self.basis(1, v), self.basis(2, w)
+        ku, kv, kw = self.orders
+        block = self.pts[iw:iw + kw, iv:iv + kv, iu:iu + ku]
+        # the tensor of basis products as one vector (an einsum or outer products cost far more than
+        # the sums on so few numbers)
+        wts = np.array([c * b * a for c in bw for b in bv for a in bu])
+        return wts @ block.reshape(-1, block.shape[-1])
+
+
+def _prep_key(tv: Trivar) -> tuple[Any, ...]:
+    return (id(tv.ctlpts), tv.orders, tuple(id(k) for k in tv.knots), tv.periodic)
+
+
+_PREPARED: dict[int, _Prepared] = {}
+
+
+def _prepared(tv: Trivar) -> _Prepared:
+    pr = _PREPARED.get(id(tv))
+    if pr is None or pr.tv is not tv or pr.key != _prep_key(tv):
+        if len(_PREPARED) >= 8:          # a few trivariates in use at a time
+            _PREPARED.pop(next(iter(_PREPARED)))
+        pr = _PREPARED[id(tv)] = _Prepared(tv)
+    return pr
+
+
 def teval(tv: Trivar, u: float, v: float, w: float) -> np.ndarray:
     """The raw control point of the trivariate at (u, v, w), inside its domain."""
+    pr = _prepared(tv)
     for d, t in enumerate((u, v, w)):
-        check_tv_param(tv, d, t, d + 1)
-    return eval_raw(tv, u, v, w)[0]
+        t0, t1 = pr.dom[2 * d], pr.dom[2 * d + 1]
+        tol = 1e-10 * max(1.0, t1 - t0)
+        if not t0 - tol <= t <= t1 + tol:
+            raise FreeformError(f"{DIR_NAMES[d]} = {t:g} is outside the trivariate's {DIR_NAMES[d]} "
+                                f"domain [{t0:g}, {t1:g}]", d + 1)
+    return pr.point(u, v, w)
 
 
 def strivar(tv: Trivar, d: int, t: float) -> Surface:
@@ -219,8 +294,8 @@ def tregion(tv: Trivar, d: int, t0: float, t1: float) -> Trivar:
     k = tv.orders[d]
     kn, p = _dir_data(tv, d)
     kn2, p2 = nb.region(kn, k, p, t0, t1, axis=_axis(d))
-    if tv.is_bezier:
-        kn2 = nb.reparam_knots(kn2, k, p2.shape[_axis(d)], 0.0, 1.0)
+    if tv.is_bezier:  # one clamped span again: a Bezier piece over [0, 1]
+        kn2 = nb.bezier_knots(k)
     return _dir_set(tv, d, kn2, k, p2, True)
 
 
