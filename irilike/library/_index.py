@@ -141,6 +141,7 @@ BUILTINS = {
     'tbspline': ('trivariates', 'trivariates', 'tbspline'),
     'tderive': ('trivariates', 'trivariates', 'tderive'),
     'tdivide': ('trivariates', 'trivariates', 'tdivide'),
+    'teditpt': ('trivariates', 'trivariates', 'teditpt'),
     'teval': ('trivariates', 'trivariates', 'teval'),
     'tfromsrfs': ('trivariates', 'trivariates', 'tfromsrfs'),
     'thisobj': ('session', 'misc', 'thisobj'),

@@ -1,8 +1,8 @@
 """Built-ins of trivariates (tensor-product volumes): tbezier and tbspline make one,
 tfromsrfs stacks surfaces into one, teval evaluates, strivar extracts an iso
-surface, and tregion, tdivide, trefine, treparam, traise and tderive work on one
-direction (IRIT's names and arguments; COL is u, ROW is v and DEPTH is w, as IRIT
-takes them)."""
+surface, teditpt replaces a control point, and tregion, tdivide, trefine, treparam,
+traise and tderive work on one direction (IRIT's names and arguments; COL is u,
+ROW is v and DEPTH is w, as IRIT takes them)."""
 from __future__ import annotations
 
 import functools
@@ -14,7 +14,7 @@ from ..geom import trivar as tvk
 from ..lang.builtins import NUM, P, builtin
 from ..lang.errors import IritError
 from ..model.geom import Surface, Trivar
-from ..model.values import CtlPt, IritList
+from ..model.values import CtlPt, IritList, Point
 from .constants import DIR_CONSTANTS
 from .freeform import knot_spec
 
@@ -173,3 +173,23 @@ def _traise(st: Any, tv: Trivar, d: float, order: float) -> Trivar:
 @_wrap("tderive")
 def _tderive(st: Any, tv: Trivar, d: float) -> Trivar:
     return tvk.tderive(tv, _dir(d, "tderive", 1))
+
+
+@builtin("teditpt", P("trivar", Trivar), P("ctlpt", (CtlPt, Point)), P("uindex", NUM), P("vindex", NUM),
+         P("windex", NUM), group="trivariates",
+         help="teditpt(tv, pt, i, j, k): a copy of tv with control point (u index i, v index j, w index "
+              "k, from 0) replaced by pt (the point types are lifted to a common one).")
+@_wrap("teditpt")
+def _teditpt(st: Any, tv: Trivar, pt: Any, i: float, j: float, k: float) -> Trivar:
+    idx = []
+    for a, (x, n) in enumerate(zip((i, j, k), tv.size)):
+        if x != int(x) or not 0 <= x < n:
+            raise IritError(f"teditpt: {'uvw'[a]} index {x:g} out of range 0..{n - 1}", arg=a + 2)
+        idx.append(int(x))
+    p_type, arr = ff.ctlpts_array([pt], 1)
+    common = ff.common_ptype([tv.ptype, p_type])
+    out = tv.copy()
+    out.ptype = common
+    out.ctlpts = ff.convert_points(tv.ctlpts, tv.ptype, common)   # a new array: tv is kept
+    out.ctlpts[idx[2], idx[1], idx[0]] = ff.convert_points(arr, p_type, common)[0]
+    return out

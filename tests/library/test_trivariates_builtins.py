@@ -78,3 +78,15 @@ def test_tfromsrfs_builds_from_surfaces(run):
 def test_bad_input_is_a_clear_error(run, src, msg):
     with pytest.raises(IritError, match=msg):
         run(TV + src)
+
+
+def test_teditpt_replaces_one_control_point(run):
+    # IRIT: teditpt(tv, ctlpt(E1, -5), 2, 1, 0) replaces the point of value 12 (u 2, v 1, w 0)
+    st = run(TV + " a = teditpt(tv, ctlpt(E1, -5), 2, 1, 0); b = teditpt(tv, ctlpt(P2, 2, 4, 6), 0, 0, 1);")
+    a, tv = st.get("a"), st.get("tv")
+    assert a.ctlpts[0, 1, 2, 0] == -5 and tv.ctlpts[0, 1, 2, 0] == 12
+    assert np.sum(a.ctlpts != tv.ctlpts) == 1
+    b = st.get("b")
+    assert b.ptype == "P2" and np.allclose(b.ctlpts[1, 0, 0], [2, 4, 6])
+    with pytest.raises(IritError, match="w index 2 out of range"):
+        run(TV + " c = teditpt(tv, ctlpt(E1, 0), 0, 0, 2);")
