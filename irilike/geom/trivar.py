@@ -439,3 +439,66 @@ def tfromsrfs(srfs: Sequence[Surface], order: int, kv: str) -> Trivar:
     tv_, _ = _srf_dir(a, 1)
     return Trivar((a.orders[0], a.orders[1], order), a.ptype, pts, (tu, tv_, tw),
                   (a.periodic_u, a.periodic_v, per))
+
+
+# ------------------------------------------------------------ compatibility
+def _merge_knots(kns: Sequence[np.ndarray], k: int) -> dict[float, int]:
+    """The union of interior knots (rounded), each with its largest multiplicity."""
+    allk: dict[float, int] = {}
+    for kn in kns:
+        vals, cnt = np.unique(np.round(kn[k:-k], 12), return_counts=True)
+        for a, c in zip(vals.tolist(), cnt.tolist()):
+            allk[a] = max(allk.get(a, 0), c)
+    return allk
+
+
+def compatible_trivars(a: Trivar, b: Trivar) -> tuple[Trivar, Trivar]:
+    """Two trivariates of one point type, orders and knot vectors (shapes kept): raised
+    to the larger orders; unless both are Bezier, open B-splines over [0, 1] in every
+    direction refined to the union of their knots (as ffcompat does for surfaces)."""
+    pt = common_ptype([a.ptype, b.ptype])
+    out = []
+    for t in (a, b):
+        c = t.copy()
+        c.ptype, c.ctlpts = pt, ff.convert_points(t.ctlpts, t.ptype, pt)
+        out.append(c)
+    x, y = out
+    for d in range(3):
+        k = max(x.orders[d], y.orders[d])
+        x, y = traise(x, d, k), traise(y, d, k)
+    if x.is_bezier and y.is_bezier:
+        return x, y
+    res = []
+    for t in (x, y):
+        for d in range(3):
+            kn, p = _dir_data(t, d)
+            kn = nb.reparam_knots(kn, t.orders[d], p.shape[_axis(d)], 0.0, 1.0)
+            t = _dir_set(t, d, kn, t.orders[d], p, False)
+        res.append(t)
+    x, y = res
+    for d in range(3):
+        k = x.orders[d]
+        allk = _merge_knots([knots_of(x, d), knots_of(y, d)], k)
+        pair = []
+        for t in (x, y):
+            vals, cnt = np.unique(np.round(knots_of(t, d)[k:-k], 12), return_counts=True)
+            have = dict(zip(vals.tolist(), cnt.tolist()))
+            ins = [v for v, c in allk.items() for _ in range(c - have.get(v, 0))]
+            if ins:
+                kn2, p2 = nb.refine(np.round(knots_of(t, d), 12), k, t.ctlpts, ins, axis=_axis(d))
+                t = _dir_set(t, d, kn2, k, p2, False)
+            pair.append(t)
+        x, y = pair
+    return x, y
+
+
+def tmorph(a: Trivar, b: Trivar, blend: float) -> Trivar:
+    """The convex blend (1 - t) a + t b of two compatible trivariates."""
+    if (a.orders != b.orders or a.ptype != b.ptype or a.ctlpts.shape != b.ctlpts.shape
+            or a.periodic != b.periodic
+            or any((p is None) != (q is None) or (p is not None and q is not None and
+                   (p.shape != q.shape or not np.allclose(p, q))) for p, q in zip(a.knots, b.knots))):
+        raise FreeformError("the trivariates are not compatible (make them so with ffcompat)", 1)
+    out = a.copy()
+    out.ctlpts = (1.0 - blend) * a.ctlpts + blend * b.ctlpts
+    return out

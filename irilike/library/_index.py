@@ -146,6 +146,7 @@ BUILTINS = {
     'tfromsrfs': ('trivariates', 'trivariates', 'tfromsrfs'),
     'thisobj': ('session', 'misc', 'thisobj'),
     'time': ('numbers', 'numbers', 'time'),
+    'tmorph': ('trivariates', 'trivariates', 'tmorph'),
     'torus': ('primitives', 'primitives', 'torus'),
     'traise': ('trivariates', 'trivariates', 'traise'),
     'trans': ('simple', 'transforms', 'trans'),

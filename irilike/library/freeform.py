@@ -692,19 +692,26 @@ def _cmorph(st: Any, a: Curve, b: Curve, method: float, blend: float) -> Any:
     raise IritError(f"cmorph: method must be 0, 1, 2, 3, 4 or 5, got {method:g}", arg=2)
 
 
-@builtin("ffcompat", P("ff1", FF), P("ff2", FF), group="freeform",
-         help="ffcompat(ff1, ff2): makes two curves (or two surfaces) compatible in place: same "
-              "point type, orders and knot vectors (domains mapped to [0, 1]), shapes unchanged.")
+@builtin("ffcompat", P("ff1", FFT), P("ff2", FFT), group="freeform",
+         help="ffcompat(ff1, ff2): makes two curves (or two surfaces, or two trivariates) "
+              "compatible in place: same point type, orders and knot vectors (domains mapped to "
+              "[0, 1]), shapes unchanged.")
 @_wrap("ffcompat")
 def _ffcompat(st: Any, a: Any, b: Any) -> Any:
     if type(a) is not type(b):
-        raise IritError("ffcompat: expects two curves or two surfaces", arg=1)
-    x, y = ff.ffcompat(a, b)
+        raise IritError("ffcompat: expects two curves, two surfaces or two trivariates", arg=1)
+    x: Any
+    y: Any
+    if isinstance(a, Trivar):
+        from ..geom.trivar import compatible_trivars
+        x, y = compatible_trivars(a, b)
+    else:
+        x, y = ff.ffcompat(a, b)
     # in place, as IRIT does: the variables' objects take the new representation
     st.changing(a)
     st.changing(b)
     for dst, src in ((a, x), (b, y)):
-        for slot in (Curve.__slots__ if isinstance(dst, Curve) else Surface.__slots__):
+        for slot in type(dst).__slots__:
             setattr(dst, slot, getattr(src, slot))
     from ..model.values import UNDEF
     return UNDEF

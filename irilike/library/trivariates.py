@@ -1,8 +1,8 @@
 """Built-ins of trivariates (tensor-product volumes): tbezier and tbspline make one,
 tfromsrfs stacks surfaces into one, teval evaluates, strivar extracts an iso
-surface, teditpt replaces a control point, and tregion, tdivide, trefine, treparam,
-traise and tderive work on one direction (IRIT's names and arguments; COL is u,
-ROW is v and DEPTH is w, as IRIT takes them)."""
+surface, teditpt replaces a control point, tmorph blends two, and tregion,
+tdivide, trefine, treparam, traise and tderive work on one direction (IRIT's
+names and arguments; COL is u, ROW is v and DEPTH is w, as IRIT takes them)."""
 from __future__ import annotations
 
 import functools
@@ -193,3 +193,12 @@ def _teditpt(st: Any, tv: Trivar, pt: Any, i: float, j: float, k: float) -> Triv
     out.ctlpts = ff.convert_points(tv.ctlpts, tv.ptype, common)   # a new array: tv is kept
     out.ctlpts[idx[2], idx[1], idx[0]] = ff.convert_points(arr, p_type, common)[0]
     return out
+
+
+@builtin("tmorph", P("tv1", Trivar), P("tv2", Trivar), P("blend", NUM), group="trivariates",
+         help="tmorph(tv1, tv2, t): the convex blend (1 - t) tv1 + t tv2 of two compatible "
+              "trivariates (same orders, knots and point type: see ffcompat), control point by "
+              "control point.")
+@_wrap("tmorph")
+def _tmorph(st: Any, a: Trivar, b: Trivar, t: float) -> Trivar:
+    return tvk.tmorph(a, b, t)

@@ -162,8 +162,10 @@ def transform(obj: Any, mat: Matrix | np.ndarray) -> Any:
     if isinstance(obj, Trivar):
         tv = obj.copy()
         nw, nv, nu, _ = obj.ctlpts.shape
-        tv.ptype, flat = apply_ctlpts(m, obj.ptype, obj.ctlpts.reshape(nw * nv * nu, -1))
-        tv.ctlpts = flat.reshape(nw, nv, nu, -1)
+        _, flat = apply_ctlpts(m, obj.ptype, obj.ctlpts.reshape(nw * nv * nu, -1))
+        # unlike a curve's or a surface's, IRIT keeps a trivariate's point type (an E1
+        # scalar field moved by tx(1) stays E1, its value shifted): the leading columns
+        tv.ctlpts = np.ascontiguousarray(flat[:, :obj.ctlpts.shape[-1]]).reshape(nw, nv, nu, -1)
         return tv
     if isinstance(obj, IritList):
         lst = IritList(transform(v, m) for v in obj.items)

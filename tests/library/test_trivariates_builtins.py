@@ -90,3 +90,21 @@ def test_teditpt_replaces_one_control_point(run):
     assert b.ptype == "P2" and np.allclose(b.ctlpts[1, 0, 0], [2, 4, 6])
     with pytest.raises(IritError, match="w index 2 out of range"):
         run(TV + " c = teditpt(tv, ctlpt(E1, 0), 0, 0, 2);")
+
+
+def test_ffcompat_and_tmorph(run):
+    # a Bezier and a B-spline trivariate made compatible in place (IRIT's knots and points
+    # agreed on this pair), then blended; a trivariate keeps its point type when moved
+    st = run(TV + " p = list(ctlpt(E2, 0, 0), ctlpt(E2, 1, 0), ctlpt(E2, 2, 1), ctlpt(E2, 3, 1));"
+                  " tb = tbspline(3, 2, 2, list(list(p, p), list(p, p)),"
+                  " list(list(KV_OPEN), list(KV_OPEN), list(KV_OPEN)));"
+                  " a = tv; b = tb; ffcompat(a, b); m = tmorph(a, b, 0.25);"
+                  " s = tv * trans(vector(1, 2, 3));")
+    a, b, m = st.get("a"), st.get("b"), st.get("m")
+    assert a.orders == b.orders == (3, 2, 2) and a.ptype == b.ptype == "E2"
+    assert all(np.allclose(x, y) for x, y in zip(a.knots, b.knots))
+    assert np.allclose(m.ctlpts, 0.75 * a.ctlpts + 0.25 * b.ctlpts)
+    s = st.get("s")
+    assert s.ptype == "E1" and np.allclose(s.ctlpts, st.get("tv").ctlpts + 1)
+    with pytest.raises(IritError, match="not compatible"):
+        run("c = tmorph(tv, tb, 0.5);")
