@@ -10,11 +10,17 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..lang.errors import IritError
 from .polylines import FLAG_DTYPE, FLAG_FILL, FLAG_POINT, FLAG_TRIM_END, FLAG_TRIM_START, PolylineSet, arc_lengths_2d
 
 # How far (projected arc length, view units: the page is 2 wide) a sorted piece keeps
 # the mark of the trimmed end it belongs to: -w ramps longer than this are cut here.
 TRIM_CARRY = 0.2
+
+
+# pieces -l may split a drawing into (the heaviest figures make about 135 000); checked
+# before anything is allocated: a tiny tau would otherwise fill memory and the disk
+MAX_SPLIT_PIECES = 4_000_000
 
 
 def split_long(ps: PolylineSet, tau: float) -> PolylineSet:
@@ -26,6 +32,11 @@ def split_long(ps: PolylineSet, tau: float) -> PolylineSet:
         return ps
     seg = ps.points[starts + 1] - ps.points[starts]
     ln = np.sqrt(np.einsum("ij,ij->i", seg, seg))
+    want = float(np.sum(np.maximum(1.0, np.ceil(ln / tau - 1e-9))))
+    if want > MAX_SPLIT_PIECES:
+        raise IritError(f"illustrt -l {tau:g} would split the drawing into {want:.3g} pieces, more "
+                        f"than the limit of {MAX_SPLIT_PIECES:.3g}: use a larger -l (the lines "
+                        f"here are {float(ln.sum()):.3g} long in all)")
     n = np.maximum(1, np.ceil(ln / tau - 1e-9)).astype(np.int64)
     if np.all(n == 1):
         return ps

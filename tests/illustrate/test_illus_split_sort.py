@@ -77,3 +77,15 @@ def test_sort_joins_consecutive_pieces_of_one_polyline():
     assert np.array_equal(out.flags, want)
     assert out.flags[0] == FLAG_TRIM_END and out.flags[-1] == FLAG_TRIM_START
     assert np.sum(out.flags != 0) == 6           # 3 pieces of 0.1 from each end
+
+
+def test_a_tiny_tau_is_refused_before_anything_is_made():
+    import pytest
+
+    from irilike.illustrate import split_sort
+    from irilike.lang.errors import IritError
+    ps = PolylineSet.from_csr(np.array([[0.0, 0, 0], [12.0, 0, 0]]), np.array([0, 2]))
+    n = split_sort.MAX_SPLIT_PIECES
+    with pytest.raises(IritError, match="more than the limit"):
+        split_sort.split_long(ps, 12.0 / (n + 1))
+    assert split_sort.split_long(ps, 0.5).n_points == 25
