@@ -118,6 +118,7 @@ BUILTINS = {
     'sin': ('numbers', 'numbers', 'sin'),
     'sizeof': ('simple', 'lists', 'sizeof'),
     'smerge': ('freeform', 'freeform', 'smerge'),
+    'smorph': ('morphing', 'freeform', 'smorph'),
     'snoc': ('simple', 'lists', 'snoc'),
     'snormal': ('freeform', 'freeform', 'snormal'),
     'sphere': ('primitives', 'primitives', 'sphere'),

@@ -54,6 +54,7 @@ from .morph import (  # noqa: F401
     cmorph_corner_cut,
     offset_curve,
     offset_surface,
+    smorph,
 )
 from .ops import (  # noqa: F401
     cderive,

@@ -23,6 +23,44 @@ def cmorph(c1: Curve, c2: Curve, t: float) -> Curve:
     return out
 
 
+def smorph(s1: Surface, s2: Surface, t: float) -> Surface:
+    """The blend (1 - t) s1 + t s2 of two compatible surfaces, control point by point.
+
+    As IRIT's, the surfaces must already be compatible (same kind, point type,
+    orders, mesh size, knot vectors and periodicity; see ffcompat); t outside
+    [0, 1] extrapolates.  Rational points blend in homogeneous coordinates.
+    """
+    if not math.isfinite(t):
+        raise FreeformError("the blend must be a finite number", 2)
+    why = _incompatible(s1, s2)
+    if why:
+        raise FreeformError(f"the surfaces are not compatible ({why}); make them so with "
+                            "ffcompat first", 1)
+    out = s1.copy()
+    out.attrs = {}  # a new surface: IRIT gives it neither operand's attributes
+    out.ctlpts = (1.0 - t) * s1.ctlpts + t * s2.ctlpts
+    return out
+
+
+def _incompatible(a: Surface, b: Surface) -> str:
+    """Why two surfaces cannot be blended point by point ('' when they can)."""
+    if a.ptype != b.ptype:
+        return f"point types {a.ptype} and {b.ptype}"
+    if tuple(a.orders) != tuple(b.orders):
+        return f"orders {tuple(a.orders)} and {tuple(b.orders)}"
+    if a.ctlpts.shape != b.ctlpts.shape:
+        return "different control mesh sizes"
+    if (a.periodic_u, a.periodic_v) != (b.periodic_u, b.periodic_v):
+        return "different periodicity"
+    for ka, kb in ((a.knots_u, b.knots_u), (a.knots_v, b.knots_v)):
+        if (ka is None) != (kb is None):
+            return "a Bezier and a B-spline surface"
+        if ka is not None and kb is not None and (
+                ka.shape != kb.shape or not np.allclose(ka, kb, rtol=0.0, atol=1e-10)):
+            return "different knot vectors"
+    return ""
+
+
 # Corner-cutting metamorphosis (IRIT's cmorph methods 1 to 4): each curve's control
 # polygon is smoothed step by step until it is a straight line; the two sequences are
 # rotated, scaled and moved to meet at a common middle line and joined.
