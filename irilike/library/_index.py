@@ -33,6 +33,7 @@ BUILTINS = {
     'color': ('attributes', 'attributes', 'color'),
     'con2': ('primitives', 'primitives', 'con2'),
     'cone': ('primitives', 'primitives', 'cone'),
+    'contour': ('contouring', 'freeform', 'contour'),
     'convex': ('primitives', 'polygons', 'convex'),
     'coord': ('simple', 'lists', 'coord'),
     'cos': ('numbers', 'numbers', 'cos'),
