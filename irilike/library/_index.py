@@ -55,6 +55,7 @@ BUILTINS = {
     'ffctlpts': ('freeform', 'freeform', 'ffctlpts'),
     'ffgtype': ('freeform', 'freeform', 'ffgtype'),
     'ffkntvec': ('freeform', 'freeform', 'ffkntvec'),
+    'ffmatch': ('morphing', 'freeform', 'ffmatch'),
     'ffmsize': ('freeform', 'freeform', 'ffmsize'),
     'fforder': ('freeform', 'freeform', 'fforder'),
     'ffpttype': ('freeform', 'freeform', 'ffpttype'),
