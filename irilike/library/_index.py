@@ -95,6 +95,7 @@ BUILTINS = {
     'poly': ('primitives', 'primitives', 'poly'),
     'power': ('numbers', 'numbers', 'power'),
     'printf': ('printing', 'misc', 'printf'),
+    'prisa': ('layout', 'freeform', 'prisa'),
     'random': ('numbers', 'numbers', 'random'),
     'rmattr': ('attributes', 'attributes', 'rmattr'),
     'rotv2v': ('simple', 'transforms', 'rotv2v'),
