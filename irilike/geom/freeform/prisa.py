@@ -145,6 +145,26 @@ def _place(a2: np.ndarray, b2: np.ndarray, x0: float, y0: float) -> tuple[np.nda
     return a3 + shift, b3 + shift
 
 
+def _sample_params(tu: np.ndarray, ku: int, n: int, samples: int) -> np.ndarray:
+    """Where the boundaries are sampled, as IRIT 11 does (checked on lines, one- and
+    two-span quadratics and cubics, its pcircle and circle): linear boundaries at their
+    corners; otherwise each piece between C0 knots gets samples / pieces points, at
+    least its control point count, uniform in the parameter."""
+    u0, u1 = nb.domain(tu, ku, n)
+    if ku == 2:
+        return np.unique(tu[(tu >= u0) & (tu <= u1)])
+    vals, cnt = np.unique(tu, return_counts=True)
+    inner = (vals > u0) & (vals < u1)
+    cuts = np.concatenate([[u0], vals[inner & (cnt >= ku - 1)], [u1]])
+    # control points per piece: a C0 knot of multiplicity m ends one piece and starts
+    # the next, so a piece spans (its knots inside) + order control points less the shared
+    per_ctl = np.array([int(np.sum((tu > a) & (tu < b))) + ku for a, b in zip(cuts[:-1], cuts[1:])])
+    pieces = len(cuts) - 1
+    counts = np.maximum(samples // pieces, per_ctl)
+    f = [np.linspace(a, b, c)[:-1] for a, b, c in zip(cuts[:-1], cuts[1:], counts)]
+    return np.append(np.concatenate(f), u1)
+
+
 def _flat_surface(a: np.ndarray, b: np.ndarray, u: np.ndarray, va: float, vb: float) -> Surface:
     n = len(u)
     pts = np.zeros((2, n, 3))
@@ -215,10 +235,7 @@ def prisa(srf: Surface, samples: int, eps: float, direction: str, space: tuple[f
         return [p if direction == DIR_U else _transpose(p) for p in pieces]
     (ku, _), tu, _, p = nb.surface_arrays(work)
     u0, u1 = nb.domain(tu, ku, p.shape[1])
-    if ku == 2:
-        u = np.unique(tu[(tu >= u0) & (tu <= u1)])   # linear boundaries: their own corners
-    else:
-        u = np.linspace(u0, u1, samples + 1 - samples % 2)
+    u = _sample_params(tu, ku, p.shape[1], samples)
     out: list[Surface | Curve] = []
     y = 0.0
     for a, b in spans:   # one unfolding per piece
