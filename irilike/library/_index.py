@@ -4,6 +4,7 @@ checks it against the modules."""
 BUILTINS = {
     'abs': ('numbers', 'numbers', 'abs'),
     'acos': ('numbers', 'numbers', 'acos'),
+    'adapiso': ('isocover', 'freeform', 'adapiso'),
     'adwidth': ('attributes', 'attributes', 'adwidth'),
     'arc': ('freeform', 'freeform', 'arc'),
     'arc360': ('freeform', 'freeform', 'arc360'),
@@ -125,6 +126,7 @@ BUILTINS = {
     'snoc': ('simple', 'lists', 'snoc'),
     'snormal': ('freeform', 'freeform', 'snormal'),
     'sphere': ('primitives', 'primitives', 'sphere'),
+    'splitlst': ('isocover', 'lists', 'splitlst'),
     'sprintf': ('printing', 'misc', 'sprintf'),
     'sqrt': ('numbers', 'numbers', 'sqrt'),
     'sraise': ('freeform', 'freeform', 'sraise'),

@@ -83,7 +83,7 @@ def test_matrix_helpers_machine_names_and_no_op_display():
 
 def test_compat_report_knows_the_start_up_helpers(tmp_path):
     from irilike.library.compat_names import compat_report
-    text, missing = compat_report("a = spheresrf(1) * tx(2);\nb = adapiso(a, 1, COL, 0.1, 0, 0, nil());\n",
+    text, missing = compat_report("a = spheresrf(1) * tx(2);\nb = cmultires(a, 1);\n",
                                   "s.irt")
-    assert missing == 1 and "adapiso (first at line 2)" in text
+    assert missing == 1 and "cmultires (first at line 2)" in text
     assert "spheresrf" in text.split("available:")[1] and "tx" in text.split("available:")[1]

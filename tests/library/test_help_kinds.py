@@ -25,7 +25,7 @@ def s():
     ("resolution", "resolution: a predefined variable: the fineness"),
     ("fact", "fact: a variable holding your function fact (1 parameter):\n    fact = function(n): if"),
     ("spheresrf", "defined in the language in stdlib/init.irs"),
-    ("adapiso", "an IRIT function irilike does not support yet"),
+    ("cmultires", "an IRIT function irilike does not support yet"),
     ("HeatWave", "attribute HeatWave:"),
 ])
 def test_help_names_the_kind(s, name, says):

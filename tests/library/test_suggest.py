@@ -25,7 +25,7 @@ def session():
     ("spheresrff(1);", "(did you mean spheresrf?)"),    # the standard library's
     ("x = myvalu + 1;", "undefined variable 'myvalu' (did you mean myvalue?)"),
     ("x = resolutoin;", "(did you mean resolution?)"),
-    ("adapis(1);", "(did you mean adapiso? that is an IRIT function irilike does not support yet)"),
+    ("cmultire(1);", "(did you mean cmultires? that is an IRIT function irilike does not support yet)"),
 ])
 def test_suggestions(session, src, hint):
     out = session.run(src, errors=io.StringIO())
@@ -33,7 +33,7 @@ def test_suggestions(session, src, hint):
 
 
 def test_irit_names_irilike_lacks_and_variables_called_as_functions(session):
-    assert "'adapiso' is an IRIT function irilike does not support yet" in session.run("adapiso(1);").error
+    assert "'cmultires' is an IRIT function irilike does not support yet" in session.run("cmultires(1);").error
     assert "'myvalue' is a variable (a number), not a function" in session.run("myvalue(1);").error
     out = session.run("qqqqzzz(1);")
     assert out.error.splitlines()[0].endswith("undefined function 'qqqqzzz'")   # nothing near

@@ -49,6 +49,7 @@ from .construct import (  # noqa: F401
     sweepsrf,
     swpsclsrf,
 )
+from .adapiso import adaptive_isocurves  # noqa: F401
 from .matching import compose, ffmatch  # noqa: F401
 from .morph import (  # noqa: F401
     cmorph,

@@ -1,0 +1,64 @@
+"""Built-ins that cover surfaces with curves (adapiso) and split linked objects
+into lists (splitlst)."""
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ..geom import freeform as ff
+from ..geom.polyops import select_records
+from ..lang.builtins import ANY, NUM, P, builtin
+from ..lang.errors import IritError
+from ..model.geom import PolyObj, Surface
+from ..model.values import IritList
+from .freeform import _direction, _wrap
+
+
+@builtin("adapiso", P("srf", Surface), P("adaptive", NUM), P("dir", NUM), P("eps", NUM),
+         P("fulliso", NUM), P("singlepath", NUM), P("weightpt", ANY), group="freeform",
+         help="adapiso(srf, adaptive, dir, eps, fulliso, singlepath, weightpt): isocurves of "
+              "srf in direction dir (COL: constant u, ROW: constant v) so dense that "
+              "neighbours are never more than eps apart: every point of the surface is then "
+              "within about eps of one of them. The gap between two isocurves is halved until "
+              "it is small enough. adaptive must be true (IRIT's quadrilateral tiling, "
+              "adaptive false, is not supported yet), singlepath false and weightpt nil() "
+              "(neither supported yet); with fulliso false the isocurves still span the whole "
+              "domain (IRIT may shorten some). A list of curves.")
+@_wrap("adapiso")
+def _adapiso(st: Any, srf: Surface, adaptive: float, d: float, eps: float, fulliso: float,
+             singlepath: float, weightpt: Any) -> IritList:
+    if not adaptive:
+        raise IritError("adapiso: the quadrilateral tiling (argument 2 false) is not supported "
+                        "yet", arg=1)
+    if singlepath:
+        raise IritError("adapiso: a single path through the isocurves (argument 6) is not "
+                        "supported yet", arg=5)
+    if not (isinstance(weightpt, IritList) and not weightpt.items):
+        raise IritError("adapiso: weighting by a point (argument 7) is not supported yet; "
+                        "pass nil()", arg=6)
+    return IritList(ff.adaptive_isocurves(srf, _direction(d, "adapiso", 2), eps))
+
+
+@builtin("splitlst", P("obj", ANY), group="lists",
+         help="splitlst(obj): a list with one object per record of a polygonal object (each "
+              "polygon, polyline or point list on its own, with obj's attributes); another "
+              "object gives a list of itself.")
+def _splitlst(st: Any, obj: Any) -> IritList:
+    if isinstance(obj, IritList):
+        raise IritError("splitlst: expects one object, not a list", arg=0)
+    if not isinstance(obj, PolyObj):
+        out = obj.copy()
+        out.name = None
+        return IritList([out])
+    n = obj.n_records
+    pieces = []
+    for i in range(n):   # one object per record is the result itself
+        mask = np.zeros(n, dtype=bool)
+        mask[i] = True
+        piece = select_records(obj, mask)
+        if obj.rec_attrs and i in obj.rec_attrs:
+            piece.rec_attrs = {0: obj.rec_attrs[i]}
+        piece.name = None
+        pieces.append(piece)
+    return IritList(pieces)
