@@ -9,6 +9,7 @@ and ``morph`` metamorphosis and offsets; this package is their one namespace.
 """
 from __future__ import annotations
 
+from .adapiso import adaptive_isocurves  # noqa: F401
 from .base import (  # noqa: F401
     DIR_U,
     DIR_V,
@@ -49,7 +50,6 @@ from .construct import (  # noqa: F401
     sweepsrf,
     swpsclsrf,
 )
-from .adapiso import adaptive_isocurves  # noqa: F401
 from .matching import compose, ffmatch  # noqa: F401
 from .morph import (  # noqa: F401
     cmorph,
