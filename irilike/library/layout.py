@@ -24,8 +24,10 @@ from .freeform import _direction, _int, _wrap
               "Y axis, space's Y apart (space's X moves them along X, and separates the layouts "
               "of several surfaces); the list holds them last piece first, as IRIT's. With "
               "crosssecs true, the pieces' boundary isocurves are returned instead, each moved "
-              "into the XY plane by its best-fit plane, stacked up Y. Trimmed surfaces are not "
-              "supported yet; the cuts and layout are irilike's own, close to IRIT's.")
+              "into the XY plane by its best-fit plane, stacked up Y. A trimmed surface gives "
+              "trimmed pieces: each cut by the trimming loops clipped to its band of the domain "
+              "(pieces the trimming empties are left out). The cuts and layout are irilike's "
+              "own, close to IRIT's.")
 @_wrap("prisa")
 def _prisa(st: Any, srfs: Any, samples: float, eps: float, d: float, space: Vector,
            cross: float) -> IritList:
@@ -35,14 +37,20 @@ def _prisa(st: Any, srfs: Any, samples: float, eps: float, d: float, space: Vect
     out: list[Any] = []
     x0 = 0.0
     for s in items:
+        gap = (float(space.xyz[0]), float(space.xyz[1]))
         if isinstance(s, TrimSurface):
-            raise IritError("prisa: layouts of trimmed surfaces are not supported yet", arg=0)
-        if not isinstance(s, Surface):
-            raise IritError("prisa: argument 1 must be a surface or a list of surfaces", arg=0)
-        got = pr.prisa(s, n, eps, direction, (float(space.xyz[0]), float(space.xyz[1])),
-                       bool(cross), x0)
+            if cross:
+                raise IritError("prisa: cross sections of trimmed surfaces are not supported "
+                                "yet", arg=5)
+            got = pr.prisa_trimmed(s, n, eps, direction, gap, x0)
+        elif isinstance(s, Surface):
+            got = pr.prisa(s, n, eps, direction, gap, bool(cross), x0)
+        else:
+            raise IritError("prisa: argument 1 must be a surface, a trimmed surface or a list "
+                            "of them", arg=0)
         if got and eps > 0 and len(items) > 1:
             # the next surface's layout starts past this one's
-            x0 = max(float(g.ctlpts[..., 0].max()) for g in got)
+            x0 = max(float((g.surface if isinstance(g, TrimSurface) else g).ctlpts[..., 0].max())
+                     for g in got)
         out.extend(got)
     return IritList(out)

@@ -89,3 +89,26 @@ def test_cross_sections_are_flat_and_stacked():
     for c in out:
         e = nb.euclidean_ctlpts(c.ptype, c.ctlpts)
         np.testing.assert_allclose(e[:, 2], 0.0, atol=1e-12)
+
+
+def test_trimmed_pieces_keep_the_holes_inside_their_bands():
+    from irilike.geom.freeform import cbspline as cbs
+    from irilike.geom.trim import inside, loop_polygons
+    from irilike.model.geom import Curve, TrimSurface
+    srf = _cylinder_patch(1.0, 1.0)
+    box = Curve(2, "E2", np.array([[0, 0], [1, 0], [1, 1], [0, 1], [0, 0.0]]),
+                np.array([0, 0, 1, 2, 3, 4, 4.0]))
+    hole = cbs(2, [CtlPt("E2", np.array(p, dtype=float)) for p in
+                   [(0.3, 0.3), (0.7, 0.3), (0.7, 0.45), (0.3, 0.45), (0.3, 0.3)]], "open")
+    ts = TrimSurface(srf, [[box], [hole]])
+    for eps in (-0.05, 0.05):
+        pieces = pr.prisa_trimmed(ts, 5, eps, DIR_U, (0, 0))
+        assert pieces and all(isinstance(p, TrimSurface) for p in pieces)
+        for p in pieces:
+            rings = loop_polygons(p)
+            v0, v1 = p.surface.knots_v[0], p.surface.knots_v[-1]
+            vm = 0.5 * (v0 + v1)
+            probe = np.array([[0.1, vm], [0.5, vm]])
+            got = inside(probe, rings)
+            assert got[0]                              # outside the hole: kept
+            assert got[1] == (not 0.3 < vm < 0.45)     # in the hole's rows: cut out

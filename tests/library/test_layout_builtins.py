@@ -2,7 +2,7 @@
 import pytest
 
 from irilike.lang.errors import IritError
-from irilike.model.geom import Curve, Surface
+from irilike.model.geom import Curve, Surface, TrimSurface
 
 CORK = """Cork = ruledSrf(pcircle(vector(0, 0, 0), 1),
                  pcircle(vector(0, 0, 0), 1) * scale(vector(0, 1, 1))
@@ -28,10 +28,12 @@ def test_prisa_of_two_surfaces_puts_them_side_by_side(run):
 
 
 def test_prisa_bad_input(run):
-    with pytest.raises(IritError, match="trimmed surfaces are not supported yet"):
-        run(CORK + "t = trimsrf(Cork, ctlpt(E2, 0.1, 0.1) + ctlpt(E2, 0.9, 0.1) + "
-            "ctlpt(E2, 0.5, 0.9) + ctlpt(E2, 0.1, 0.1), false);"
-            "a = prisa(t, 16, 1, COL, vector(0, 0, 0), false);")
+    trim = (CORK + "t = trimsrf(Cork, ctlpt(E2, 0.1, 0.1) + ctlpt(E2, 0.9, 0.1) + "
+            "ctlpt(E2, 0.5, 0.9) + ctlpt(E2, 0.1, 0.1), false);")
+    st = run(trim + "a = prisa(t, 16, 1, COL, vector(0, 0, 0), false);")
+    assert st.get("a").items and all(isinstance(x, TrimSurface) for x in st.get("a").items)
+    with pytest.raises(IritError, match="cross sections of trimmed surfaces"):
+        run(trim + "a = prisa(t, 16, 1, COL, vector(0, 0, 0), true);")
     with pytest.raises(IritError, match="non-zero"):
         run(CORK + "a = prisa(Cork, 16, 0, COL, vector(0, 0, 0), false);")
     with pytest.raises(IritError, match="ROW or COL"):

@@ -11,6 +11,7 @@ at equal parameters and the triangles between them laid flat edge by edge
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -247,3 +248,71 @@ def prisa(srf: Surface, samples: int, eps: float, direction: str, space: tuple[f
         y = max(a3[:, 1].max(), b3[:, 1].max()) + space[1]
     # IRIT lists the flat strips last piece first (its 3D pieces first piece first)
     return out[::-1]
+
+
+# ------------------------------------------------------------ trimmed surfaces
+def _clip_half(poly: np.ndarray, axis: int, value: float, keep_above: bool) -> np.ndarray:
+    """Sutherland-Hodgman against one axis-parallel half plane, for a closed polygon
+    (last point equal to the first); works edge-parallel, no loop over points."""
+    p = poly[:-1]
+    if len(p) == 0:
+        return poly
+    q = np.roll(p, -1, axis=0)
+    sp = p[:, axis] - value
+    sq = q[:, axis] - value
+    ins_p = sp >= 0 if keep_above else sp <= 0
+    ins_q = sq >= 0 if keep_above else sq <= 0
+    cross = ins_p != ins_q
+    t = np.where(cross, sp / np.where(cross, sp - sq, 1.0), 0.0)
+    x = p + t[:, None] * (q - p)
+    x[cross, axis] = value
+    # per edge: its start (when inside), then the crossing (when the edge crosses)
+    slots = np.stack([p, x], axis=1).reshape(-1, 2)
+    keep = np.stack([ins_p, cross], axis=1).reshape(-1)
+    out = slots[keep]
+    if len(out) == 0:
+        return out
+    return np.concatenate([out, out[:1]])
+
+
+def _band_loops(rings: list[np.ndarray], axis: int, lo: float, hi: float) -> list[list[Curve]]:
+    """The trimming loops cut to the band lo <= coordinate[axis] <= hi: clipping each
+    loop to a convex region keeps the even-odd count of every point inside it."""
+    out = []
+    for r in rings:
+        c = _clip_half(_clip_half(r, axis, lo, True), axis, hi, False)
+        if len(c) < 4:
+            continue
+        area = 0.5 * abs(float(np.sum(c[:-1, 0] * c[1:, 1] - c[1:, 0] * c[:-1, 1])))
+        if area <= 1e-14:
+            continue
+        kn = np.concatenate([[0.0], np.arange(len(c), dtype=float), [len(c) - 1.0]])
+        out.append([Curve(2, "E2", c, kn)])
+    return out
+
+
+def prisa_trimmed(ts: Any, samples: int, eps: float, direction: str,
+                  space: tuple[float, float], x0: float = 0.0) -> list[Any]:
+    """prisa of a trimmed surface: the pieces of its surface, each trimmed by the loops
+    cut to its band of the parameter domain (a flat strip keeps the (u, v) of its
+    piece, so the same loops trim it); pieces the trimming leaves empty are dropped."""
+    from ...model.geom import TrimSurface
+    from ..trim import loop_polygons
+    rings = [np.asarray(r, dtype=float)[:, :2] for r in loop_polygons(ts)]
+    srf = ts.surface
+    pieces = prisa(srf, samples, eps, direction, space, False, x0)
+    out = []
+    for p in pieces:
+        assert isinstance(p, Surface)  # no cross sections asked for: surfaces only
+        # a 3D piece keeps the surface's (u, v); a flat ROW strip has u across it
+        flat_row = eps > 0 and direction != DIR_U
+        axis = 0 if (direction != DIR_U and not flat_row) else 1
+        band = p.knots_v if axis == 1 else p.knots_u
+        if band is None:
+            band = np.array([0.0, 1.0])
+        use = [r[:, ::-1].copy() for r in rings] if flat_row else rings
+        loops = _band_loops(use, axis, float(band[0]), float(band[-1]))
+        if loops:
+            t = TrimSurface(p, loops)
+            out.append(t)
+    return out
