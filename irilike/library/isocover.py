@@ -21,10 +21,11 @@ from .freeform import _direction, _wrap
               "srf in direction dir (COL: constant u, ROW: constant v) so dense that "
               "neighbours are never more than eps apart: every point of the surface is then "
               "within about eps of one of them. The gap between two isocurves is halved until "
-              "it is small enough. adaptive must be true (IRIT's quadrilateral tiling, "
-              "adaptive false, is not supported yet), singlepath false and weightpt nil() "
-              "(neither supported yet); with fulliso false the isocurves still span the whole "
-              "domain (IRIT may shorten some). A list of curves.")
+              "it is small enough; with fulliso true every isocurve spans the whole domain, "
+              "with fulliso false an inserted one only spans the stretches where its "
+              "neighbours were too far apart. adaptive must be true (IRIT's quadrilateral "
+              "tiling, adaptive false, is not supported yet), singlepath false and weightpt "
+              "nil() (neither supported yet). A list of curves.")
 @_wrap("adapiso")
 def _adapiso(st: Any, srf: Surface, adaptive: float, d: float, eps: float, fulliso: float,
              singlepath: float, weightpt: Any) -> IritList:
@@ -37,7 +38,7 @@ def _adapiso(st: Any, srf: Surface, adaptive: float, d: float, eps: float, fulli
     if not (isinstance(weightpt, IritList) and not weightpt.items):
         raise IritError("adapiso: weighting by a point (argument 7) is not supported yet; "
                         "pass nil()", arg=6)
-    return IritList(ff.adaptive_isocurves(srf, _direction(d, "adapiso", 2), eps))
+    return IritList(ff.adaptive_isocurves(srf, _direction(d, "adapiso", 2), eps, bool(fulliso)))
 
 
 @builtin("splitlst", P("obj", ANY), group="lists",

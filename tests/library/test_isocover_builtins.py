@@ -46,3 +46,13 @@ s = splitlst(b); c = splitlst(circle(vector(0, 0, 0), 1));""")
     assert len(parts) == 6 and all(isinstance(p, PolyObj) and p.n_records == 1 for p in parts)
     assert all(p.get_attr("color") == st.get("b").get_attr("color") for p in parts)
     assert len(st.get("c").items) == 1 and isinstance(st.get("c").items[0], Curve)
+
+
+def test_adapiso_partial_isocurves_cover_as_well(run):
+    # IRIT 11: 62 isocurves (ROW, 0.05, fulliso false) where the full ones are 33
+    st = run(SRF + """a = adapiso(srf1, true, ROW, 0.05, false, false, nil());
+b = adapiso(srf1, true, ROW, 0.05, true, false, nil());""")
+    a, b = st.get("a").items, st.get("b").items
+    assert len(b) == 33 and 50 <= len(a) <= 70
+    doms = [nb.curve_domain(c) for c in a]
+    assert any(d1 - d0 < 0.99 for d0, d1 in doms)   # some span only part of the domain
