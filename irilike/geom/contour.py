@@ -43,7 +43,7 @@ def section_polygons(obj: PolyObj, plane: np.ndarray) -> PolyObj:
     exactly on the plane counts as above it.
     """
     if obj.kind != POLYGONS:
-        raise ContourError(f"contours of {obj.kind} are not supported (polygons only)")
+        raise ContourError(f"contours of {obj.kind} are not supported yet (polygons only)")
     p = _plane(plane)
     counts = np.diff(obj.offsets)
     keep = counts >= 3
