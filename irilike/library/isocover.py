@@ -11,7 +11,7 @@ from ..geom.polyops import select_records
 from ..lang.builtins import ANY, NUM, P, builtin
 from ..lang.errors import IritError
 from ..model.geom import PolyObj, Surface
-from ..model.values import IritList
+from ..model.values import IObj, IritList, copy_value
 from .freeform import _direction, _wrap
 
 
@@ -49,8 +49,9 @@ def _splitlst(st: Any, obj: Any) -> IritList:
     if isinstance(obj, IritList):
         raise IritError("splitlst: expects one object, not a list", arg=0)
     if not isinstance(obj, PolyObj):
-        out = obj.copy()
-        out.name = None
+        out = copy_value(obj)
+        if isinstance(out, IObj):
+            out.name = None
         return IritList([out])
     n = obj.n_records
     pieces = []

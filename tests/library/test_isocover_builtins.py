@@ -56,3 +56,8 @@ b = adapiso(srf1, true, ROW, 0.05, true, false, nil());""")
     assert len(b) == 33 and 50 <= len(a) <= 70
     doms = [nb.curve_domain(c) for c in a]
     assert any(d1 - d0 < 0.99 for d0, d1 in doms)   # some span only part of the domain
+
+
+def test_splitlst_of_a_number_or_string(run):
+    st = run('a = splitlst(3); b = splitlst("x");')
+    assert st.get("a").items == [3.0] and st.get("b").items == ["x"]
