@@ -9,6 +9,7 @@ the shared plumbing, ``construct`` the constructors, ``ops`` the operations
 """
 from __future__ import annotations
 
+from .adapiso import adaptive_isocurves  # noqa: F401
 from .base import (  # noqa: F401
     DIR_U,
     DIR_V,
@@ -47,11 +48,13 @@ from .construct import (  # noqa: F401
     surfprev,
     surfrev,
 )
+from .matching import compose, ffmatch  # noqa: F401
 from .morph import (  # noqa: F401
     cmorph,
     cmorph_corner_cut,
     offset_curve,
     offset_surface,
+    smorph,
 )
 from .ops import (  # noqa: F401
     cderive,
