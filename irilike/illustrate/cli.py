@@ -56,7 +56,14 @@ def _write_text(path: str | None, text: str) -> None:
 
 
 def _fail(prog: str, e: Exception) -> int:
-    msg = e.message if isinstance(e, IritError) else str(e)
+    if isinstance(e, IritError):
+        msg = e.message
+    elif isinstance(e, OSError) and e.filename is not None:
+        from ..io.atomic import WriteError
+        doing = "write" if isinstance(e, WriteError) else "use"
+        msg = f"cannot {doing} '{e.filename}': {e.strerror or e}"
+    else:
+        msg = str(e)
     print(f"{prog}: {msg}", file=sys.stderr)
     return 1
 

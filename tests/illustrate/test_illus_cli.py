@@ -44,6 +44,13 @@ def test_missing_file_is_exit_1(tmp_path, capsys):
     assert "nope.itd" in capsys.readouterr().err
 
 
+def test_an_unwritable_output_names_the_file_asked_for(tmp_path, capsys):
+    out = tmp_path / "no" / "such" / "o.ps"
+    assert cli.main_illustrate([str(_cube_file(tmp_path)), "-o", str(out)]) == 1
+    err = capsys.readouterr().err.strip()
+    assert err == f"illustrate: cannot write '{out}': No such file or directory"
+
+
 def test_pipe_draws_what_the_one_process_command_draws(tmp_path, monkeypatch, capsys):
     src = _cube_file(tmp_path)
     mid = tmp_path / "mid.itd"
