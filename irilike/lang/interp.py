@@ -23,7 +23,7 @@ from .journal import Journal
 from .parser import parse_program
 from .runtime import ARITH as _ARITH
 from .runtime import FOR_TOL as _FOR_TOL
-from .runtime import MAX_DEPTH, Code, UserFunction, chain_sum, chain_terms
+from .runtime import MAX_DEPTH, Code, UserFunction, chain_sum, chain_terms, pow_error
 from .runtime import ORDER as _ORDER
 from .runtime import UNDEF_REF as _UNDEF_REF
 from .runtime import copy_value as _copy
@@ -197,7 +197,7 @@ class Compiler:
                     try:
                         r = math.pow(a, b)
                     except (ValueError, OverflowError):
-                        raise IritError(f"{a:g} ^ {b:g} is not a real number", span) from None
+                        raise pow_error(a, b, span) from None
                     return r
                 return generic(a, b)
         elif op in ("==", "!="):

@@ -194,8 +194,11 @@ def truth_error(op: str, v: Any, span: Span) -> IritError:
     return IritError(f"'{op}' needs numbers, got {type_name(v)}", span)
 
 
-def pow_error(a: float, b: float, span: Span) -> IritError:
-    return IritError(f"{a:g} ^ {b:g} is not a real number", span)
+def pow_error(a: float, b: float, span: Span | None) -> IritError:
+    """The error of a number power math.pow refused: no real value, or too large."""
+    if (a < 0 and b != int(b)) or (a == 0 and b < 0):
+        return IritError(f"{a:g} ^ {b:g} is not a real number", span)
+    return IritError(f"{a:g} ^ {b:g} is too large for a number (overflow)", span)
 
 
 def need_number(v: Any, what: str, span: Span) -> float:

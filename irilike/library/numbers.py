@@ -56,8 +56,11 @@ def _fmod(st, x: float, y: float) -> float:
 def _power(st, x: float, y: float) -> float:
     try:
         return math.pow(x, y)
-    except (ValueError, OverflowError):
+    except ValueError:
         raise IritError(f"power({format_number(x)}, {format_number(y)}) is not a real number") from None
+    except OverflowError:
+        raise IritError(f"power({format_number(x)}, {format_number(y)}) is too large for a number "
+                        "(overflow)") from None
 
 
 @builtin("random", P("min", NUM), P("max", NUM), group="numbers",

@@ -72,13 +72,13 @@ def _c_int(x: float, unsigned: bool) -> int:
     return i & 0xFFFFFFFF if unsigned and i < 0 else i
 
 
-def _one(spec: re.Match, v: Any, pos: int, bound: Callable[[Any], bool]) -> str:
+def _one(spec: re.Match, v: Any, pos: int, bound: Callable[[Any], bool], name: str = "printf") -> str:
     flags, width, prec = spec["flags"], spec["width"] or "", spec["prec"]
     conv = spec["conv"]
     # A width of 10^9 would build a gigabyte of padding before anything could check it.
     if len(width) > 4 or int(width or 0) > MAX_FIELD or (prec is not None and
                                                         (len(prec) > 4 or int(prec) > MAX_FIELD)):
-        raise IritError(f"printf: the width and precision of %{conv} (item {pos}) must be at "
+        raise IritError(f"{name}: the width and precision of %{conv} (item {pos}) must be at "
                         f"most {MAX_FIELD}")
     pfx = "%" + flags + width + ("." + prec if prec is not None else "")
     if len(conv) == 2 and conv[0] in "pvP":
@@ -89,21 +89,21 @@ def _one(spec: re.Match, v: Any, pos: int, bound: Callable[[Any], bool]) -> str:
             coords = v.xyz
         else:
             what = "plane" if conv[0] == "P" else "point or vector"
-            raise IritError(f"printf: %{conv} (item {pos}) needs a {what}, got {type_name(v)}")
+            raise IritError(f"{name}: %{conv} (item {pos}) needs a {what}, got {type_name(v)}")
         return ", ".join((pfx + conv[1]) % float(c) for c in coords)
     if len(conv) == 2 and conv[0] == "D":
         from ..io.itd_show import show_object
         return show_object(v, pfx + conv[1], conv[1], bound)
     if conv in "diuoxXc":
         if type(v) is not float:
-            raise IritError(f"printf: %{conv} (item {pos}) needs a number, got {type_name(v)}")
+            raise IritError(f"{name}: %{conv} (item {pos}) needs a number, got {type_name(v)}")
         if conv == "c":
             return (pfx + "c") % chr(int(v) % 0x110000)
         i = _c_int(v, conv in "uoxX")
         return (pfx + ("d" if conv in "iu" else conv)) % i
     if conv in "eEfFgG":
         if type(v) is not float:
-            raise IritError(f"printf: %{conv} (item {pos}) needs a number, got {type_name(v)}")
+            raise IritError(f"{name}: %{conv} (item {pos}) needs a number, got {type_name(v)}")
         return (pfx + conv) % v
     # %s: strings as they are, anything else as the REPL shows it
     text = v if type(v) is str else format_value(v)
@@ -135,7 +135,8 @@ def bound_in(st: Any) -> Callable[[Any], bool]:
     return bound
 
 
-def sprintf(fmt: str, items: list[Any], bound: Callable[[Any], bool] = _unbound) -> str:
+def sprintf(fmt: str, items: list[Any], bound: Callable[[Any], bool] = _unbound,
+            name: str = "printf") -> str:
     """Format ``items`` by the C-like ``fmt`` (see printf's help); ``bound`` tells %D
     which objects a variable holds (IRIT counts that reference in its header)."""
     fmt = expand_escapes(fmt)
@@ -149,9 +150,9 @@ def sprintf(fmt: str, items: list[Any], bound: Callable[[Any], bool] = _unbound)
             out.append("%")
             continue
         if k >= len(items):
-            raise IritError(f"printf: the format has more % specifiers than the {len(items)} "
+            raise IritError(f"{name}: the format has more % specifiers than the {len(items)} "
                             f"item{'s' if len(items) != 1 else ''} given")
-        out.append(_one(m, items[k], k + 1, bound))
+        out.append(_one(m, items[k], k + 1, bound, name))
         k += 1
     out.append(fmt[last:])
     check_string(sum(map(len, out)), "the printf result")
@@ -181,4 +182,4 @@ def _printf(st, fmt: str, items: IritList | None) -> None:
          help="""sprintf(format, list(items...)): like printf but returns the text as a string.""",
          group="misc")
 def _sprintf(st, fmt: str, items: IritList | None) -> str:
-    return sprintf(fmt, items.items if items is not None else [], bound_in(st))
+    return sprintf(fmt, items.items if items is not None else [], bound_in(st), "sprintf")

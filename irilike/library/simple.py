@@ -157,8 +157,10 @@ def _matposdir(st, pos: Point, d: Vector, up: Vector) -> Matrix:
 
 
 def _index(i: float, n: int, base: int, what: str, arg: int) -> int:
+    if i != int(i):
+        raise IritError(f"{what}: the index must be a whole number, got {i:g}", arg=arg)
     k = int(i) - base
-    if i != int(i) or not 0 <= k < n:
+    if not 0 <= k < n:
         lo, hi = base, n - 1 + base
         raise IritError(f"{what}: index {i:g} is out of range ({lo}..{hi})" if n else
                         f"{what}: the object is empty", arg=arg)

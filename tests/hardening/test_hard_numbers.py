@@ -24,7 +24,7 @@ def interp():
     ("x = -1e308 - 1e308;", "number overflow"),
     ("x = 1e308 + 1e308 + 1;", "not a finite number"),
     ("x = 1e999;", "too large"),
-    ("x = 10 ^ 400;", "not a real number"),
+    ("x = 10 ^ 400;", "too large for a number"),
     ("x = (-8) ^ 0.5;", "not a real number"),
     ("x = sqrt(-1);", "domain"),
     ("x = ln(0);", "domain"),
@@ -113,3 +113,18 @@ def test_degenerate_geometry_is_handled_or_refused(interp, src):
 def test_collinear_arc_points_are_refused(interp):
     e = run_guarded(interp, "c = arc(point(0,0,0), point(1,0,0), point(2,0,0));")
     assert e is not None and ("collinear" in e.message or "plane" in e.message)
+
+
+@pytest.mark.parametrize("src,msg", [
+    ("x = nth(list(1, 2, 3), 2.5);", "nth: the index must be a whole number, got 2.5"),
+    ('x = sprintf("%d", list("x"));', "sprintf: %d (item 1) needs a number"),
+    ("x = power(10, 400);", "too large for a number"),
+    ("x = (-8) ^ 0.5;", "is not a real number"),
+])
+def test_messages_say_what_is_wrong(src, msg):
+    from irilike.lang.errors import IritError
+    from irilike.lang.state import State
+    from irilike.library.setup import new_interpreter
+    it = new_interpreter(State(), load_init=False)
+    with pytest.raises(IritError, match=msg.replace("(", r"\(").replace(")", r"\)")):
+        it.run_text(src, "<t>")
