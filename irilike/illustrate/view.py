@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from ..lang.errors import IritError
 from ..model.values import IritList, Matrix
 
 # IRIT's default isometric view (LANGUAGE.md section 5), row-vector form.
@@ -56,8 +57,13 @@ def to_view(m: np.ndarray, pts: np.ndarray) -> np.ndarray:
     w = h[:, 3:4]
     if np.all(m[:, 3] == [0.0, 0.0, 0.0, 1.0]):
         return np.ascontiguousarray(h[:, :3])
-    # a point behind the eye (w <= 0) has no image; keep it finite rather than flipping
-    w = np.where(np.abs(w) < 1e-12, 1e-12, w)
+    # a point at or behind the eye has no image (it would come out mirrored, far off the
+    # page): the perspective puts the eye inside or in front of the scene
+    bad = ~(w[:, 0] > 1e-9)
+    if np.any(bad & np.isfinite(w[:, 0])):
+        raise IritError(f"the perspective's eye is inside or in front of the scene: {int(bad.sum())} "
+                        "of its points lie at or behind the eye; move the eye farther away "
+                        "(prsp_mat) or the scene (view_mat)")
     return np.ascontiguousarray(h[:, :3] / w)
 
 

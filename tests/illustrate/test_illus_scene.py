@@ -181,3 +181,17 @@ def test_vertex_points_follow_the_manual_polygons_and_lines_only():
     pts = ps.points[ps.offsets[:-1][(ps.flags & FLAG_POINT) != 0]]
     assert ps.n_segments() > 40 and len(pts) == 4
     assert np.allclose(np.sort(pts[:, 0]), [0, 0, 1, 1])
+
+
+def test_an_eye_inside_the_scene_is_an_error_not_a_mirrored_drawing():
+    import pytest
+
+    from irilike.illustrate.view import to_view
+    from irilike.lang.errors import IritError
+    # IRIT's perspective: eye on the z axis at distance 1 / 1.2 (row-vector form)
+    m = np.eye(4)
+    m[2, 3] = -1.2
+    pts = np.array([[0.0, 0, 0], [0, 0, 0.5], [0, 0, 1.0]])
+    with pytest.raises(IritError, match="eye is inside or in front of the scene: 1 of"):
+        to_view(m, pts)
+    assert np.all(np.isfinite(to_view(m, pts[:2])))
