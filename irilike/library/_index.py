@@ -12,6 +12,7 @@ BUILTINS = {
     'atan': ('numbers', 'numbers', 'atan'),
     'atan2': ('numbers', 'numbers', 'atan2'),
     'attrib': ('attributes', 'attributes', 'attrib'),
+    'attrprop': ('attr_propagate', 'attributes', 'attrprop'),
     'awidth': ('attributes', 'attributes', 'awidth'),
     'bbox': ('primitives', 'polygons', 'bbox'),
     'beep': ('session', 'misc', 'beep'),
