@@ -30,7 +30,7 @@ from irilike.io.itd_tokens import (
 )
 from irilike.lang import progress
 from irilike.lang.errors import IritError
-from irilike.model.geom import Curve, PolyObj, Surface, TrimSurface, Trivar
+from irilike.model.geom import Curve, Instance, PolyObj, Surface, TrimSurface, Trivar
 from irilike.model.values import PTYPES, CtlPt, IObj, IritList, Matrix, Plane, Point, Vector, ptype_dim, ptype_width
 
 
@@ -376,6 +376,10 @@ class _Parser(_PolyDecoder):
             return Plane(self.numbers(t, end, 4, "plane"))
         if kw == "MATRIX":
             return Matrix(self.numbers(t, end, 16, "matrix").reshape(4, 4))
+        if kw == "INSTANCE":
+            if t >= end or tk.kinds[t] != WORD:
+                raise self.err(t, "instance: expected the name of the object it refers to")
+            return Instance(tk.text(t), self.numbers(t + 1, end, 16, "instance").reshape(4, 4))
         if kw == "CTLPT":
             pt = self.ptype(t)
             return CtlPt(pt, self.numbers(t + 1, end, ptype_width(pt), "ctlpt"))

@@ -24,10 +24,10 @@ OPEN, CLOSE, WORD, NUM, STR = 1, 2, 3, 4, 5
 # body keywords of bulk data and of single-bracket values
 _BULK_KW = {"OBJECT", "POLYGON", "POLYLINE", "POINTLIST", "POLYSTRIP", "CURVE", "SURFACE",
             "TRIMSRF", "TRIVAR"}
-_SIMPLE_KW = {"NUMBER", "POINT", "VECTOR", "PLANE", "CTLPT", "MATRIX", "STRING"}
+_SIMPLE_KW = {"NUMBER", "POINT", "VECTOR", "PLANE", "CTLPT", "MATRIX", "STRING", "INSTANCE"}
 # objects IRIT writes that irilike does not model yet: skipped with a warning
 _UNSUPPORTED_KW = {"MODEL", "MDLTSRF", "MULTIVAR", "TRIANGSRF",
-                   "INSTANCE", "VMODEL", "TRISRF", "MULTIVARIATE", "TRIMCRV"}
+                   "VMODEL", "TRISRF", "MULTIVARIATE", "TRIMCRV"}
 _BODY_KW = _BULK_KW | _SIMPLE_KW | _UNSUPPORTED_KW
 # a POLYSTRIP record is a triangle strip: read as its triangles (_strip_triangles)
 _REC_KINDS = {"POLYGON": POLYGONS, "POLYLINE": POLYLINES, "POINTLIST": POINTS,

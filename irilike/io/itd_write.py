@@ -19,7 +19,8 @@ import numpy as np
 from irilike.geom.polyops import to_irit_orientation
 from irilike.io.itd_numbers import fixed_rows
 from irilike.lang.errors import IritError
-from irilike.model.geom import POINTS, POLYGONS, POLYLINES, Curve, PolyObj, Surface, TrimSurface, Trivar
+from irilike.model.geom import (POINTS, POLYGONS, POLYLINES, Curve, Instance, PolyObj, Surface,
+                                TrimSurface, Trivar)
 from irilike.model.recattrs import RecordAttrs
 from irilike.model.values import CtlPt, IObj, IritList, Matrix, Plane, Point, Vector
 
@@ -376,6 +377,11 @@ class _Writer:
             self.trimsrf(v, ind)
         elif isinstance(v, Trivar):
             self.trivar(v, ind)
+        elif isinstance(v, Instance):
+            # the referenced name as IRIT writes names: upper case
+            row = f"{pre}    %s %s %s %s"
+            self.put(f"{pre}[INSTANCE {_safe_name(v.ref.upper())}\n" + (row + "\n") * 3 + row
+                     + "]\n", v.m)
         else:
             tn = getattr(v, "TYPE_NAME", type(v).__name__)
             raise IritError(f"cannot write a value of type {tn} to a data file")

@@ -68,6 +68,7 @@ BUILTINS = {
     'homomat': ('simple', 'transforms', 'homomat'),
     'illustrate': ('illustrate', 'display', 'illustrate'),
     'include': ('session', 'misc', 'include'),
+    'instance': ('instances', 'transforms', 'instance'),
     'interact': ('illustrate', 'display', 'interact'),
     'iritstate': ('session', 'misc', 'iritstate'),
     'list': ('simple', 'lists', 'list'),

@@ -453,7 +453,8 @@ def _show(st, obj: Any, clear: bool, name: str = "view") -> None:
         st.display.clear()
     if obj is not None:
         # (an object held by a variable carries the variable's name: viewremove finds it)
-        st.display.append(copy_value(obj))
+        from .instances import expand_instances  # (drawn as what their names hold now)
+        st.display.append(copy_value(expand_instances(st, obj)))
 
 
 @builtin("view", P("object", ANY), P("clear", NUM, 1.0), group="display",

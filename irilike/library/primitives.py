@@ -227,7 +227,8 @@ def _bbox_points(value: Any) -> np.ndarray:
          help="bbox(obj): the bounding box of an object or a list of objects, as the list "
               "(xmin, xmax, ymin, ymax, zmin, zmax). Freeforms are bounded by their control points.")
 def _bbox(st, obj) -> IritList:
-    pts = _bbox_points(obj)
+    from .instances import expand_instances
+    pts = _bbox_points(expand_instances(st, obj))
     if len(pts) == 0:
         raise IritError(f"bbox: a {type_name(obj)} with no geometry has no bounding box", arg=0)
     lo, hi = pts.min(axis=0), pts.max(axis=0)

@@ -50,7 +50,7 @@ def irit_echo(node: ast.Node, value: Any) -> str:
     label = node.name if isinstance(node, ast.Name) else "NONE"
     kinds = {"number": "Numeric", "string": "String", "point": "Point", "vector": "Vector",
              "plane": "Plane", "ctlpt": "Control point", "matrix": "Matrix", "list": "List",
-             "poly": "Poly", "curve": "Curve", "surface": "Surface"}
+             "poly": "Poly", "curve": "Curve", "surface": "Surface", "instance": "Instance"}
     head = f"{label} - {kinds.get(type_name(value), type_name(value).capitalize())} type\n"
     try:
         from ..io import itd

@@ -11,7 +11,7 @@ from ..lang.builtins import ANY, NUM, P, builtin, type_name
 from ..lang.errors import IritError
 from ..lang.limits import check_list
 from ..model import transform as tf
-from ..model.geom import POLYGONS, Curve, PolyObj, Surface, TrimSurface, Trivar
+from ..model.geom import POLYGONS, Curve, Instance, PolyObj, Surface, TrimSurface, Trivar
 from ..model.values import CtlPt, IObj, IritList, Matrix, Plane, Point, Vector, copy_value, walk
 from .files import nonfinite_leaf
 from .setup import also_accept_points_and_vectors
@@ -307,7 +307,8 @@ def _mat_power(a: Matrix, n: float) -> Matrix:
 ops.binary("^", Matrix, float, _mat_power)
 
 
-_MOVABLE = (Point, Vector, Plane, CtlPt, Matrix, PolyObj, Curve, Surface, TrimSurface, Trivar)
+_MOVABLE = (Point, Vector, Plane, CtlPt, Matrix, PolyObj, Curve, Surface, TrimSurface, Trivar,
+            Instance)
 
 
 def _transform(a: Any, m: Matrix) -> Any:

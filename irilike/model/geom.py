@@ -31,6 +31,9 @@ Surface
 
 TrimSurface, Trivar
     A surface with trimming loops in its parameter space; a trivariate volume.
+
+Instance
+    A reference by name to another variable's object, with a matrix.
 """
 from __future__ import annotations
 
@@ -291,5 +294,28 @@ class Trivar(IObj):
         return (type(other) is Trivar and other.orders == self.orders and other.ptype == self.ptype
                 and same(other.ctlpts, self.ctlpts) and other.periodic == self.periodic
                 and all(same(a, b) for a, b in zip(other.knots, self.knots)))
+
+    __hash__ = None  # type: ignore[assignment]
+
+
+class Instance(IObj):
+    """IRIT's instance: the object a variable holds, named by ``ref``, placed by the
+    row-vector matrix ``m`` (4, 4).  The reference is by name, looked up when the
+    instance is used (drawn, measured), so a changed original changes every instance."""
+
+    TYPE_NAME = "instance"
+    __slots__ = ("ref", "m")
+
+    def __init__(self, ref: str, m: Any) -> None:
+        super().__init__()
+        self.ref = ref
+        self.m = np.asarray(m, dtype=np.float64).reshape(4, 4)
+
+    def summary(self) -> str:
+        return f"instance of '{self.ref}'"
+
+    def __eq__(self, other: object) -> bool:
+        return (type(other) is Instance and other.ref.lower() == self.ref.lower()
+                and bool(np.allclose(self.m, other.m, atol=1e-10, rtol=0)))
 
     __hash__ = None  # type: ignore[assignment]

@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from .geom import Curve, PolyObj, Surface, TrimSurface, Trivar
+from .geom import Curve, Instance, PolyObj, Surface, TrimSurface, Trivar
 from .values import CtlPt, IritList, Matrix, Plane, Point, Vector, make_ptype, ptype_dim, ptype_rational
 
 
@@ -165,6 +165,8 @@ def transform(obj: Any, mat: Matrix | np.ndarray) -> Any:
         tv.ptype, flat = apply_ctlpts(m, obj.ptype, obj.ctlpts.reshape(nw * nv * nu, -1))
         tv.ctlpts = flat.reshape(nw, nv, nu, -1)
         return tv
+    if isinstance(obj, Instance):  # IRIT keeps an instance's matrix as it is (checked)
+        return obj.copy()
     if isinstance(obj, IritList):
         lst = IritList(transform(v, m) for v in obj.items)
         lst.attrs = dict(obj.attrs)
