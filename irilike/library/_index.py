@@ -62,6 +62,7 @@ BUILTINS = {
     'fmod': ('numbers', 'numbers', 'fmod'),
     'gbox': ('primitives', 'primitives', 'gbox'),
     'getattr': ('attributes', 'attributes', 'getattr'),
+    'getline': ('console_input', 'misc', 'getline'),
     'gpolygon': ('freeform', 'freeform', 'gpolygon'),
     'gpolyline': ('freeform', 'freeform', 'gpolyline'),
     'help': ('session', 'misc', 'help'),
