@@ -8,7 +8,7 @@ from ..lang.builtins import STR, P, builtin
 from ..lang.errors import IritError
 from ..model import transform as tf
 from ..model.geom import Instance
-from ..model.values import IritList, Matrix, copy_value
+from ..model.values import IritList, Matrix
 
 #: instances of instances followed at most this deep (a cycle is an error, not a hang)
 _MAX_DEPTH = 64
