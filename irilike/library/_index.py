@@ -82,6 +82,7 @@ BUILTINS = {
     'log': ('numbers', 'numbers', 'log'),
     'logfile': ('session', 'misc', 'logfile'),
     'matposdir': ('simple', 'transforms', 'matposdir'),
+    'maxedgelen': ('edge_length', 'polygons', 'maxedgelen'),
     'mergepoly': ('primitives', 'polygons', 'mergepoly'),
     'milisleep': ('session', 'misc', 'milisleep'),
     'msleep': ('session', 'misc', 'msleep'),
