@@ -19,8 +19,7 @@ import numpy as np
 from irilike.geom.polyops import to_irit_orientation
 from irilike.io.itd_numbers import fixed_rows
 from irilike.lang.errors import IritError
-from irilike.model.geom import (POINTS, POLYGONS, POLYLINES, Curve, Instance, PolyObj, Surface,
-                                TrimSurface, Trivar)
+from irilike.model.geom import POINTS, POLYGONS, POLYLINES, Curve, Instance, PolyObj, Surface, TrimSurface, Trivar
 from irilike.model.recattrs import RecordAttrs
 from irilike.model.values import CtlPt, IObj, IritList, Matrix, Plane, Point, Vector
 
