@@ -146,6 +146,7 @@ BUILTINS = {
     'strimsrf': ('trimmed', 'freeform', 'strimsrf'),
     'surfprev': ('freeform', 'freeform', 'surfprev'),
     'surfrev': ('freeform', 'freeform', 'surfrev'),
+    'surfrevaxs': ('revolution', 'freeform', 'surfrevaxs'),
     'sweepsrf': ('freeform', 'freeform', 'sweepsrf'),
     'swpsclsrf': ('irit_compat', 'freeform', 'swpsclsrf'),
     'tan': ('numbers', 'numbers', 'tan'),
