@@ -143,6 +143,7 @@ BUILTINS = {
     'srefine': ('freeform', 'freeform', 'srefine'),
     'sregion': ('freeform', 'freeform', 'sregion'),
     'sreparam': ('freeform', 'freeform', 'sreparam'),
+    'sreverse': ('surface_reverse', 'freeform', 'sreverse'),
     'stangent': ('freeform', 'freeform', 'stangent'),
     'strimsrf': ('trimmed', 'freeform', 'strimsrf'),
     'surfprev': ('freeform', 'freeform', 'surfprev'),
