@@ -32,6 +32,7 @@ BUILTINS = {
     'cnormal': ('freeform', 'freeform', 'cnormal'),
     'coerce': ('freeform', 'freeform', 'coerce'),
     'color': ('attributes', 'attributes', 'color'),
+    'compose': ('composition', 'freeform', 'compose'),
     'con2': ('primitives', 'primitives', 'con2'),
     'cone': ('primitives', 'primitives', 'cone'),
     'convex': ('primitives', 'polygons', 'convex'),
