@@ -70,6 +70,7 @@ BUILTINS = {
     'gpolygon': ('freeform', 'freeform', 'gpolygon'),
     'gpolyline': ('freeform', 'freeform', 'gpolyline'),
     'help': ('session', 'misc', 'help'),
+    'hermite': ('hermite', 'freeform', 'hermite'),
     'homomat': ('simple', 'transforms', 'homomat'),
     'illustrate': ('illustrate', 'display', 'illustrate'),
     'include': ('session', 'misc', 'include'),
