@@ -30,6 +30,7 @@ BUILTINS = {
     'cmesh': ('freeform', 'freeform', 'cmesh'),
     'cmorph': ('freeform', 'freeform', 'cmorph'),
     'cnormal': ('freeform', 'freeform', 'cnormal'),
+    'cnrmlcrv': ('curve_normals', 'freeform', 'cnrmlcrv'),
     'coerce': ('freeform', 'freeform', 'coerce'),
     'color': ('attributes', 'attributes', 'color'),
     'compose': ('composition', 'freeform', 'compose'),
