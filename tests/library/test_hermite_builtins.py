@@ -21,7 +21,9 @@ def test_hermite_curve_ends_and_derivatives(run):
 
 
 def test_hermite_surface_between_curves(run):
-    st = run(CRVS + "s = hermite(c1, c3, d1, d2); e = cbezier(list(ctlpt(e3, 0, 0, 0), ctlpt(e3, 0, 1, 0))); b = hermite(e, e * trans(vector(1, 0, 0)), e, e);")
+    st = run(CRVS + """s = hermite(c1, c3, d1, d2);
+e = cbezier(list(ctlpt(e3, 0, 0, 0), ctlpt(e3, 0, 1, 0)));
+b = hermite(e, e * trans(vector(1, 0, 0)), e, e);""")
     s = st.get("s")
     assert s.orders == (4, 3) and s.ctlpts.shape == (3, 4, 3)
     assert np.allclose(s.ctlpts[1], [[0, 0.5, 0], [1 / 3, 0.5, 0.55 / 3], [2 / 3, 0.5, 0.3 + 0.55 / 3],
