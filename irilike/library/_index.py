@@ -31,6 +31,7 @@ BUILTINS = {
     'cmorph': ('freeform', 'freeform', 'cmorph'),
     'cnormal': ('freeform', 'freeform', 'cnormal'),
     'cnrmlcrv': ('curve_normals', 'freeform', 'cnrmlcrv'),
+    'cnvxhull': ('convex_hull', 'polygons', 'cnvxhull'),
     'coerce': ('freeform', 'freeform', 'coerce'),
     'color': ('attributes', 'attributes', 'color'),
     'compose': ('composition', 'freeform', 'compose'),

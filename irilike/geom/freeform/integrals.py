@@ -41,7 +41,8 @@ def _grid(srf: Surface, degree: int) -> tuple[np.ndarray, np.ndarray, np.ndarray
     uu, vv = np.meshgrid(us, vs)
     s, su, sv = nb.surface_partials(srf, uu.ravel(), vv.ravel())
     w = np.outer(wv, wu).ravel()
-    return tuple(np.pad(a[:, :3], ((0, 0), (0, max(0, 3 - a.shape[1])))) for a in (s, su, sv)) + (w,)
+    s3, su3, sv3 = (nb.pad3(np.asarray(a)) for a in (s, su, sv))
+    return s3, su3, sv3, w
 
 
 def volume(srf: Surface, method: int) -> float:
