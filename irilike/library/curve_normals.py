@@ -13,8 +13,8 @@ from ..model.geom import Curve
 @builtin("cnrmlcrv", P("curve", Curve), group="freeform",
          help="cnrmlcrv(crv): the curve k N of curvature times unit normal of crv, exactly, as "
               "the rational curve ((C' x C'') x C') / |C'|^4 (P3, one Bezier piece per span "
-              "of crv). A straight line gives a zero scalar curve; rational curves are not "
-              "supported yet.")
+              "of crv; for a rational crv of degree p the pieces have degree 8p - 8, lower "
+              "than IRIT's, the same curve). A straight line gives a zero scalar curve.")
 def _cnrmlcrv(st: Any, c: Curve) -> Curve:
     try:
         out = curvature_normal(c)

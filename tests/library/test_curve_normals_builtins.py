@@ -1,13 +1,11 @@
 """cnrmlcrv: k N of a curve, exactly (IRIT 11's control points for the parabola below:
 weights 1 1 7/3 5 25, x 0 -1 -2 -3 -4, y 2)."""
 import numpy as np
-import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as hs
 
 from irilike.geom import nurbs as nb
 from irilike.geom.freeform.curvature_normal import curvature_normal
-from irilike.lang.errors import IritError
 from irilike.model.geom import Curve
 
 
@@ -41,6 +39,11 @@ def test_cnrmlcrv_is_curvature_times_normal(coords):
     assert np.allclose(got[ok], want[ok], rtol=1e-6, atol=1e-6)
 
 
-def test_cnrmlcrv_rational_not_supported(run):
-    with pytest.raises(IritError, match="rational curves are not supported yet"):
-        run("n = cnrmlcrv(circle(vector(0, 0, 0), 1));")
+def test_cnrmlcrv_of_a_circle_points_to_its_centre(run):
+    st = run("c = circle(vector(1, 2, 0), 2); n = cnrmlcrv(c);")
+    c, n = st.get("c"), st.get("n")
+    assert n.order == 9 and n.ptype == "P3"        # degree 8p - 8 for the rational quadratic
+    t = np.linspace(0, 4, 23)
+    p = nb.curve_eval(c, t)
+    kn = nb.curve_eval(n, t)
+    assert np.allclose(kn, (np.array([1, 2, 0]) - p) / 4, atol=1e-9)   # 1/r toward the centre
