@@ -4,11 +4,11 @@ from __future__ import annotations
 
 from typing import Any
 
-from ..lang.builtins import STR, P, builtin
+from ..lang.builtins import STR, P, builtin, type_name
 from ..lang.errors import IritError
 from ..model import transform as tf
 from ..model.geom import Instance
-from ..model.values import IritList, Matrix
+from ..model.values import IObj, IritList, Matrix
 
 #: instances of instances followed at most this deep (a cycle is an error, not a hang)
 _MAX_DEPTH = 64
@@ -41,7 +41,11 @@ def expand_instances(st: Any, value: Any, depth: int = 0) -> Any:
     if target is None:
         raise IritError(f"instance '{value.name or ''}': no object named '{value.ref}' to "
                         "instantiate (it was freed or renamed)")
-    placed = tf.transform(expand_instances(st, target, depth + 1), value.m)
+    try:
+        placed = tf.transform(expand_instances(st, target, depth + 1), value.m)
+    except TypeError:
+        raise IritError(f"instance '{value.name or ''}': '{value.ref}' holds a "
+                        f"{type_name(target)}, which cannot be placed by a matrix") from None
     placed.name = value.name
     placed.attrs = {**placed.attrs, **value.attrs}
     return placed
@@ -56,6 +60,10 @@ def expand_instances(st: Any, value: Any, depth: int = 0) -> Any:
               "Booleans and other geometry do not take instances.")
 def _instance(st: Any, name: str, mat: Matrix) -> Instance:
     ref = name.strip()
-    if not ref or st.get(ref) is None:
+    target = st.get(ref)
+    if not ref or target is None:
         raise IritError(f"instance: no object named '{name}' to instantiate", arg=0)
+    if not isinstance(target, IObj) or isinstance(target, Matrix):
+        raise IritError(f"instance: '{name}' holds a {type_name(target)}; an instance places "
+                        "geometry", arg=0)
     return Instance(ref, mat.m)

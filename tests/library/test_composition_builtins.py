@@ -69,3 +69,6 @@ def test_compose_mistakes(run):
         run(C1 + "x = compose(c1, cbezier(list(ctlpt(E1, 0), ctlpt(E1, 2))));")
     with pytest.raises(IritError, match="needs 2 coordinates"):
         run(SRF + "x = compose(srf, cbezier(list(ctlpt(E1, 0), ctlpt(E1, 1))));")
+    with pytest.raises(IritError, match="above the 40 supported"):
+        run("c = cbezier(list(ctlpt(E1, 0), ctlpt(E1, 1))); c = craise(c, 12);"
+            "b = cbezier(list(ctlpt(E2, 0, 0), ctlpt(E2, 1, 1))); b = craise(b, 6); x = compose(b, c);")

@@ -61,3 +61,8 @@ def test_instance_mistakes(run):
     with pytest.raises(IritError, match="cycle"):
         run('b = box(vector(0, 0, 0), 1, 1, 1); a = instance("b", trans(vector(1, 0, 0))); '
             'b = instance("a", trans(vector(1, 0, 0))); x = bbox(a);')
+    with pytest.raises(IritError, match="holds a number"):
+        run('b = 3; f = instance("b", trans(vector(1, 0, 0)));')
+    with pytest.raises(IritError, match="cannot be placed by a matrix"):
+        run('b = box(vector(0, 0, 0), 1, 1, 1); f = instance("b", trans(vector(1, 0, 0))); '
+            'b = list(1, 2); x = bbox(f);')

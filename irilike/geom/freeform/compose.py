@@ -87,8 +87,15 @@ def _bernstein(deg: int, x: np.ndarray) -> np.ndarray:
     return c * x[:, None] ** i * (1.0 - x[:, None]) ** (deg - i)
 
 
+#: the highest degree of a piece fitted (beyond it the interpolation loses digits)
+MAX_DEGREE = 40
+
+
 def _fit_pieces(breaks: np.ndarray, deg: int, values_at) -> np.ndarray:
     """Bezier control points of each piece (deg + 1 interpolated samples), joined."""
+    if deg > MAX_DEGREE:
+        raise FreeformError(f"the composition would be of degree {deg}, above the {MAX_DEGREE} "
+                            "supported (lower the orders)")
     n = deg + 1
     # Chebyshev nodes (well conditioned for a high degree), strictly inside the piece
     x = 0.5 - 0.5 * np.cos((2 * np.arange(n) + 1) * np.pi / (2 * n))
