@@ -51,7 +51,10 @@ def _read_line(st: Any) -> str:
                 return input()
             except EOFError:
                 return ""
-    line = sys.stdin.readline()
+    try:
+        line = sys.stdin.readline()
+    except (OSError, ValueError, AttributeError):   # no readable input (closed, captured)
+        return ""
     return line[:-1] if line.endswith("\n") else line
 
 
@@ -60,8 +63,8 @@ def _read_line(st: Any) -> str:
               "POINT_TYPE, VECTOR_TYPE or PLANE_TYPE a line holding 1, 3 or 4 numbers "
               "(separated by commas or by blanks; text after them is ignored) gives a "
               "number, point, vector or plane; any other line, and any other type such as "
-              "STRING_TYPE, gives the line as a string. At the end of the input the line is "
-              "empty (\"\").")
+              "STRING_TYPE, gives the line as a string. At the end of the input (or with no "
+              "input to read) the line is empty (\"\").")
 def _getline(st: Any, requested: float) -> Any:
     line = _read_line(st)
     return parse_line(line.rstrip("\r"), requested)
