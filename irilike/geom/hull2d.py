@@ -26,26 +26,22 @@ def convex_hull_2d(pts: np.ndarray) -> np.ndarray:
     idx = np.arange(len(p))
 
     def chain(a: int, b: int, cand: np.ndarray) -> list[int]:
-        """Hull vertices strictly right of a -> b ... going from a to b (exclusive)."""
+        """The hull's vertices strictly right of a -> b, in order from a to b."""
         out: list[int] = []
-        stack = [(a, b, cand)]
-        # depth-first, right part last pushed first popped: emits vertices in order
+        # depth first: (a, b, candidates) splits at the farthest point f into (a, f),
+        # then f itself (an entry without candidates), then (f, b)
+        stack: list[tuple[int, int, np.ndarray | None]] = [(a, b, cand)]
         while stack:
-            a, b, cand = stack.pop()
-            if isinstance(a, str):   # a marker: emit the vertex b
-                out.append(int(b))
+            i, j, c = stack.pop()
+            if c is None:
+                out.append(j)
                 continue
-            if len(cand) == 0:
+            d = -_cross(p[i], p[j], p[c])
+            c = c[d > eps]
+            if len(c) == 0:
                 continue
-            d = -_cross(p[a], p[b], p[cand])
-            keep = d > eps
-            cand, d = cand[keep], d[keep]
-            if len(cand) == 0:
-                continue
-            f = int(cand[np.argmax(d)])
-            stack.append((f, b, cand))
-            stack.append(("emit", f, cand[:0]))  # type: ignore[arg-type]
-            stack.append((a, f, cand))
+            f = int(c[np.argmax(d[d > eps])])
+            stack.extend([(f, j, c), (i, f, None), (i, f, c)])
         return out
 
     # lower chain (right of lo -> hi going left to right is below), upper chain back
