@@ -4,7 +4,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as hs
 
 from irilike.geom import nurbs as nb
-from irilike.geom.freeform import cbspline, compose, ffmatch
+from irilike.geom.freeform import cbspline, ffmatch
+from irilike.geom.freeform import compose_by as compose
 from irilike.model.values import CtlPt
 
 

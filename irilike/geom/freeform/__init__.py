@@ -48,7 +48,8 @@ from .construct import (  # noqa: F401
     surfprev,
     surfrev,
 )
-from .matching import compose, ffmatch  # noqa: F401
+from .matching import compose as compose_by  # noqa: F401  (crv(r(t)) for knots and values of r)
+from .matching import ffmatch  # noqa: F401
 from .morph import (  # noqa: F401
     cmorph,
     cmorph_corner_cut,

@@ -15,7 +15,8 @@ import numpy as np
 
 from ...model.geom import Curve
 from .. import nurbs as nb
-from .base import FreeformError, to_bspline_any
+from .base import FreeformError
+from .compose import compose_curves
 
 # The norms (IRIT's numbering): 1 short rulings (ruled surfaces), 2 agreeing tangents
 # (morphing), 3 the largest distance (walking the dog), 4 bisector feet.
@@ -111,64 +112,10 @@ def _fit_reparam(t: np.ndarray, s: np.ndarray, n_ctl: int, order: int) -> tuple[
 
 
 def compose(crv: Curve, kr: np.ndarray, order_r: int, r: np.ndarray) -> Curve:
-    """crv(r(t)) for a scalar B-spline r (values inside crv's domain), exactly.
-
-    The result is piecewise polynomial (in homogeneous coordinates for rational
-    curves) of degree (k - 1)(order_r - 1) between the breaks of r and the
-    preimages of crv's knots; it is built with full-multiplicity knots there and
-    each span found by interpolation, which is exact for polynomials."""
-    b = to_bspline_any(crv)
-    assert b.knots is not None
-    k = b.order
-    deg = (k - 1) * (order_r - 1)
-    ko = deg + 1
-    n_r = len(r)
-    t0, t1 = nb.domain(kr, order_r, n_r)
-    brk = np.unique(kr[(kr >= t0) & (kr <= t1)])
-    inner = np.unique(b.knots[k:-k]) if len(b.knots) > 2 * k else np.zeros(0)
-    # preimages of crv's interior knots under the monotone r, by bisection on each span
-    pre = []
-    if len(inner):
-        lo = np.full(len(inner), t0)
-        hi = np.full(len(inner), t1)
-        for _ in range(60):
-            mid = 0.5 * (lo + hi)
-            val = nb.eval_raw(kr, order_r, r[:, None], mid)[:, 0]
-            below = val < inner
-            lo = np.where(below, mid, lo)
-            hi = np.where(below, hi, mid)
-        pre = list(0.5 * (lo + hi))
-    allb = np.unique(np.concatenate([brk, pre]))
-    allb = allb[np.append(True, np.diff(allb) > 1e-12 * max(1.0, t1 - t0))]
-    allb[0], allb[-1] = t0, t1
-    spans = len(allb) - 1
-    knots = np.concatenate([np.repeat(allb[:1], ko), np.repeat(allb[1:-1], deg),
-                            np.repeat(allb[-1:], ko)])
-    n = len(knots) - ko
-    # interpolate on each span at deg + 1 points (the span's own polynomial)
-    f = np.linspace(0.0, 1.0, ko)
-    sites = (allb[:-1, None] + np.diff(allb)[:, None] * f[None, :])
-    # a site at a span end is evaluated from inside that span
-    eps = 1e-13 * max(1.0, t1 - t0)
-    sites[:, 0] += eps
-    sites[:, -1] -= eps
-    sites = sites.reshape(-1)
-    s = nb.eval_raw(kr, order_r, r[:, None], sites)[:, 0]
-    d0, d1 = nb.domain(b.knots, k, b.ctlpts.shape[0])
-    s = np.clip(s, d0, d1)
-    vals = nb.eval_raw(b.knots, k, b.ctlpts, s)           # homogeneous for rational curves
-    pts = np.zeros((n, b.ctlpts.shape[1]))
-    local = nb.bezier_knots(ko)
-    Bz_inv = np.linalg.inv(nb.basis_matrix(local, ko, ko, f))
-    vals = vals.reshape(spans, ko, -1)
-    ctl = np.einsum("ab,sbw->saw", Bz_inv, vals)          # (spans, ko, w)
-    pts[0] = ctl[0, 0]
-    for si in range(spans):   # one vector assignment per span
-        pts[si * deg: si * deg + ko] = ctl[si]
-    out = b.copy()
-    out.attrs = {}
-    out.order, out.knots, out.ctlpts, out.periodic = ko, knots, pts, False
-    return out
+    """crv(r(t)) for a scalar B-spline r (knots kr, order order_r, values r inside crv's
+    domain), exactly: ``compose_curves`` of crv and r."""
+    inner = Curve(order_r, "E1", np.asarray(r, dtype=np.float64).reshape(-1, 1), kr)
+    return compose_curves(crv, inner)
 
 
 def ffmatch(c1: Curve, c2: Curve, reduce: int, samples: int, order: int, norm: int) -> Curve:
