@@ -298,24 +298,34 @@ class _IsocurveCache:
 
     A display device draws the same surfaces again at every new view; their isocurves
     do not depend on the view, and the arrays of a model value are never changed in
-    place, so the same arrays (kept alive by the key's references) give the same curves.
-    Bounded by points held; shared by threads (a lock)."""
+    place, so the same arrays give the same curves.  Bounded by points held; shared by
+    threads (a lock).
+
+    An entry holds its surface's arrays weakly and goes when they do: a surface no value
+    refers to any more is never drawn again.  (Entries that held the arrays kept every
+    surface drawn, and its curves, until 500 000 points had passed after it: in a long
+    session that replaces its surfaces, some 40 000 statements of the live view's soak,
+    whose resident size rose by about 0.5 MB a minute all that time.)  The weak
+    references' callbacks run in whatever thread frees an array, at any moment, even
+    inside this lock: they only note the key, and the next ``get`` drops the entry."""
 
     MAX_POINTS = 500_000
 
     def __init__(self) -> None:
         import threading
-        from collections import OrderedDict
+        from collections import OrderedDict, deque
         self._items: OrderedDict[tuple, tuple[tuple, np.ndarray, np.ndarray]] = OrderedDict()
         self._points = 0
         self._lock = threading.Lock()
+        self._dead: deque[tuple] = deque()   # keys whose arrays were freed (appending takes no lock)
 
     def get(self, srf: Surface, nu: int, nv: int, ns: int) -> tuple[np.ndarray, np.ndarray]:
         arrays = (srf.ctlpts, srf.knots_u, srf.knots_v)
         key = (tuple(id(a) for a in arrays), srf.orders, srf.ptype, srf.periodic_u, srf.periodic_v, nu, nv, ns)
         with self._lock:
+            self._drop_dead()
             hit = self._items.get(key)
-            if hit is not None and all(a is b for a, b in zip(hit[0], arrays)):
+            if hit is not None and all(_alive_as(r, a) for r, a in zip(hit[0], arrays)):
                 self._items.move_to_end(key)
                 return hit[1], hit[2]
         pts, off = _tess().surface_isocurves(srf, nu, nv, ns)
@@ -324,16 +334,43 @@ class _IsocurveCache:
         pts.flags.writeable = False   # shared by every drawing that gets it
         off.flags.writeable = False
         if len(pts) <= self.MAX_POINTS // 4:
+            import weakref
+            dead = self._dead
+
+            def gone(_ref: Any, key: tuple = key) -> None:
+                dead.append(key)
+            refs = tuple(None if a is None else weakref.ref(a, gone) for a in arrays)
             with self._lock:
                 old = self._items.pop(key, None)
                 if old is not None:
                     self._points -= len(old[1])
-                self._items[key] = (arrays, pts, off)
+                self._items[key] = (refs, pts, off)
                 self._points += len(pts)
                 while self._points > self.MAX_POINTS:
-                    _k, (_a, p, _o) = self._items.popitem(last=False)
+                    _k, (_r, p, _o) = self._items.popitem(last=False)
                     self._points -= len(p)
         return pts, off
+
+    def _drop_dead(self) -> None:
+        """Drop the entries whose arrays were freed (under the lock).  A key noted dead may
+        have been filled again since by new arrays at the same addresses: that entry stays."""
+        while self._dead:
+            key = self._dead.popleft()
+            hit = self._items.get(key)
+            if hit is not None and any(r is not None and r() is None for r in hit[0]):
+                del self._items[key]
+                self._points -= len(hit[1])
+
+    def held(self) -> tuple[int, int]:
+        """Entries and points held now (after dropping those of freed surfaces)."""
+        with self._lock:
+            self._drop_dead()
+            return len(self._items), self._points
+
+
+def _alive_as(ref: Any, a: Any) -> bool:
+    """Whether a weak reference of an entry (None for an absent array) is to ``a``."""
+    return a is None if ref is None else ref() is a
 
 
 _ISOCURVES = _IsocurveCache()

@@ -43,3 +43,22 @@ def test_isocurves_are_kept_for_the_same_arrays_and_only_for_them():
     assert p3 is not p1 and np.allclose(p3, p1 * 2)
     p4, _ = scene._isocurves(a, 5, 4, 8)                   # other counts: drawn anew
     assert len(p4) != len(p1)
+
+
+def test_isocurves_of_surfaces_no_value_holds_are_dropped():
+    # a long session replaces its surfaces: the cache must not keep the old ones' curves (nor
+    # the surfaces' arrays) until its bound in points is reached (the live view's soak crept so)
+    from irilike.model.geom import Surface
+    cache = scene._IsocurveCache()
+    ctl = np.array([[[x, y, (x - 1) * (y - 1) * 0.3] for x in range(3)] for y in range(3)], dtype=float)
+    kept = Surface((3, 3), "E3", ctl)
+    p_kept, _ = cache.get(kept, 4, 4, 8)
+    for k in range(50):
+        s = Surface((3, 3), "E3", ctl + k)
+        cache.get(s.copy(), 4, 4, 8)          # (a copy shares the arrays: they go with s)
+        del s
+    assert cache.held() == (1, len(p_kept))
+    assert cache.get(kept, 4, 4, 8)[0] is p_kept
+    # a key noted dead whose entry is alive (new arrays at the old addresses) stays
+    cache._dead.extend(cache._items.keys())
+    assert cache.held() == (1, len(p_kept))
