@@ -37,6 +37,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--every", type=float, default=300.0, help="seconds between reports")
     ap.add_argument("--reopen", type=float, default=120.0, help="seconds between closing and reopening a page")
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--no-drag", action="store_true", help="the second page watches too (no dragging)")
+    ap.add_argument("--no-view", action="store_true",
+                    help="no server and no pages: the same statements and display calls (the preview file only)")
+    ap.add_argument("--probe", action="store_true",
+                    help="at each report, where the memory is: mappings, the C heap, Python's objects")
     ap.add_argument("--trace", action="store_true",
                     help="at the end, print where Python's memory grew after the first interval (tracemalloc)")
     args = ap.parse_args(argv)
@@ -64,7 +69,8 @@ def main(argv: list[str] | None = None) -> int:
     st.set("soak_done", 0.0)
     session = Session(interp=interp)
     live = LiveView(session, err=io.StringIO())
-    live.attach()
+    if not args.no_view:
+        live.attach()
     # the objects the display calls show exist from the start (a statement may fail later)
     session.run("b = box(point(0, 0, 0), 1, 1, 1); s = sphere(point(2, 0, 0), 0.5); c = b; u = b; d = b; "
                 "t = b; i = s; crv = cbezier(list(ctlpt(E3, 0, 0, 0), ctlpt(E3, 1, 1, 0), ctlpt(E3, 2, 0, 1)));"
@@ -75,6 +81,13 @@ def main(argv: list[str] | None = None) -> int:
     deadline = time.monotonic() + args.minutes * 60
     counts = {"sent": 0}
     status: list[int] = []
+
+    def probe() -> None:
+        import memprobe
+        print(memprobe.line(), flush=True)
+
+    if args.no_view:
+        return _without_view(args, session, st, rnd, deadline, errors, probe)
 
     with create_pipe_input() as inp, sync_playwright() as p:
         def feed() -> None:
@@ -103,7 +116,8 @@ def main(argv: list[str] | None = None) -> int:
         dragger.wait_for_function("() => window.irilikeView && window.irilikeView.wires > 0", timeout=120_000)
         # the dragging page drags by itself, pointer events at every animation frame, a
         # gesture of 2 s then a pause of 0.2 s for the server's drawing of the new view
-        dragger.evaluate("""() => {
+        if not args.no_drag:
+            dragger.evaluate("""() => {
           const st = document.getElementById('stage'), r = st.getBoundingClientRect();
           const cx = r.left + r.width / 2, cy = r.top + r.height / 2;
           const ev = (type, x, y) => st.dispatchEvent(new PointerEvent(type, {clientX: x, clientY: y,
@@ -121,7 +135,7 @@ def main(argv: list[str] | None = None) -> int:
             requestAnimationFrame(step);
           };
           gesture();
-        }""")
+            }""")
         th = threading.Thread(target=repl, daemon=True)
         th.start()
         threading.Thread(target=feed, daemon=True).start()
@@ -143,6 +157,11 @@ def main(argv: list[str] | None = None) -> int:
                   f"{srv.get('pictures', 0):8d} {srv.get('pages', 0):5d} {open_now:4d} {d['frames']:11d} "
                   f"{d['lost'] + w['lost'] + closed['lost']:4d} "
                   f"{d['reordered'] + w['reordered'] + closed['reordered']:5d} {reopened:8d}", flush=True)
+            if args.probe:
+                probe()
+                if live.server is not None:
+                    pics = list(live.server._pictures.values())
+                    print(f"  pictures kept: {len(pics)}, {sum(len(v[0]) for v in pics) / 2 ** 20:.1f} MB", flush=True)
 
         next_report = t_start + args.every
         report()
@@ -150,7 +169,7 @@ def main(argv: list[str] | None = None) -> int:
             # (playwright's calls run on this thread: it waits in small steps)
             dragger.wait_for_timeout(1000)
             now = time.monotonic()
-            if now >= next_reopen and now < deadline:
+            if args.reopen > 0 and now >= next_reopen and now < deadline:
                 w = watcher.evaluate(PAGE_STATE)
                 for key in closed:
                     closed[key] += w[key]
@@ -180,6 +199,53 @@ def main(argv: list[str] | None = None) -> int:
                 print("     ", line)
     print(f"REPL exit status {status[0] if status else '?'}; {counts['sent']} statements; "
           f"{reopened} pages reopened")
+    return 0
+
+
+def _without_view(args: argparse.Namespace, session, st, rnd, deadline, errors, probe) -> int:
+    """The same statements and display calls with no server and no page: what the shell's
+    own drawing of the preview file costs."""
+    from prompt_toolkit.input import create_pipe_input
+    from prompt_toolkit.output import DummyOutput
+
+    from irilike.repl.shell import run_repl
+    counts = {"sent": 0}
+    status: list[int] = []
+    with create_pipe_input() as inp:
+        def feed() -> None:
+            while time.monotonic() < deadline:
+                want = counts["sent"] + 1
+                text = statement(rnd) + "\r\r"
+                if rnd.random() < 1 / 3:
+                    text += rnd.choice(SHOW) + "\r"
+                inp.send_text(text)
+                inp.send_text(f"soak_done = {want};\r")
+                counts["sent"] = want
+                while st.get("soak_done", 0.0) < want:
+                    time.sleep(0.0005)
+            inp.send_text("exit();\r")
+
+        def repl() -> None:
+            st.interactive = True
+            status.append(run_repl(session, input=inp, output=DummyOutput(), history=False))
+
+        th = threading.Thread(target=repl, daemon=True)
+        th.start()
+        threading.Thread(target=feed, daemon=True).start()
+        t0 = last_t = time.monotonic()
+        last_n = 0
+        print(f"{'minutes':>7} {'statements':>10} {'per s':>6} {'RSS MB':>7} {'errors':>6}", flush=True)
+        while True:
+            now = time.monotonic()
+            rate = (counts["sent"] - last_n) / (now - last_t) if now - last_t > 1 else 0.0
+            last_t, last_n = now, counts["sent"]
+            print(f"{(now - t0) / 60:7.1f} {counts['sent']:10d} {rate:6.1f} {rss_mb():7.1f} {errors.n:6d}", flush=True)
+            if args.probe:
+                probe()
+            if not th.is_alive():
+                break
+            th.join(args.every)
+    print(f"REPL exit status {status[0] if status else '?'}; {counts['sent']} statements")
     return 0
 
 
