@@ -92,20 +92,33 @@ def pymalloc() -> dict[str, float]:
 
 
 def objects() -> collections.Counter:
-    """Live objects the collector knows, by type name.  Only with every other thread quiet:
-    gc.get_objects() hands out tuples another thread is still building, and that thread's
-    next _PyTuple_Resize then fails ("bad argument to internal function": it broke a soak's
-    REPL this way)."""
-    return collections.Counter(type(o).__name__ for o in gc.get_objects())
+    """Live objects the collector knows, by type name.  gc.get_objects() hands out tuples
+    another thread is still building, and that thread's next _PyTuple_Resize fails if the
+    list still holds them ("bad argument to internal function": it broke a soak's REPL so);
+    a long switch interval keeps the other threads waiting until the list is gone."""
+    old = sys.getswitchinterval()
+    sys.setswitchinterval(100.0)
+    try:
+        objs = gc.get_objects()
+        counts = collections.Counter(type(o).__name__ for o in objs)
+        del objs
+    finally:
+        sys.setswitchinterval(old)
+    return counts
 
 
 def caches() -> dict[str, float]:
-    """The bounded caches' fill: the isocurves' points (scene._ISOCURVES) and entries."""
+    """The bounded caches' fill: the isocurves' points and entries (scene._ISOCURVES), and
+    prompt_toolkit's text widths (emptied past repl.shell.WIDTH_CACHE_MAX entries)."""
+    got: dict[str, float] = {}
     scene = sys.modules.get("irilike.illustrate.scene")
     iso = getattr(scene, "_ISOCURVES", None)
-    if iso is None:
-        return {}
-    return {"iso_points": iso._points, "iso_entries": len(iso._items)}
+    if iso is not None:
+        got.update(iso_points=iso._points, iso_entries=len(iso._items))
+    widths = getattr(sys.modules.get("prompt_toolkit.utils"), "_CHAR_SIZES_CACHE", None)
+    if widths is not None:
+        got["widths"] = len(widths)
+    return got
 
 
 def line() -> str:

@@ -7,6 +7,10 @@ server together), the server's counts (pictures drawn, pages opened in all and c
 now), and what the pages saw: messages lost or out of order (their numbering).  Not run in CI:
 
     python benchmarks/view_soak.py --minutes 30 --every 300 --reopen 120
+
+To find what holds memory: --probe (at each report, memprobe.py's resident size by kind
+of mapping, glibc's heap, Python's allocator and the caches' fill), --objects (object
+types grown), and --no-drag, --reopen 0, --no-view to leave activities out.
 """
 from __future__ import annotations
 
@@ -35,13 +39,16 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--minutes", type=float, default=30.0)
     ap.add_argument("--every", type=float, default=300.0, help="seconds between reports")
-    ap.add_argument("--reopen", type=float, default=120.0, help="seconds between closing and reopening a page")
+    ap.add_argument("--reopen", type=float, default=120.0,
+                    help="seconds between closing and reopening a page (0: not)")
     ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--no-drag", action="store_true", help="the second page watches too (no dragging)")
+    ap.add_argument("--no-drag", action="store_true", help="the first page does not drag (both pages only watch)")
     ap.add_argument("--no-view", action="store_true",
                     help="no server and no pages: the same statements and display calls (the preview file only)")
     ap.add_argument("--probe", action="store_true",
-                    help="at each report, where the memory is: mappings, the C heap, Python's objects")
+                    help="at each report, where the memory is: mappings, the C heap, Python's allocator, caches")
+    ap.add_argument("--objects", action="store_true",
+                    help="at each report, the Python object types that grew most since the first")
     ap.add_argument("--trace", action="store_true",
                     help="at the end, print where Python's memory grew after the first interval (tracemalloc)")
     args = ap.parse_args(argv)
@@ -82,9 +89,18 @@ def main(argv: list[str] | None = None) -> int:
     counts = {"sent": 0}
     status: list[int] = []
 
+    marks: list = []
+
     def probe() -> None:
         import memprobe
-        print(memprobe.line(), flush=True)
+        if args.probe:
+            print(memprobe.line(), flush=True)
+        if args.objects:
+            now = memprobe.objects()
+            if marks:
+                print(memprobe.growth(marks[0], now), flush=True)
+            else:
+                marks.append(now)
 
     if args.no_view:
         return _without_view(args, session, st, rnd, deadline, errors, probe)
@@ -157,8 +173,13 @@ def main(argv: list[str] | None = None) -> int:
                   f"{srv.get('pictures', 0):8d} {srv.get('pages', 0):5d} {open_now:4d} {d['frames']:11d} "
                   f"{d['lost'] + w['lost'] + closed['lost']:4d} "
                   f"{d['reordered'] + w['reordered'] + closed['reordered']:5d} {reopened:8d}", flush=True)
-            if args.probe:
+            if args.probe or args.objects:
                 probe()
+            if args.objects:
+                conn = getattr(getattr(ctx, "_impl_obj", None), "_connection", None)
+                if conn is not None:
+                    print(f"  playwright's objects held here: {len(conn._objects)}", flush=True)
+            if args.probe:
                 if live.server is not None:
                     pics = list(live.server._pictures.values())
                     print(f"  pictures kept: {len(pics)}, {sum(len(v[0]) for v in pics) / 2 ** 20:.1f} MB", flush=True)
@@ -240,7 +261,7 @@ def _without_view(args: argparse.Namespace, session, st, rnd, deadline, errors, 
             rate = (counts["sent"] - last_n) / (now - last_t) if now - last_t > 1 else 0.0
             last_t, last_n = now, counts["sent"]
             print(f"{(now - t0) / 60:7.1f} {counts['sent']:10d} {rate:6.1f} {rss_mb():7.1f} {errors.n:6d}", flush=True)
-            if args.probe:
+            if args.probe or args.objects:
                 probe()
             if not th.is_alive():
                 break
