@@ -303,9 +303,9 @@ class _IsocurveCache:
 
     An entry holds its surface's arrays weakly and goes when they do: a surface no value
     refers to any more is never drawn again.  (Entries that held the arrays kept every
-    surface drawn, and its curves, until 500 000 points had passed after it: in a long
-    session that replaces its surfaces, some 40 000 statements of the live view's soak,
-    whose resident size rose by about 0.5 MB a minute all that time.)  The weak
+    surface drawn, and its curves, until 500 000 points had passed after it: in a session
+    that replaces its surfaces, some 40 000 statements of the live view's soak, whose
+    resident size crept by about 0.5 MB a minute; benchmarks/README.md.)  The weak
     references' callbacks run in whatever thread frees an array, at any moment, even
     inside this lock: they only note the key, and the next ``get`` drops the entry."""
 
