@@ -80,7 +80,7 @@ def pymalloc() -> dict[str, float]:
         text = tmp.read()
     got = {}
     for key, label in (("arenas_now", r"# arenas allocated current"),
-                       ("arena_mb", r"# bytes in allocated blocks")):
+                       ("pyblocks_mb", r"# bytes in allocated blocks")):
         m = re.search(label + r"\s*=\s*([\d,]+)", text)
         if m:
             v = int(m.group(1).replace(",", ""))
