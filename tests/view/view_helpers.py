@@ -56,9 +56,19 @@ class WSClient:
 
         async def open_() -> Any:
             self.http = aiohttp.ClientSession()
-            return await self.http.ws_connect(f"http://127.0.0.1:{port}/ws?token={token}", headers=headers,
-                                              max_msg_size=0)
-        self.ws = self.loop.run_until_complete(open_())
+            try:
+                return await self.http.ws_connect(f"http://127.0.0.1:{port}/ws?token={token}", headers=headers,
+                                                  max_msg_size=0)
+            except BaseException:
+                # a refused socket (the tests expect some): no session left for the collector
+                # to find unclosed ("Unclosed client session" printed at the suite's exit)
+                await self.http.close()
+                raise
+        try:
+            self.ws = self.loop.run_until_complete(open_())
+        except BaseException:
+            self.loop.close()
+            raise
 
     def send(self, text: str) -> None:
         self.loop.run_until_complete(self.ws.send_str(text))
