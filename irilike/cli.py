@@ -151,6 +151,12 @@ def main(argv: Sequence[str] | None = None) -> int:
             live.start()
     try:
         return _run(session, args)
+    except BrokenPipeError:
+        # `irilike x.irs | head`: the reader has what it wanted; end quietly, as Unix
+        # tools do (stdout pointed at /dev/null so the final flush cannot fail again)
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 141
     finally:
         if live is not None:
             live.stop()   # the server ends with the shell

@@ -113,6 +113,8 @@ class Session:
                     flushed = self.flush(errors)
             except ExitRequest as e:
                 return Outcome(False, exit_status=e.status)
+            except BrokenPipeError:
+                raise   # the output's reader went away: the command ends (cli.main)
             except (Interrupt, KeyboardInterrupt) as e:
                 # outside any statement (parsing, the preview): located at the input all
                 # the same, as every Ctrl-C is

@@ -132,6 +132,10 @@ def copy_value(v: Any) -> Any:
 
 
 def internal(e: BaseException, span: Span | None) -> IritError:
+    if isinstance(e, BrokenPipeError):
+        # the reader of our output has gone (`irilike x.irs | head`): no error of the
+        # script's; the command ends quietly (see cli.main)
+        raise e
     err = IritError(f"internal error: {type(e).__name__}: {e}", span)
     err.__cause__ = e
     return err

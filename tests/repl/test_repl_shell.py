@@ -57,12 +57,20 @@ def test_identifier_words_case_insensitive_sources():
 
 
 def test_ctrl_c_interrupts_a_long_loop_and_returns_to_prompt():
+    import os
+    import select
+    env = dict(os.environ, PYTHONUNBUFFERED="1")
     p = subprocess.Popen([sys.executable, "-m", "irilike", "-i"], stdin=subprocess.PIPE,
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
     try:
-        p.stdin.write("k = 7;\nwhile (1, k = k);\n")
+        p.stdin.write('k = 7;\nprintf("looping\\n", nil());\nwhile (1, k = k);\n')
         p.stdin.flush()
-        time.sleep(1.5)
+        # wait until the loop runs (a loaded machine may take seconds to start the shell)
+        seen, deadline = "", time.monotonic() + 60
+        while "looping" not in seen and time.monotonic() < deadline:
+            if select.select([p.stdout], [], [], 0.5)[0]:
+                seen += p.stdout.readline()
+        time.sleep(0.3)
         p.send_signal(signal.SIGINT)
         time.sleep(0.3)
         p.stdin.write('printf("k=%d\\n", list(k));\nexit();\n')
@@ -72,7 +80,7 @@ def test_ctrl_c_interrupts_a_long_loop_and_returns_to_prompt():
         if p.poll() is None:
             p.kill()
     assert p.returncode == 0, err
-    assert "k=7" in out
+    assert "looping" in seen and "k=7" in out
     assert "interrupted" in err
 
 
@@ -173,3 +181,16 @@ def test_history_file_follows_the_environment(monkeypatch, tmp_path):
     assert shell.history_path() == str(tmp_path / "h")
     monkeypatch.setenv("IRILIKE_HISTORY", "")
     assert shell.history_path() is None
+
+
+def test_a_closed_output_pipe_ends_the_command_quietly(tmp_path):
+    script = tmp_path / "many.irs"
+    script.write_text('for (i = 1, 1, 200000, printf("%d\\n", list(i)));\n')
+    p = subprocess.Popen([sys.executable, "-m", "irilike", "--no-view", str(script)],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    first = p.stdout.readline()
+    p.stdout.close()            # as `| head -1` does
+    err = p.stderr.read()
+    p.wait(timeout=60)
+    assert first == "1\n"
+    assert p.returncode == 141 and "internal error" not in err and err == ""
