@@ -77,6 +77,15 @@ def parse_rgb(v: Any, name: str | None = None) -> tuple[int, int, int]:
     return tuple(int(round(_number(p, "rgb", name, 0, 255))) for p in parts)  # type: ignore[return-value]
 
 
+def _empty_list(v: Any) -> bool:
+    """No value: what getattr gives for an attribute an object lacks (IRIT's is an empty
+    object list, ours the undefined value), so a script copying one colour to another
+    object (attrib(b, "color", getattr(a, "color"))) may set it; IRIT's display then
+    draws the default colour, as we do."""
+    from ..model.values import UNDEF, IritList
+    return v is UNDEF or (isinstance(v, IritList) and not v.items)
+
+
 def _truthy(v: Any) -> bool:
     if isinstance(v, str):
         return v.strip().lower() not in ("0", "off", "false", "no", "")
@@ -125,7 +134,7 @@ def style_from_attrs(attrs: dict[str, tuple[str, Any]], name: str | None) -> Obj
         s.gray = _number(v, "gray", name, 0.0, 1.0)
     if (v := get("rgb")) is not None:
         s.rgb = parse_rgb(v, name)
-    elif (v := get("color")) is not None:
+    elif (v := get("color")) is not None and not _empty_list(v):
         c = int(_number(v, "color", name, 0, len(IRIT_COLORS) - 1))
         s.rgb = IRIT_COLORS[c]
     if (v := get("dash")) is not None:
