@@ -15,7 +15,8 @@ from ..model.geom import Curve, Surface
               "as crv1's parameter; compose(srf, crv): the curve srf(crv(t)) on the surface, "
               "crv's first two coordinates as (u, v). Exact (a B-spline of order "
               "(k1-1)(k2-1)+1, resp. ((ku-1)+(kv-1))(k-1)+1, rational when either is), over "
-              "the inner curve's domain, which must stay inside the outer shape's domain.")
+              "the inner curve's domain; where the inner curve leaves the outer shape's domain "
+              "the outer shape's end pieces are continued (as IRIT goes on there).")
 def _compose(st: Any, outer: Any, inner: Curve) -> Curve:
     try:
         if isinstance(outer, Surface):

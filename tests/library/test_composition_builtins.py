@@ -64,9 +64,14 @@ def test_compose_matches_pointwise_evaluation(pts, inner):
         assert np.allclose(nb.curve_eval(r, ts), nb.curve_eval(o, s), atol=1e-9)
 
 
+def test_compose_past_the_domain_continues_the_end_pieces(run):
+    # IRIT's compose goes on where the inner curve leaves the outer domain (symbolic.irt)
+    st = run(C1 + "x = compose(c1, cbezier(list(ctlpt(E1, 0), ctlpt(E1, 2))));")
+    c1, x = st.get("c1"), st.get("x")
+    assert np.allclose(nb.curve_eval(x, [0.0, 0.25, 0.5]), nb.curve_eval(c1, [0.0, 0.5, 1.0]))
+
+
 def test_compose_mistakes(run):
-    with pytest.raises(IritError, match="leaves the"):
-        run(C1 + "x = compose(c1, cbezier(list(ctlpt(E1, 0), ctlpt(E1, 2))));")
     with pytest.raises(IritError, match="needs 2 coordinates"):
         run(SRF + "x = compose(srf, cbezier(list(ctlpt(E1, 0), ctlpt(E1, 1))));")
     with pytest.raises(IritError, match="above the 40 supported"):

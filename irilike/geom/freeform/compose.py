@@ -123,12 +123,6 @@ def _outer_knots(knots: np.ndarray, order: int, n: int) -> tuple[np.ndarray, flo
     return np.unique(knots[(knots > lo) & (knots < hi)]), lo, hi
 
 
-def _check_inside(s: np.ndarray, lo: float, hi: float, what: str) -> None:
-    tol = 1e-9 * max(1.0, hi - lo)
-    if np.any(s < lo - tol) or np.any(s > hi + tol):
-        raise FreeformError(f"the inner curve leaves the {what} domain [{lo:g}, {hi:g}]", arg=1)
-
-
 def compose_curves(c1: Curve, c2: Curve) -> Curve:
     """C1(C2(t)), C2's first coordinate as the parameter of C1, over C2's domain."""
     k1, kn1, p1 = nb.curve_arrays(c1)
@@ -141,8 +135,8 @@ def compose_curves(c1: Curve, c2: Curve) -> Curve:
     def values(t: np.ndarray) -> np.ndarray:
         r = _inner_eval(k2, kn2, cols, t)
         s = r[:, 0] / r[:, 1]
-        _check_inside(s, lo, hi, "first curve's")
-        h = nb.eval_raw(kn1, k1, p1, np.clip(s, lo, hi))
+        # past the domain the end pieces' polynomials go on (IRIT's compose does not stop)
+        h = nb.eval_raw(kn1, k1, p1, s)
         if rat2:
             h = h * (r[:, 1:2] ** (k1 - 1))
             if not rat1:
@@ -178,9 +172,8 @@ def compose_surface(srf: Surface, crv: Curve) -> Curve:
     def values(t: np.ndarray) -> np.ndarray:
         r = _inner_eval(k, kn, cols, t)
         u, v = r[:, 0] / r[:, 2], r[:, 1] / r[:, 2]
-        _check_inside(u, ulo, uhi, "surface's u")
-        _check_inside(v, vlo, vhi, "surface's v")
-        h = _surface_raw(srf, np.clip(u, ulo, uhi), np.clip(v, vlo, vhi))
+        # past the domain the border patches' polynomials go on (as the curves' above)
+        h = _surface_raw(srf, u, v)
         if rat_c:
             h = h * (r[:, 2:3] ** e)
             if not rat_s:
