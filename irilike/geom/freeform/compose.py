@@ -40,40 +40,49 @@ def _inner_eval(k: int, kn: np.ndarray, cols: np.ndarray, t: np.ndarray) -> np.n
     return nb.eval_raw(kn, k, cols, t)
 
 
-def _crossings(k: int, kn: np.ndarray, cols: np.ndarray, j: int, level: float,
-               t0: float, t1: float) -> list[float]:
-    """Parameters in (t0, t1) where coordinate j of the inner curve crosses ``level``."""
-    t = np.linspace(t0, t1, _ROOT_SAMPLES + 1)
-    r = _inner_eval(k, kn, cols, t)
-    f = r[:, j] - level * r[:, -1]
-    lo, hi = t[:-1], t[1:]
-    fa, fb = f[:-1], f[1:]
-    hit = (fa == 0.0)
-    brk = (fa * fb < 0.0)
-    out = list(lo[hit & (lo > t0)])
-    a, b, ya = lo[brk], hi[brk], fa[brk]
-    for _ in range(_BISECT):            # all brackets at once
-        m = 0.5 * (a + b)
-        rm = _inner_eval(k, kn, cols, m)
-        ym = rm[:, j] - level * rm[:, -1]
-        left = ya * ym <= 0.0
-        b = np.where(left, m, b)
-        a = np.where(left, a, m)
-        ya = np.where(left, ya, ym)
-    out.extend(0.5 * (a + b))
-    return [float(x) for x in out if t0 < x < t1]
-
-
 def _breaks(k: int, kn: np.ndarray, cols: np.ndarray, outer_knots: list[np.ndarray],
             t0: float, t1: float) -> np.ndarray:
+    """The inner curve's knots and every parameter where its coordinate j crosses a knot
+    of the outer shape's direction j: all spans sampled at once, every bracket of every
+    knot bisected together (one evaluation of the inner curve per bisection step)."""
     inner_knots = np.unique(kn[(kn > t0) & (kn < t1)])
     spans = np.concatenate([[t0], inner_knots, [t1]])
+    ns = len(spans) - 1
+    frac = np.linspace(0.0, 1.0, _ROOT_SAMPLES + 1)
+    t = spans[:-1, None] + (spans[1:] - spans[:-1])[:, None] * frac[None, :]   # (S, N + 1)
+    r = _inner_eval(k, kn, cols, t.reshape(-1)).reshape(ns, _ROOT_SAMPLES + 1, -1)
     pts = [t0, t1, *inner_knots.tolist()]
+    bj, blev, ba, bb, bya = [], [], [], [], []
     for j, ok in enumerate(outer_knots):
-        for level in ok:
-            for a, b in zip(spans[:-1], spans[1:]):
-                pts.extend(_crossings(k, kn, cols, j, float(level), float(a), float(b)))
+        if len(ok) == 0:
+            continue
+        lev = np.asarray(ok, dtype=np.float64)
+        f = r[None, :, :, j] - lev[:, None, None] * r[None, :, :, -1]         # (L, S, N + 1)
+        fa, fb = f[..., :-1], f[..., 1:]
+        lo, hi = np.broadcast_to(t[:, :-1], fa.shape), np.broadcast_to(t[:, 1:], fa.shape)
+        hit = (fa == 0.0) & (lo > spans[:-1][None, :, None])
+        pts.extend(lo[hit].tolist())
+        brk = fa * fb < 0.0
+        li = np.nonzero(brk)[0]
+        bj.append(np.full(len(li), j))
+        blev.append(lev[li])
+        ba.append(lo[brk])
+        bb.append(hi[brk])
+        bya.append(fa[brk])
+    if bj:
+        jj, lv, a, b, ya = (np.concatenate(x) for x in (bj, blev, ba, bb, bya))
+        rows = np.arange(len(a))
+        for _ in range(_BISECT):
+            m = 0.5 * (a + b)
+            rm = _inner_eval(k, kn, cols, m)
+            ym = rm[rows, jj] - lv * rm[:, -1]
+            left = ya * ym <= 0.0
+            b = np.where(left, m, b)
+            a = np.where(left, a, m)
+            ya = np.where(left, ya, ym)
+        pts.extend((0.5 * (a + b)).tolist())
     br = np.unique(np.array(pts))
+    br = br[(br >= t0) & (br <= t1)]
     # crossings found twice (at a span's end) or a hair apart: one break
     keep = np.concatenate([[True], np.diff(br) > 1e-12 * max(1.0, t1 - t0)])
     br = br[keep]
