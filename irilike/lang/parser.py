@@ -34,11 +34,17 @@ class Parser:
         t = self.toks[self.i]
         return t.kind == OP and t.value in ops
 
-    def expect_op(self, op: str, what: str) -> Token:
+    def expect_op(self, op: str, what: str, opened: Token | None = None) -> Token:
         t = self.peek()
         if t.kind == OP and t.value == op:
             return self.next()
-        raise IritError(f"expected '{op}' {what}, found {t.describe()}", t.span, kind="syntax error")
+        # a bracket left open is found only where the next thing cannot go: say where it began
+        where = ""
+        if opened is not None:
+            o = opened.span
+            where = f" (the '{opened.value}' is at {o.line + o.source.first_line - 1}:{o.col})"
+        raise IritError(f"expected '{op}' {what}, found {t.describe()}{where}", t.span,
+                        kind="syntax error")
 
     # grammar --------------------------------------------------------------
     def program(self) -> list[ast.Node]:
@@ -131,19 +137,19 @@ class Parser:
             if low in ("function", "procedure") and self.at_op("("):
                 return self.funcdef(t, low == "procedure")
             if self.at_op("("):
-                self.next()
+                paren = self.next()
                 args: list[ast.Node] = []
                 if not self.at_op(")"):
                     args.append(self.sequence())
                     while self.at_op(","):
                         self.next()
                         args.append(self.sequence())
-                self.expect_op(")", f"to close the arguments of {t.value}")
+                self.expect_op(")", f"to close the arguments of {t.value}", paren)
                 return ast.Call(t.span, t.text, args)
             return ast.Name(t.span, t.text)
         if t.kind == OP and t.value == "(":
             inner = self.sequence()
-            self.expect_op(")", "to close '('")
+            self.expect_op(")", "to close '('", t)
             return inner
         what = t.describe()
         raise IritError(f"expected an expression, found {what}", t.span, kind="syntax error")

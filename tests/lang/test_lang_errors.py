@@ -151,3 +151,15 @@ def test_a_function_keeps_its_name_when_assigned_to_another_variable():
 def test_strings_join_with_numbers_on_either_side():
     assert run('printf("%s|", list(3 + "," + 4.7 + "," + 5)); printf("%s", list("v" + 2));') \
         == "3,4,5|v2"
+
+
+@pytest.mark.parametrize("src,where,opened", [
+    ("a = sphere(point(0, 0, 0), 1\nb = 3;\n", "2:1", "(the '(' is at 1:11)"),
+    ("x = (1 + 2;\n", "1:11", "(the '(' is at 1:5)"),
+])
+def test_an_unclosed_bracket_is_named_where_it_opened(src, where, opened):
+    with pytest.raises(IritError) as e:
+        run(src)
+    line, col = (int(x) for x in where.split(":"))
+    assert (e.value.span.line, e.value.span.col) == (line, col)
+    assert e.value.message.startswith("expected ')'") and e.value.message.endswith(opened)
