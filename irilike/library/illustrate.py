@@ -287,11 +287,17 @@ def _illustrate(st, objects: Any, file: Any, iflags: str, pflags: str) -> None:
         flag_args = (1, 2)
     else:
         flag_args = (2, 3)
+    from_display = objects is None
     if objects is None:
         objects = _display_value(st)
     out = file if file else DEFAULT_OUT
     _warn_ignored_matrices(st, objects)
     rep = run_illustration(st, objects, out, iflags or "", pflags or "", flag_args)
+    if rep is not None and rep.counts.get("pieces", 1) == 0:
+        # an empty page is rarely what was meant (an empty Boolean result, a list of
+        # matrices, everything hidden or removed): say so, the file is written all the same
+        what = "the display list" if from_display else "the scene"
+        st.warn(f"illustrate: {out} is empty: {what} has nothing to draw")
     if reports_files(st):
         from .files import file_size
         c = rep.counts if rep is not None else {}

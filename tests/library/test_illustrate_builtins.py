@@ -49,6 +49,15 @@ def test_illustrate_svg_and_display_list(interp, tmp_path):
         (tmp_path / "e.ps").stat().st_size < 3000
 
 
+def test_an_empty_drawing_says_so(interp, tmp_path):
+    it, out = interp
+    it.run_text(SCENE + 'e = c - c;\nillustrate(list(view_mat, e), "e.ps", "-H", "");\n'
+                'illustrate(list(view_mat, c), "c.ps", "-H", "");', "<t>")
+    text = out.getvalue()
+    assert "warning: illustrate: e.ps is empty: the scene has nothing to draw" in text
+    assert "c.ps is empty" not in text and (tmp_path / "e.ps").exists()
+
+
 def test_delayed_clear_waits_for_the_next_object(interp):
     it, _ = interp
     it.run_text(SCENE + "viewobj(c);\nviewobj(s);\nviewdclear();", "<t>")
