@@ -22,6 +22,7 @@ import sys
 import tempfile
 import threading
 import time
+from typing import Any
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from soak import _ErrorCount, rss_mb, statement  # noqa: E402  (the soak's own generator)
@@ -33,6 +34,22 @@ SHOW = ["view(list(b, s), 1);", "viewobj(c);", "view(list(u, crv), 1);", "viewob
 PAGE_STATE = ("() => { const V = window.irilikeView; return {lost: V.lost, reordered: V.reordered, "
               "pictures: V.pictures, messages: V.messages, frames: V.frames, version: V.svgVersion, "
               "connected: V.connected}; }")
+
+
+def _feed(inp: Any, st: Any, rnd: Any, deadline: float, counts: dict) -> None:
+    """Type random statements (a third followed by a display call) into the shell until the
+    deadline, each waited for (its soak_done marker) before the next; then exit()."""
+    while time.monotonic() < deadline:
+        want = counts["sent"] + 1
+        text = statement(rnd) + "\r\r"
+        if rnd.random() < 1 / 3:
+            text += rnd.choice(SHOW) + "\r"
+        inp.send_text(text)
+        inp.send_text(f"soak_done = {want};\r")
+        counts["sent"] = want
+        while st.get("soak_done", 0.0) < want:
+            time.sleep(0.0005)
+    inp.send_text("exit();\r")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -107,17 +124,7 @@ def main(argv: list[str] | None = None) -> int:
 
     with create_pipe_input() as inp, sync_playwright() as p:
         def feed() -> None:
-            while time.monotonic() < deadline:
-                want = counts["sent"] + 1
-                text = statement(rnd) + "\r\r"
-                if rnd.random() < 1 / 3:
-                    text += rnd.choice(SHOW) + "\r"
-                inp.send_text(text)
-                inp.send_text(f"soak_done = {want};\r")
-                counts["sent"] = want
-                while st.get("soak_done", 0.0) < want:
-                    time.sleep(0.0005)
-            inp.send_text("exit();\r")
+            _feed(inp, st, rnd, deadline, counts)
 
         def repl() -> None:
             st.interactive = True
@@ -234,17 +241,7 @@ def _without_view(args: argparse.Namespace, session, st, rnd, deadline, errors, 
     status: list[int] = []
     with create_pipe_input() as inp:
         def feed() -> None:
-            while time.monotonic() < deadline:
-                want = counts["sent"] + 1
-                text = statement(rnd) + "\r\r"
-                if rnd.random() < 1 / 3:
-                    text += rnd.choice(SHOW) + "\r"
-                inp.send_text(text)
-                inp.send_text(f"soak_done = {want};\r")
-                counts["sent"] = want
-                while st.get("soak_done", 0.0) < want:
-                    time.sleep(0.0005)
-            inp.send_text("exit();\r")
+            _feed(inp, st, rnd, deadline, counts)
 
         def repl() -> None:
             st.interactive = True

@@ -31,14 +31,21 @@ def fan_triangles(verts: np.ndarray, offsets: np.ndarray, index: np.ndarray
     Returns (tris (T, 3, 3), polygon index per triangle).  Right for convex
     polygons (what primitives, tessellation and most Boolean results give).
     """
-    counts = np.diff(np.asarray(offsets, dtype=np.int64))
+    corners, poly = fan_corners(offsets)
+    idx = np.asarray(index, dtype=np.int64)
+    return np.asarray(verts, dtype=np.float64)[idx[corners]], poly
+
+
+def fan_corners(offsets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The corners (T, 3) of the fan triangles of CSR polygons, as positions in the
+    corner arrays (index, normals), and the polygon of each triangle (T,)."""
+    off = np.asarray(offsets, dtype=np.int64)
+    counts = np.diff(off)
     ntri = np.maximum(counts - 2, 0)
     poly = np.repeat(np.arange(len(counts)), ntri)
     k = np.arange(len(poly)) - np.repeat(np.cumsum(ntri) - ntri, ntri)
-    base = np.asarray(offsets)[:-1][poly]
-    idx = np.asarray(index, dtype=np.int64)
-    corners = np.stack([idx[base], idx[base + k + 1], idx[base + k + 2]], axis=1)
-    return np.asarray(verts, dtype=np.float64)[corners], poly
+    base = off[:-1][poly]
+    return np.stack([base, base + k + 1, base + k + 2], axis=1), poly
 
 
 def mesh_edge_owner(points: np.ndarray, offsets: np.ndarray, tris: np.ndarray) -> np.ndarray:
@@ -149,13 +156,7 @@ def _smooth_middles(leaf: Any, tris: np.ndarray, mids: np.ndarray) -> np.ndarray
     l a / 8).  The outline drawn from those normals (``smooth_silhouette``) runs over
     the facets near the polygonal outline, behind their neighbours by about that
     much: the hidden-line rules need to know the facets stand for a curved surface."""
-    nrm = np.asarray(leaf.normals, dtype=np.float64)
-    counts = np.diff(leaf.offsets)
-    ntri = np.maximum(counts - 2, 0)
-    poly = np.repeat(np.arange(len(counts)), ntri)
-    k = np.arange(len(poly)) - np.repeat(np.cumsum(ntri) - ntri, ntri)
-    base = leaf.offsets[:-1][poly]
-    cn = nrm[np.stack([base, base + k + 1, base + k + 2], axis=1)]          # (T, 3, 3)
+    cn = np.asarray(leaf.normals, dtype=np.float64)[fan_corners(leaf.offsets)[0]]   # (T, 3, 3)
     cn = cn / np.maximum(np.linalg.norm(cn, axis=2, keepdims=True), 1e-300)
     nxt = np.roll(np.arange(3), -1)
     ang = np.arccos(np.clip(np.einsum("tij,tij->ti", cn, cn[:, nxt]), -1.0, 1.0))

@@ -22,6 +22,7 @@ from ..geom import tessellate as ts
 from ..geom.chains import chain_edges
 from ..geom.polyops import position_ids
 from ..model.geom import POLYGONS, PolyObj, Surface
+from .occluders import fan_corners
 
 #: bisection (regula falsi) steps refining a contour point along a grid edge
 REFINE_STEPS = 8
@@ -151,12 +152,7 @@ def smooth_silhouette(poly: PolyObj, view_dir: np.ndarray | None = None,
         raise ValueError("silhouettes need a polygonal object")
     if poly.normals is None:
         return polygon_silhouette(poly, view_dir, eye)
-    counts = poly.counts()
-    ntri = np.maximum(counts - 2, 0)
-    prec = np.repeat(np.arange(len(counts)), ntri)
-    k = np.arange(len(prec)) - np.repeat(np.cumsum(ntri) - ntri, ntri)
-    base = poly.offsets[:-1][prec]
-    corners = np.stack([base, base + k + 1, base + k + 2], axis=1)       # (T, 3) corner indices
+    corners = fan_corners(poly.offsets)[0]                                  # (T, 3) corner indices
     if len(corners) == 0:
         return np.zeros((0, 3)), np.zeros(1, dtype=np.int64)
     wid = _weld(poly.verts)

@@ -8,11 +8,11 @@ from typing import Any
 import numpy as np
 
 from ..geom import bisector as bis
-from ..geom import freeform as ff
 from ..lang.builtins import NUM, P, builtin
 from ..lang.errors import IritError
 from ..model.geom import Curve, Surface
 from ..model.values import CtlPt, IritList, Point, Vector
+from .freeform import freeform_errors
 
 
 def _point(v: Any) -> np.ndarray | None:
@@ -27,19 +27,13 @@ def _point(v: Any) -> np.ndarray | None:
     return None
 
 
-def _run(name: str, f: Any, *a: Any) -> Surface:
-    try:
-        return f(*a)
-    except ff.FreeformError as e:
-        raise IritError(f"{name}: {e}", arg=e.arg) from None
-
-
 @builtin("cbisector3d", P("crvs", IritList), P("bisectfunc", NUM), group="freeform",
          help="cbisector3d(list(c1, c2), 1): the bisector surface of two space curves, the points "
               "equidistant from c1(s) and c2(t) in both their normal planes, a rational surface over "
               "(s, t).  cbisector3d(list(c, pt), f): the bisector surface of a curve and a point "
               "(f is ignored): through each c(s) a line of its normal plane, parametrized by "
               "v in [0, 1].  The zero-set form (bisectfunc 4) is not supported yet.")
+@freeform_errors("cbisector3d")
 def _cbisector3d(st: Any, crvs: IritList, func: float) -> Surface:
     items = crvs.items
     if len(items) != 2 or not isinstance(items[0], Curve):
@@ -47,7 +41,7 @@ def _cbisector3d(st: Any, crvs: IritList, func: float) -> Surface:
                         "point", arg=0)
     pt = _point(items[1])
     if pt is not None:
-        return _run("cbisector3d", bis.cbisector3d_point, items[0], pt)
+        return bis.cbisector3d_point(items[0], pt)
     if not isinstance(items[1], Curve):
         raise IritError("cbisector3d: argument 1 must be a list of two curves or of a curve and a "
                         "point", arg=0)
@@ -55,7 +49,7 @@ def _cbisector3d(st: Any, crvs: IritList, func: float) -> Surface:
         raise IritError("cbisector3d: the zero-set surface (bisectfunc 4) is not supported yet", arg=1)
     if func != 1:
         raise IritError("cbisector3d: argument 2 must be 1 (the bisector surface) for two curves", arg=1)
-    return _run("cbisector3d", bis.cbisector3d_curves, items[0], items[1])
+    return bis.cbisector3d_curves(items[0], items[1])
 
 
 @builtin("sbisector", P("surface", Surface), P("point", (Point, Vector, CtlPt)), group="freeform",
@@ -63,7 +57,8 @@ def _cbisector3d(st: Any, crvs: IritList, func: float) -> Surface:
               "equidistant from srf(u, v) and pt along srf's normal there, a rational surface "
               "over srf's domain (running to infinity where the normal is orthogonal to "
               "srf(u, v) - pt).")
+@freeform_errors("sbisector")
 def _sbisector(st: Any, srf: Surface, pt: Any) -> Surface:
     p = _point(pt)
     assert p is not None  # the parameter accepts points only
-    return _run("sbisector", bis.sbisector, srf, p)
+    return bis.sbisector(srf, p)

@@ -4,10 +4,9 @@ from __future__ import annotations
 from typing import Any
 
 from ..geom.freeform import compose as cp
-from ..geom.freeform.base import FreeformError
 from ..lang.builtins import P, builtin
-from ..lang.errors import IritError
 from ..model.geom import Curve, Surface
+from .freeform import freeform_errors
 
 
 @builtin("compose", P("outer", (Curve, Surface)), P("inner", Curve), group="freeform",
@@ -17,13 +16,8 @@ from ..model.geom import Curve, Surface
               "(k1-1)(k2-1)+1, resp. ((ku-1)+(kv-1))(k-1)+1, rational when either is), over "
               "the inner curve's domain; where the inner curve leaves the outer shape's domain "
               "the outer shape's end pieces are continued (as IRIT goes on there).")
+@freeform_errors("compose")
 def _compose(st: Any, outer: Any, inner: Curve) -> Curve:
-    try:
-        if isinstance(outer, Surface):
-            out = cp.compose_surface(outer, inner)
-        else:
-            out = cp.compose_curves(outer, inner)
-    except FreeformError as e:
-        raise IritError(f"compose: {e}", arg=e.arg) from None
+    out = cp.compose_surface(outer, inner) if isinstance(outer, Surface) else cp.compose_curves(outer, inner)
     out.attrs = dict(outer.attrs)
     return out

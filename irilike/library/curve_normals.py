@@ -3,11 +3,10 @@ from __future__ import annotations
 
 from typing import Any
 
-from ..geom.freeform.base import FreeformError
 from ..geom.freeform.curvature_normal import curvature_normal
 from ..lang.builtins import P, builtin
-from ..lang.errors import IritError
 from ..model.geom import Curve
+from .freeform import freeform_errors
 
 
 @builtin("cnrmlcrv", P("curve", Curve), group="freeform",
@@ -15,10 +14,8 @@ from ..model.geom import Curve
               "the rational curve ((C' x C'') x C') / |C'|^4 (P3, one Bezier piece per span "
               "of crv; for a rational crv of degree p the pieces have degree 8p - 8, lower "
               "than IRIT's, the same curve). A straight line gives a zero scalar curve.")
+@freeform_errors("cnrmlcrv")
 def _cnrmlcrv(st: Any, c: Curve) -> Curve:
-    try:
-        out = curvature_normal(c)
-    except FreeformError as e:
-        raise IritError(f"cnrmlcrv: {e}", arg=e.arg) from None
+    out = curvature_normal(c)
     out.attrs = dict(c.attrs)
     return out

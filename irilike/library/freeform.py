@@ -26,13 +26,13 @@ from .constants import DIR_CONSTANTS, GEOM_CONSTANTS, KV_CONSTANTS, PARAM_CONSTA
 GTYPE_CONSTANTS: dict[str, float] = GEOM_CONSTANTS
 
 _PTYPE_OF = {v: k for k, v in PTYPE_CONSTANTS.items()}
-_KV_OF = {1201.0: nb.KV_OPEN, 1202.0: nb.KV_FLOAT, 1203.0: nb.KV_PERIODIC}
+KV_KINDS = {1201.0: nb.KV_OPEN, 1202.0: nb.KV_FLOAT, 1203.0: nb.KV_PERIODIC}
 FF = (Curve, Surface)
 # the queries below answer for trivariates too
 FFT = (Curve, Surface, Trivar)
 
 
-def _wrap(name: str) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
+def freeform_errors(name: str) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
     """Turn FreeformError / NurbsError into IritError naming the function (and argument)."""
     def deco(f: Callable[..., Any]) -> Callable[..., Any]:
         @functools.wraps(f)
@@ -71,8 +71,8 @@ def _ptype(x: float, name: str, arg: int) -> str:
 def knot_spec(v: Any, name: str, arg: int) -> Any:
     """A knot-vector argument: list(KV_OPEN) etc. -> kind name, list of numbers -> array."""
     items = v.items if isinstance(v, IritList) else [v]
-    if len(items) == 1 and isinstance(items[0], float) and items[0] in _KV_OF:
-        return _KV_OF[items[0]]
+    if len(items) == 1 and isinstance(items[0], float) and items[0] in KV_KINDS:
+        return KV_KINDS[items[0]]
     if not items or not all(isinstance(x, float) for x in items):
         raise IritError(f"{name}: argument {arg + 1} must be a knot vector (a list of numbers "
                         "or list(KV_OPEN/KV_FLOAT/KV_PERIODIC))", arg=arg)
@@ -136,7 +136,7 @@ def _ctlpt(st: Any, t: float, *coords: float) -> CtlPt:
 @builtin("cbezier", P("ctlpts", IritList), group="freeform",
          help="cbezier(ctlpts): the Bezier curve with these control points; its order is their "
               "number. Mixed point types are lifted to a common type.")
-@_wrap("cbezier")
+@freeform_errors("cbezier")
 def _cbezier(st: Any, pts: IritList) -> Curve:
     return ff.cbezier(_points(pts, "cbezier", 0))
 
@@ -145,7 +145,7 @@ def _cbezier(st: Any, pts: IritList) -> Curve:
          help="cbspline(order, ctlpts, kv): a B-spline curve. kv is list(KV_OPEN), list(KV_FLOAT), "
               "list(KV_PERIODIC) or an explicit knot list of n + order numbers (n + 2*order - 1 "
               "makes a periodic curve). As in IRIT, the uniform kinds span the domain [0, 1].")
-@_wrap("cbspline")
+@freeform_errors("cbspline")
 def _cbspline(st: Any, order: float, pts: IritList, kv: IritList) -> Curve:
     k = _int(order, "cbspline", 0)
     return ff.cbspline(k, _points(pts, "cbspline", 1), knot_spec(kv, "cbspline", 2))
@@ -164,7 +164,7 @@ def _rows(mesh: IritList, name: str, arg: int) -> list[list[Any]]:
 @builtin("sbezier", P("mesh", IritList), group="freeform",
          help="sbezier(mesh): a Bezier surface from a list of rows, each row a list of control "
               "points along u; the rows step along v. Orders equal the mesh sizes.")
-@_wrap("sbezier")
+@freeform_errors("sbezier")
 def _sbezier(st: Any, mesh: IritList) -> Surface:
     return ff.sbezier(_rows(mesh, "sbezier", 0))
 
@@ -173,7 +173,7 @@ def _sbezier(st: Any, mesh: IritList) -> Surface:
          group="freeform",
          help="sbspline(uorder, vorder, mesh, list(kv_u, kv_v)): a B-spline surface from a list of "
               "rows of control points (u along a row) and a knot vector per direction.")
-@_wrap("sbspline")
+@freeform_errors("sbspline")
 def _sbspline(st: Any, ku: float, kv: float, mesh: IritList, kvs: IritList) -> Surface:
     if len(kvs.items) != 2:
         raise IritError("sbspline: argument 4 must be a list of two knot vectors", arg=3)
@@ -184,7 +184,7 @@ def _sbspline(st: Any, ku: float, kv: float, mesh: IritList, kvs: IritList) -> S
 @builtin("circle", P("center", Point), P("radius", NUM), group="freeform",
          help="circle(center, r): the exact circle of radius r about center in a plane parallel "
               "to XY, a rational quadratic B-spline of four 90 degree arcs (9 control points).")
-@_wrap("circle")
+@freeform_errors("circle")
 def _circle(st: Any, c: Point, r: float) -> Curve:
     return ff.circle(c.xyz, r)
 
@@ -192,7 +192,7 @@ def _circle(st: Any, c: Point, r: float) -> Curve:
 @builtin("pcircle", P("center", Point), P("radius", NUM), group="freeform",
          help="pcircle(center, r): a polynomial (non-rational cubic) approximation of the circle "
               "of radius r about center, parallel to XY; radial error about 0.03% of r.")
-@_wrap("pcircle")
+@freeform_errors("pcircle")
 def _pcircle(st: Any, c: Point, r: float) -> Curve:
     return ff.pcircle(c.xyz, r)
 
@@ -200,7 +200,7 @@ def _pcircle(st: Any, c: Point, r: float) -> Curve:
 @builtin("arc", P("start", Point), P("center", Point), P("end", Point), group="freeform",
          help="arc(start, center, end): the exact rational circular arc about center from start "
               "towards end, the shorter way round (at most 180 degrees).")
-@_wrap("arc")
+@freeform_errors("arc")
 def _arc(st: Any, s: Point, c: Point, e: Point) -> Curve:
     return ff.arc(s.xyz, c.xyz, e.xyz)
 
@@ -209,7 +209,7 @@ def _arc(st: Any, s: Point, c: Point, e: Point) -> Curve:
          group="freeform",
          help="arc360(center, r, a0, a1): the exact circular arc of radius r about center, "
               "parallel to XY, from angle a0 to a1 in degrees (any sweep up to a full circle).")
-@_wrap("arc360")
+@freeform_errors("arc360")
 def _arc360(st: Any, c: Point, r: float, a0: float, a1: float) -> Curve:
     return ff.arc360(c.xyz, r, a0, a1)
 
@@ -219,7 +219,7 @@ def _arc360(st: Any, c: Point, r: float, a0: float, a1: float) -> Curve:
               "curves are made compatible (point type, order, knots) first. Of two polygons or "
               "polylines of as many vertices, as in IRIT: the quadrilaterals joining vertex i "
               "to vertex i, one per edge (a polygon's closing edge too).")
-@_wrap("ruledsrf")
+@freeform_errors("ruledsrf")
 def _ruledsrf(st: Any, a: Curve | PolyObj, b: Curve | PolyObj) -> Surface | PolyObj:
     if isinstance(a, PolyObj) and isinstance(b, PolyObj):
         from ..geom.polyops import GeometryError
@@ -239,7 +239,7 @@ def _ruledsrf(st: Any, a: Curve | PolyObj, b: Curve | PolyObj) -> Surface | Poly
          help="extrude(obj, dir, caps): a curve swept along the vector dir gives a surface (caps "
               "are ignored for curves); a polygon gives a polygonal prism with caps 0 none, 1 "
               "bottom, 2 top, 3 both.")
-@_wrap("extrude")
+@freeform_errors("extrude")
 def _extrude(st: Any, obj: Any, v: Vector, caps: float) -> Any:
     if isinstance(obj, PolyObj):
         fn = _poly_fn("extrude_poly", "extrude")
@@ -261,7 +261,7 @@ def _poly_fn(fname: str, user: str) -> Callable[..., Any]:
          help="surfrev(obj): the surface of revolution of obj about the Z axis; a curve gives "
               "an exact rational surface (u around the axis, v along the profile), a polygon or "
               "polyline a polygonal one.")
-@_wrap("surfrev")
+@freeform_errors("surfrev")
 def _surfrev(st: Any, obj: Any) -> Any:
     if isinstance(obj, PolyObj):
         return _poly_fn("surfrev_poly", "surfrev")(st, obj)
@@ -271,7 +271,7 @@ def _surfrev(st: Any, obj: Any) -> Any:
 @builtin("surfprev", P("curve", Curve), group="freeform",
          help="surfprev(crv): the surface of revolution of crv about Z as a polynomial surface "
               "(the circle approximated by cubic pieces), for tools that need non-rational input.")
-@_wrap("surfprev")
+@freeform_errors("surfprev")
 def _surfprev(st: Any, c: Curve) -> Surface:
     return _keep(c, ff.surfprev(c))
 
@@ -283,7 +283,7 @@ def _surfprev(st: Any, c: Curve) -> Surface:
               "(refine the axis for a closer sweep). frame OFF carries the cross-section's x "
               "along with the least turning, a vector is the binormal (the cross-section's y "
               "stays nearest it), a curve gives that binormal per axis parameter.")
-@_wrap("sweepsrf")
+@freeform_errors("sweepsrf")
 def _sweepsrf(st: Any, cross: Curve, axis: Curve, frame: Any) -> Surface:
     return _keep(cross, ff.sweepsrf(cross, axis, sweep_frame(frame, "sweepsrf", 2)))
 
@@ -294,23 +294,23 @@ def _sweepsrf(st: Any, cross: Curve, axis: Curve, frame: Any) -> Surface:
               "(made compatible), of the given order across them with end condition KV_OPEN, "
               "KV_FLOAT or KV_PERIODIC, or (an irilike extension) the knot vector across them "
               "as a list of numbers.")
-@_wrap("sfromcrvs")
+@freeform_errors("sfromcrvs")
 def _sfromcrvs(st: Any, lst: IritList, order: float, kv: float | IritList) -> Surface:
     crvs = lst.items
     if not all(isinstance(c, Curve) for c in crvs):
         raise IritError("sfromcrvs: argument 1 must be a list of curves", arg=0)
     if isinstance(kv, IritList):
         return ff.sfromcrvs(crvs, _int(order, "sfromcrvs", 1, 2), knot_spec(kv, "sfromcrvs", 2))
-    if kv not in _KV_OF:
+    if kv not in KV_KINDS:
         raise IritError("sfromcrvs: argument 3 must be KV_OPEN, KV_FLOAT or KV_PERIODIC", arg=2)
-    return ff.sfromcrvs(crvs, _int(order, "sfromcrvs", 1, 2), _KV_OF[kv])
+    return ff.sfromcrvs(crvs, _int(order, "sfromcrvs", 1, 2), KV_KINDS[kv])
 
 
 # ---------------------------------------------------------------- queries
 @builtin("ceval", P("curve", Curve), P("t", NUM), group="freeform",
          help="ceval(crv, t): the point of crv at parameter t as a control point of the curve's "
               "type (homogeneous for rational curves: weight, then weighted coordinates).")
-@_wrap("ceval")
+@freeform_errors("ceval")
 def _ceval(st: Any, c: Curve, t: float) -> CtlPt:
     ff.check_param(c, t, 1)
     k, kn, p = nb.curve_arrays(c)
@@ -319,7 +319,7 @@ def _ceval(st: Any, c: Curve, t: float) -> CtlPt:
 
 @builtin("seval", P("surface", Surface), P("u", NUM), P("v", NUM), group="freeform",
          help="seval(srf, u, v): the point of srf at (u, v) as a control point of the surface's type.")
-@_wrap("seval")
+@freeform_errors("seval")
 def _seval(st: Any, s: Surface, u: float, v: float) -> CtlPt:
     ff.check_srf_param(s, u, v, 1, 2)
     return _ctlpt_of(s.ptype, nb.surface_grid_raw(s, np.array([u]), np.array([v]))[0, 0])
@@ -328,14 +328,14 @@ def _seval(st: Any, s: Surface, u: float, v: float) -> CtlPt:
 @builtin("cderive", P("curve", Curve), group="freeform",
          help="cderive(crv): the derivative curve of crv (exact; rational curves give a rational "
               "curve of about twice the order).")
-@_wrap("cderive")
+@freeform_errors("cderive")
 def _cderive(st: Any, c: Curve) -> Curve:
     return ff.cderive(c)
 
 
 @builtin("sderive", P("surface", Surface), P("dir", NUM), group="freeform",
          help="sderive(srf, dir): the partial derivative surface of srf along COL (u) or ROW (v).")
-@_wrap("sderive")
+@freeform_errors("sderive")
 def _sderive(st: Any, s: Surface, d: float) -> Surface:
     return ff.sderive(s, _direction(d, "sderive", 1))
 
@@ -350,7 +350,7 @@ def _unit(v: np.ndarray, name: str) -> np.ndarray:
 @builtin("ctangent", P("curve", Curve), P("t", NUM), P("normalize", NUM, 1.0), group="freeform",
          help="ctangent(crv, t, normalize): the tangent vector of crv at t, of unit length unless "
               "normalize is 0.")
-@_wrap("ctangent")
+@freeform_errors("ctangent")
 def _ctangent(st: Any, c: Curve, t: float, norm: float) -> Vector:
     ff.check_param(c, t, 1)
     d = nb.pad3(nb.curve_derivs(c, [t], 1)[1])[0]
@@ -360,7 +360,7 @@ def _ctangent(st: Any, c: Curve, t: float, norm: float) -> Vector:
 @builtin("cnormal", P("curve", Curve), P("t", NUM), group="freeform",
          help="cnormal(crv, t): the unit principal normal of crv at t (towards the centre of "
               "curvature); for a straight piece a unit vector perpendicular to it.")
-@_wrap("cnormal")
+@freeform_errors("cnormal")
 def _cnormal(st: Any, c: Curve, t: float) -> Vector:
     ff.check_param(c, t, 1)
     d = [nb.pad3(x)[0] for x in nb.curve_derivs(c, [t], 2)]
@@ -376,7 +376,7 @@ def _cnormal(st: Any, c: Curve, t: float) -> Vector:
          P("normalize", NUM, 1.0), group="freeform",
          help="stangent(srf, dir, u, v, normalize): the partial derivative of srf at (u, v) along "
               "COL (u) or ROW (v), of unit length unless normalize is 0.")
-@_wrap("stangent")
+@freeform_errors("stangent")
 def _stangent(st: Any, s: Surface, d: float, u: float, v: float, norm: float) -> Vector:
     direction = _direction(d, "stangent", 1)
     ff.check_srf_param(s, u, v, 2, 3)
@@ -388,7 +388,7 @@ def _stangent(st: Any, s: Surface, d: float, u: float, v: float, norm: float) ->
 @builtin("snormal", P("surface", Surface), P("u", NUM), P("v", NUM), group="freeform",
          help="snormal(srf, u, v): the unit normal of srf at (u, v), dS/dv x dS/du normalized "
               "(IRIT's direction: inward on a surfrev, outward on spheresrf).")
-@_wrap("snormal")
+@freeform_errors("snormal")
 def _snormal(st: Any, s: Surface, u: float, v: float) -> Vector:
     ff.check_srf_param(s, u, v, 1, 2)
     # surface_normals is du x dv (the tessellator's winding); IRIT's snormal is the reverse
@@ -397,7 +397,7 @@ def _snormal(st: Any, s: Surface, u: float, v: float) -> Vector:
 
 @builtin("csurface", P("surface", Surface), P("dir", NUM), P("t", NUM), group="freeform",
          help="csurface(srf, dir, t): the isoparametric curve of srf at u = t (COL) or v = t (ROW).")
-@_wrap("csurface")
+@freeform_errors("csurface")
 def _csurface(st: Any, s: Surface, d: float, t: float) -> Curve:
     direction = _direction(d, "csurface", 1)
     if direction == ff.DIR_U:
@@ -410,14 +410,14 @@ def _csurface(st: Any, s: Surface, d: float, t: float) -> Curve:
 @builtin("cmesh", P("surface", Surface), P("dir", NUM), P("index", NUM), group="freeform",
          help="cmesh(srf, dir, i): row i (ROW) or column i (COL) of the control mesh of srf as a "
               "curve; i counts from 0.")
-@_wrap("cmesh")
+@freeform_errors("cmesh")
 def _cmesh(st: Any, s: Surface, d: float, i: float) -> Curve:
     return ff.mesh_curve(s, _direction(d, "cmesh", 1), _int(i, "cmesh", 2, 0))
 
 
 @builtin("cregion", P("curve", Curve), P("t0", NUM), P("t1", NUM), group="freeform",
          help="cregion(crv, t0, t1): the part of crv between parameters t0 and t1, same shape.")
-@_wrap("cregion")
+@freeform_errors("cregion")
 def _cregion(st: Any, c: Curve, t0: float, t1: float) -> Curve:
     return _keep(c, ff.cregion(c, t0, t1))
 
@@ -425,7 +425,7 @@ def _cregion(st: Any, c: Curve, t0: float, t1: float) -> Curve:
 @builtin("sregion", P("surface", Surface), P("dir", NUM), P("t0", NUM), P("t1", NUM),
          group="freeform",
          help="sregion(srf, dir, t0, t1): the part of srf with u (COL) or v (ROW) between t0 and t1.")
-@_wrap("sregion")
+@freeform_errors("sregion")
 def _sregion(st: Any, s: Surface, d: float, t0: float, t1: float) -> Surface:
     return _keep(s, ff.sregion(s, _direction(d, "sregion", 1), t0, t1))
 
@@ -433,7 +433,7 @@ def _sregion(st: Any, s: Surface, d: float, t0: float, t1: float) -> Surface:
 @builtin("crefine", P("curve", Curve), P("replace", NUM), P("knots", IritList), group="freeform",
          help="crefine(crv, replace, knots): inserts the knots into crv keeping its shape, or with "
               "replace TRUE uses them as the new knot vector.")
-@_wrap("crefine")
+@freeform_errors("crefine")
 def _crefine(st: Any, c: Curve, rep: float, kn: IritList) -> Curve:
     return _keep(c, ff.crefine(c, bool(rep), _numbers(kn, "crefine", 2)))
 
@@ -442,14 +442,14 @@ def _crefine(st: Any, c: Curve, rep: float, kn: IritList) -> Curve:
          group="freeform",
          help="srefine(srf, dir, replace, knots): inserts knots along u (COL) or v (ROW) keeping "
               "the shape, or with replace TRUE sets that knot vector.")
-@_wrap("srefine")
+@freeform_errors("srefine")
 def _srefine(st: Any, s: Surface, d: float, rep: float, kn: IritList) -> Surface:
     return _keep(s, ff.srefine(s, _direction(d, "srefine", 1), bool(rep), _numbers(kn, "srefine", 3)))
 
 
 @builtin("creparam", P("curve", Curve), P("t0", NUM), P("t1", NUM), group="freeform",
          help="creparam(crv, t0, t1): the same curve with its parameter domain mapped to [t0, t1].")
-@_wrap("creparam")
+@freeform_errors("creparam")
 def _creparam(st: Any, c: Curve, t0: float, t1: float) -> Curve:
     return ff.creparam(c, t0, t1)
 
@@ -458,14 +458,14 @@ def _creparam(st: Any, c: Curve, t0: float, t1: float) -> Curve:
          group="freeform",
          help="sreparam(srf, dir, t0, t1): the same surface with its u (COL) or v (ROW) domain "
               "mapped to [t0, t1].")
-@_wrap("sreparam")
+@freeform_errors("sreparam")
 def _sreparam(st: Any, s: Surface, d: float, t0: float, t1: float) -> Surface:
     return ff.sreparam(s, _direction(d, "sreparam", 1), t0, t1)
 
 
 @builtin("craise", P("curve", Curve), P("order", NUM), group="freeform",
          help="craise(crv, order): crv with its order raised to the given order, shape unchanged.")
-@_wrap("craise")
+@freeform_errors("craise")
 def _craise(st: Any, c: Curve, k: float) -> Curve:
     return _keep(c, ff.craise(c, _int(k, "craise", 1)))
 
@@ -473,21 +473,21 @@ def _craise(st: Any, c: Curve, k: float) -> Curve:
 @builtin("sraise", P("surface", Surface), P("dir", NUM), P("order", NUM), group="freeform",
          help="sraise(srf, dir, order): srf with its order along u (COL) or v (ROW) raised, "
               "shape unchanged.")
-@_wrap("sraise")
+@freeform_errors("sraise")
 def _sraise(st: Any, s: Surface, d: float, k: float) -> Surface:
     return _keep(s, ff.sraise(s, _direction(d, "sraise", 1), _int(k, "sraise", 2)))
 
 
 @builtin("cdivide", P("curve", Curve), P("t", NUM), group="freeform",
          help="cdivide(crv, t): the two halves of crv split at parameter t, as a list.")
-@_wrap("cdivide")
+@freeform_errors("cdivide")
 def _cdivide(st: Any, c: Curve, t: float) -> IritList:
     return IritList(_keep(c, x) for x in ff.cdivide(c, t))
 
 
 @builtin("sdivide", P("surface", Surface), P("dir", NUM), P("t", NUM), group="freeform",
          help="sdivide(srf, dir, t): the two parts of srf split at u = t (COL) or v = t (ROW).")
-@_wrap("sdivide")
+@freeform_errors("sdivide")
 def _sdivide(st: Any, s: Surface, d: float, t: float) -> IritList:
     return IritList(_keep(s, x) for x in ff.sdivide(s, _direction(d, "sdivide", 1), t))
 
@@ -500,7 +500,7 @@ def _sdivide(st: Any, s: Surface, d: float, t: float) -> IritList:
               "keeps it once; zero keeps both and joins them by a ruled strip. Point types and "
               "orders are made equal (degree raising); srf2's parameters follow srf1's. Along "
               "the shared edge both need the same number of control points and knots.")
-@_wrap("smerge")
+@freeform_errors("smerge")
 def _smerge(st: Any, s1: Surface, s2: Surface, d: float, same: float) -> Surface:
     return _keep(s1, ff.smerge(s1, s2, _direction(d, "smerge", 2), bool(same)))
 
@@ -657,7 +657,7 @@ def _coerce(st: Any, obj: Any, code: float) -> Any:
               "bridged by straight segments; bisect is accepted and ignored. A polygon or polyline "
               "is offset in its own plane, each edge moved by d (outward for a counter-clockwise "
               "polygon) with mitred corners.")
-@_wrap("offset")
+@freeform_errors("offset")
 def _offset(st: Any, o: Any, d: float, tol: float, bisect: float) -> Any:
     if isinstance(o, PolyObj):
         from ..geom import polyoffset, polyops
@@ -681,7 +681,7 @@ def _offset(st: Any, o: Any, d: float, tol: float, bisect: float) -> Any:
               "does; its manual names them the other way round); 3 and 4 also drop the near-line "
               "middle curves where both sides' tangents already agree. E2/E3 (non-rational) "
               "curves only, as in IRIT. Method 5 (multiresolution) is not supported yet.")
-@_wrap("cmorph")
+@freeform_errors("cmorph")
 def _cmorph(st: Any, a: Curve, b: Curve, method: float, blend: float) -> Any:
     if method == 0:
         return ff.cmorph(a, b, blend)
@@ -699,7 +699,7 @@ def _cmorph(st: Any, a: Curve, b: Curve, method: float, blend: float) -> Any:
          help="ffcompat(ff1, ff2): makes two curves (or two surfaces, or two trivariates) "
               "compatible in place: same point type, orders and knot vectors (domains mapped to "
               "[0, 1]), shapes unchanged.")
-@_wrap("ffcompat")
+@freeform_errors("ffcompat")
 def _ffcompat(st: Any, a: Any, b: Any) -> Any:
     if type(a) is not type(b):
         raise IritError("ffcompat: expects two curves, two surfaces or two trivariates", arg=1)
@@ -729,7 +729,7 @@ _PARAM_OF = {1501.0: "uniform", 1502.0: "chord", 1503.0: "centripetal"}
               "with size control points through the points (size = their number) or fitted to "
               "them by least squares (fewer); param is PARAM_UNIFORM, PARAM_CHORD or "
               "PARAM_CENTRIP. Periodic fitting is not supported yet.")
-@_wrap("cinterp")
+@freeform_errors("cinterp")
 def _cinterp(st: Any, lst: IritList, order: float, size: float, param: float, periodic: float) -> Curve:
     if periodic:
         raise IritError("cinterp: periodic interpolation is not supported yet", arg=4)

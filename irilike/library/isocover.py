@@ -8,7 +8,7 @@ from ..lang.builtins import ANY, NUM, P, builtin
 from ..lang.errors import IritError
 from ..model.geom import Surface
 from ..model.values import IritList
-from .freeform import _direction, _wrap
+from .freeform import _direction, freeform_errors
 
 
 @builtin("adapiso", P("srf", Surface), P("adaptive", NUM), P("dir", NUM), P("eps", NUM),
@@ -22,7 +22,7 @@ from .freeform import _direction, _wrap
               "neighbours were too far apart. adaptive must be true (IRIT's quadrilateral "
               "tiling, adaptive false, is not supported yet), singlepath false and weightpt "
               "nil() (neither supported yet). A list of curves.")
-@_wrap("adapiso")
+@freeform_errors("adapiso")
 def _adapiso(st: Any, srf: Surface, adaptive: float, d: float, eps: float, fulliso: float,
              singlepath: float, weightpt: Any) -> IritList:
     if not adaptive:

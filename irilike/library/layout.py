@@ -8,7 +8,7 @@ from ..lang.builtins import NUM, P, builtin
 from ..lang.errors import IritError
 from ..model.geom import Surface, TrimSurface
 from ..model.values import IritList, Vector
-from .freeform import _direction, _int, _wrap
+from .freeform import _direction, _int, freeform_errors
 
 
 @builtin("prisa", P("srfs", (Surface, TrimSurface, IritList)), P("samples", NUM), P("eps", NUM),
@@ -28,7 +28,7 @@ from .freeform import _direction, _int, _wrap
               "trimmed pieces: each cut by the trimming loops clipped to its band of the domain "
               "(pieces the trimming empties are left out). The cuts and layout are irilike's "
               "own, close to IRIT's.")
-@_wrap("prisa")
+@freeform_errors("prisa")
 def _prisa(st: Any, srfs: Any, samples: float, eps: float, d: float, space: Vector,
            cross: float) -> IritList:
     items = srfs.items if isinstance(srfs, IritList) else [srfs]

@@ -8,7 +8,7 @@ from ..geom import freeform as ff
 from ..lang.builtins import NUM, P, builtin
 from ..lang.errors import IritError
 from ..model.geom import Curve, Surface
-from .freeform import _int, _wrap
+from .freeform import _int, freeform_errors
 
 
 @builtin("smorph", P("srf1", Surface), P("srf2", Surface), P("blend", NUM), group="freeform",
@@ -16,7 +16,7 @@ from .freeform import _int, _wrap
               "point by control point. The two surfaces must be compatible already (same point "
               "type, orders, mesh size and knot vectors: use ffcompat first); a blend outside "
               "[0, 1] extrapolates. Useful for morphing sequences.")
-@_wrap("smorph")
+@freeform_errors("smorph")
 def _smorph(st: Any, a: Surface, b: Surface, blend: float) -> Surface:
     return ff.smorph(a, b, blend)
 
@@ -34,7 +34,7 @@ def _smorph(st: Any, a: Surface, b: Surface, blend: float) -> Surface:
               "(bisector feet); a negative norm is taken as its absolute value (these costs are "
               "never negative). rotate (for closed curves) is not supported yet. The "
               "correspondence is irilike's own; IRIT's parametrisation may differ.")
-@_wrap("ffmatch")
+@freeform_errors("ffmatch")
 def _ffmatch(st: Any, c1: Curve, c2: Curve, reduce: float, samples: float, order: float,
              rotate: float, norm: float) -> Curve:
     if rotate:

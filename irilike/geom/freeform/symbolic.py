@@ -242,20 +242,32 @@ def _surface_pieces(op: str, a: _SrfPart, b: _SrfPart, orders: tuple[int, int], 
     ku, kv = orders
     tu = _target_knots(a.orders[0], a.tu, b.orders[0], b.tu, ku)
     tv = _target_knots(a.orders[1], a.tv, b.orders[1], b.tv, kv)
-    nu, nv = len(tu) - ku, len(tv) - kv
-    su = np.clip(nb.greville(tu, ku, nu), tu[ku - 1], tu[nu])
-    sv = np.clip(nb.greville(tv, kv, nv), tv[kv - 1], tv[nv])
+    su, sv = _sites(tu, ku), _sites(tv, kv)
     g1 = _grid(a.orders[0], a.orders[1], a.tu, a.tv, a.pts, su, sv)
     g2 = _grid(b.orders[0], b.orders[1], b.tu, b.tv, b.pts, su, sv)
     vals = _combine(op, _homogeneous(g1, a.rational, wide), _homogeneous(g2, b.rational, wide),
                     rational)
+    return tu, tv, _collocate_grid(tu, ku, su, tv, kv, sv, vals)
+
+
+def _sites(knots: np.ndarray, order: int) -> np.ndarray:
+    """The Greville abscissae of a clamped space: where its splines are interpolated."""
+    n = len(knots) - order
+    return np.clip(nb.greville(knots, order, n), knots[order - 1], knots[n])
+
+
+def _collocate_grid(tu: np.ndarray, ku: int, su: np.ndarray, tv: np.ndarray, kv: int,
+                    sv: np.ndarray, vals: np.ndarray) -> np.ndarray:
+    """Control points (nv, nu, w) of the tensor-product spline taking ``vals`` (rows v-major,
+    one per grid point of sv x su) at the grid: Bv P Bu^T = vals per coordinate, solved on
+    the v side, then the u side."""
+    nu, nv = len(su), len(sv)
     vals = vals.reshape(nv, nu, -1)
     bu = nb.basis_matrix(tu, ku, nu, su)
     bv = nb.basis_matrix(tv, kv, nv, sv)
-    # vals = Bv P Bu^T per coordinate: solve the v side, then the u side
     tmp = np.linalg.solve(bv, vals.reshape(nv, -1)).reshape(nv, nu, -1)
     pts = np.linalg.solve(bu, tmp.transpose(1, 0, 2).reshape(nu, -1)).reshape(nu, nv, -1)
-    return tu, tv, pts.transpose(1, 0, 2).copy()
+    return pts.transpose(1, 0, 2).copy()
 
 
 def _grid(ku: int, kv: int, tu: np.ndarray, tv: np.ndarray, p: np.ndarray, su: np.ndarray,
@@ -410,9 +422,8 @@ def _dual_patch(orders: tuple[int, int], tu: np.ndarray, tv: np.ndarray, p: np.n
                 new: tuple[int, int], rational: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     (ku, kv), (ou, ov) = orders, new
     knots_u, knots_v = _dual_knots(tu, ku, ou), _dual_knots(tv, kv, ov)
-    nu, nv = len(knots_u) - ou, len(knots_v) - ov
-    su = np.clip(nb.greville(knots_u, ou, nu), knots_u[ou - 1], knots_u[nu])
-    sv = np.clip(nb.greville(knots_v, ov, nv), knots_v[ov - 1], knots_v[nv])
+    su, sv = _sites(knots_u, ou), _sites(knots_v, ov)
+    nu, nv = len(su), len(sv)
     piece = Surface(orders, "P3" if rational else "E3", p, tu, tv)
 
     def grid(du: int, dv: int) -> tuple[np.ndarray, np.ndarray]:
@@ -424,12 +435,8 @@ def _dual_patch(orders: tuple[int, int], tu: np.ndarray, tv: np.ndarray, p: np.n
         wu, wv = np.zeros_like(wu), np.zeros_like(wv)   # the weight 1 is constant
     normal = np.cross(xv * w - x * wv, xu * w - x * wu)
     # the plane n . X + c = 0 becomes the point n / c, c = -n . S (the curves' rule too)
-    vals = np.column_stack([-np.einsum("ij,ij->i", normal, x), w * normal]).reshape(nv, nu, 4)
-    bu = nb.basis_matrix(knots_u, ou, nu, su)
-    bv = nb.basis_matrix(knots_v, ov, nv, sv)
-    tmp = np.linalg.solve(bv, vals.reshape(nv, -1)).reshape(nv, nu, 4)
-    pts = np.linalg.solve(bu, tmp.transpose(1, 0, 2).reshape(nu, -1)).reshape(nu, nv, 4)
-    return knots_u, knots_v, pts.transpose(1, 0, 2).copy()
+    vals = np.column_stack([-np.einsum("ij,ij->i", normal, x), w * normal])
+    return knots_u, knots_v, _collocate_grid(knots_u, ou, su, knots_v, ov, sv, vals)
 
 
 # ---------------------------------------------------------------- weights
