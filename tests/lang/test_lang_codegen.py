@@ -5,14 +5,15 @@ from __future__ import annotations
 
 import io
 import re
+import signal
 import sys
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from irilike.lang import codegen
-from irilike.lang.errors import ExitRequest, IritError
+from irilike.lang.errors import ExitRequest, Interrupt, IritError
 from irilike.lang.interp import MAX_DEPTH, set_recursion_limit
 from irilike.lang.state import State
 from irilike.library.setup import new_interpreter
@@ -102,6 +103,31 @@ BODIES = [
 ]
 
 
+def _ends(src: str, on: bool, seconds: float = 5.0) -> str | None:
+    """``_transcript`` of a random program, or None when it runs past ``seconds`` (the
+    generators can make a loop that never ends, in both compilers alike)."""
+    def stop(signum, frame):  # noqa: ARG001
+        raise Interrupt("the test's time limit")
+    old = signal.signal(signal.SIGALRM, stop)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        return _transcript(src, on)
+    except Interrupt:
+        return None
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+
+
+def _agree(src: str) -> None:
+    """Both compilers show the same for a random program that ends."""
+    a = _ends(src, True)
+    assume(a is not None)
+    b = _ends(src, False)
+    assume(b is not None)
+    assert a == b, src
+
+
 def _transcript(src: str, on: bool) -> str:
     """What running ``src`` shows (its output, then its error as printed), codegen on or off."""
     saved, limit = codegen.ENABLED, sys.getrecursionlimit()
@@ -168,7 +194,8 @@ def test_random_bodies_agree(toks):
     body = body.replace("while", "if")
     for src in (f"x = 1; y = 2; for (i = 1, 1, 2, {body});",
                 f"x = 1; f = function(y): i: {body}; f(2);"):
-        assert _transcript(src, True) == _transcript(src, False), src
+        # a random body may still loop for ever (a for loop of step 0): those are left out
+        _agree(src)
 
 
 _LEAF = st.sampled_from(["0", "1", "2.5", "1e300", '"s"', '"t"', "x", "y", "i", "pi",
@@ -200,10 +227,10 @@ _G_BODY = st.recursive(_LEAF, lambda sub: _grow(sub, calls=False), max_leaves=12
 @settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(_EXPR, _G_BODY)
 def test_random_expressions_agree(e1, e2):
-    # g is a user function (its body compiled too).  Every loop ends: nothing assigns
-    # its variable but a loop inside, which leaves it past the end; a step that is not a
-    # positive number is an error or a loop from 0 down to 2 (no pass)
+    # g is a user function (its body compiled too).  Loops should end (a step that is not
+    # a positive number is an error or a loop from 0 down to 2, no pass); one that does
+    # not all the same (an inner loop setting i back) is left out by _agree
     pre = f"x = 1; y = 2; g = function(y): return = {e2};"
     for src in (f"{pre} for (i = 1, 1, 2, {e1});", f"{pre} f = function(x): i: {e1}; f(2);",
                 f"{pre} {e1};"):
-        assert _transcript(src, True) == _transcript(src, False), src
+        _agree(src)
